@@ -1,0 +1,82 @@
+"""The in-memory dictionary every backend (demo index, BVH folder, ...) produces."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+
+from ..gloss import GlossRef, Nominal
+from ..motion import Motion
+from ..skeleton import Skeleton
+
+
+@dataclass(frozen=True)
+class Entry:
+    gloss: GlossRef
+    frames: int
+    fps: float
+    source: str = ""
+    licence: str = ""
+    extra: Mapping[str, object] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        return (self.frames - 1) / self.fps
+
+    @property
+    def nominal(self) -> Nominal:
+        return Nominal(self.frames, self.fps)
+
+
+class Dictionary:
+    """Glosses -> clips. Look-ups go through the index only: gloss text never becomes a path."""
+
+    def __init__(
+        self,
+        skeleton: Skeleton,
+        entries: Iterable[Entry],
+        load_clip: Callable[[Entry], Motion],
+        name: str = "dictionary",
+        meta: Mapping[str, object] | None = None,
+    ) -> None:
+        self.skeleton = skeleton
+        self.name = name
+        self.meta = dict(meta or {})
+        self._entries: dict[GlossRef, Entry] = {e.gloss: e for e in entries}
+        self._load_clip = load_clip
+        self._clips: dict[GlossRef, Motion] = {}
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def __contains__(self, gloss: object) -> bool:
+        return gloss in self._entries
+
+    def entries(self) -> list[Entry]:
+        return sorted(self._entries.values(), key=lambda e: (e.gloss.cls, e.gloss.name))
+
+    def entry(self, gloss: GlossRef) -> Entry | None:
+        return self._entries.get(gloss)
+
+    def glosses(self) -> list[GlossRef]:
+        return [e.gloss for e in self.entries()]
+
+    def nominal(self, gloss: GlossRef) -> Nominal | None:
+        e = self._entries.get(gloss)
+        return e.nominal if e else None
+
+    def clip(self, gloss: GlossRef) -> Motion:
+        """The recorded clip (frame 0 = sign start); KeyError when unknown."""
+        if gloss not in self._clips:
+            self._clips[gloss] = self._load_clip(self._entries[gloss])
+        return self._clips[gloss]
+
+    def nearest(self, gloss: GlossRef, n: int = 3) -> list[GlossRef]:
+        """Closest known glosses by spelling, same class first (for 'did you mean')."""
+        known = {str(g): g for g in self._entries}
+        same = [str(g) for g in self._entries if g.cls == gloss.cls]
+        hits = difflib.get_close_matches(str(gloss), same, n=n, cutoff=0.5)
+        others = difflib.get_close_matches(str(gloss), list(known), n=n, cutoff=0.5)
+        hits += [h for h in others if h not in hits]
+        return [known[h] for h in hits[:n]]

@@ -1,0 +1,1 @@
+"""Timeline planning: typed MMS rows + nominal clip lengths -> where and how fast each row plays."""

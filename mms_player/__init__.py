@@ -1,0 +1,1 @@
+"""Application layer: the `mms-player` command line wires the engine (converter) and the server."""
