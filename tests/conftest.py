@@ -1,0 +1,52 @@
+"""Shared fixtures: the optional ../shared folder, and one headless Chromium for the session."""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import threading
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared"
+
+
+@pytest.fixture(scope="session")
+def shared_dir() -> Path:
+    """The workplace's shared folder (upstream examples and reference outputs); skip when absent."""
+    if not (SHARED / "mms-examples").is_dir():
+        pytest.skip("../shared is not present")
+    return SHARED
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """One headless Chromium (Debian's when installed) for every browser test of the session."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    from server.browser import launch_chromium
+
+    with sync_api.sync_playwright() as pw:
+        b = launch_chromium(pw)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="session")
+def static_server():
+    """Serves the repository root over http://127.0.0.1:<port>/ (for pages that need no API)."""
+    handler = functools.partial(_QuietHandler, directory=str(ROOT))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map, ".js": "text/javascript",
+                      ".mjs": "text/javascript", ".glb": "model/gltf-binary"}
+
+    def log_message(self, *args) -> None:
+        pass
