@@ -27,6 +27,10 @@ class ArmOverride:
     side: str  # "dom" or "ndom"
     gloss: GlossRef | None
     hold: bool = False
+    text: str = ""  # as written in domarm / ndomarm
+    start: float = 0.0  # seconds: the arm plays over the whole row (all parts of a compound)
+    end: float = 0.0
+    speed: float = 1.0  # the override clip's speed factor (its recording stretched to the row)
 
 
 @dataclass(frozen=True)
@@ -43,6 +47,9 @@ class PlannedRow:
     transition: float = 0.0  # seconds of transition before this row starts
     arms: tuple[ArmOverride, ...] = ()
     inflections: Mapping[str, tuple[float, ...]] = field(default_factory=dict)  # group -> values
+    line: int = 0  # the MMS line as a spreadsheet shows it (header = 1)
+    nominal: float | None = None  # seconds: the recording's length (None for holds / no dictionary)
+    span: tuple[float, float] | None = None  # compound parts: the whole row's (start, end)
 
     @property
     def duration(self) -> float:

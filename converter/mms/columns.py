@@ -1,0 +1,57 @@
+"""The 46 MMS columns, their aliases, and the sane bounds every numeric value must respect."""
+
+from __future__ import annotations
+
+import math
+
+from ..timeline.plan import INFLECTION_GROUPS
+
+GLOSS_COLUMNS: tuple[str, ...] = ("maingloss", "domarm", "ndomarm")
+TIMING_COLUMNS: tuple[str, ...] = ("framestart", "frameend", "duration", "transition")
+# Older files (and the upstream examples) call the arm overrides domgloss / ndomgloss.
+ALIASES: dict[str, str] = {"domgloss": "domarm", "ndomgloss": "ndomarm"}
+
+
+def group_columns(group: str) -> tuple[str, ...]:
+    return tuple(group + suffix for suffix in INFLECTION_GROUPS[group])
+
+
+INFLECTION_COLUMNS: tuple[str, ...] = tuple(c for g in INFLECTION_GROUPS for c in group_columns(g))
+ALL_COLUMNS: tuple[str, ...] = GLOSS_COLUMNS + TIMING_COLUMNS + INFLECTION_COLUMNS
+assert len(ALL_COLUMNS) == 46
+
+# Hard bounds (inclusive). A value outside is an error: it is a typo or a unit mix-up (mm for cm,
+# degrees for radians, hours for seconds), never a sign a human could perform.
+MAX_ROW_SECONDS = 60.0  # one row (duration, hold, framestart..frameend span)
+MAX_TIMELINE_SECONDS = 3600.0  # framestart / frameend / the whole plan
+MAX_TRANSITION_SECONDS = 60.0
+MIN_PERCENT, MAX_PERCENT = 1.0, 1000.0  # `N%` durations
+MAX_ANGLE = 2 * math.pi + 1e-6  # radians, every rotation column
+MAX_SCALE = 10.0  # trajectory scales sx/sy/sz: 0 (collapse on the start point) .. 10
+OFFSET_LIMITS_CM: dict[str, float] = {  # translations, by group
+    "domhandreloc": 100.0,
+    "ndomhandreloc": 100.0,
+    "torsoreloc": 50.0,
+    "domshoulderreloc": 20.0,
+    "ndomshoulderreloc": 20.0,
+}
+
+
+def value_bounds(column: str) -> tuple[float, float, str]:
+    """(low, high, unit) allowed for an inflection column."""
+    for group in INFLECTION_GROUPS:
+        if column.startswith(group) and column[len(group):] in INFLECTION_GROUPS[group]:
+            suffix = column[len(group):]
+            if group.endswith("rot") or suffix in ("ax", "ay", "az"):
+                return -MAX_ANGLE, MAX_ANGLE, "rad"
+            if suffix in ("sx", "sy", "sz"):
+                return 0.0, MAX_SCALE, "factor"
+            lim = OFFSET_LIMITS_CM[group]
+            return -lim, lim, "cm"
+    raise KeyError(column)
+
+
+def canonical(name: str) -> str:
+    """Header text -> canonical column name (trimmed, lower case, aliases resolved)."""
+    key = name.strip().lstrip("\ufeff").strip().lower()
+    return ALIASES.get(key, key)
