@@ -38,8 +38,8 @@ PARTS: tuple[PartSpec, ...] = (
     PartSpec("eyes", ("helper-l-eye", "helper-r-eye"), "Body"),
     PartSpec("teeth", ("helper-upper-teeth", "helper-lower-teeth"), "Body"),
     PartSpec("tongue", ("helper-tongue",), "Body"),
-    PartSpec("eyelashes", ("helper-l-eyelashes-1", "helper-l-eyelashes-2",
-                           "helper-r-eyelashes-1", "helper-r-eyelashes-2"), "Body"),
+    # Upper lashes only: untextured, the lower strips read as a heavy dark line under the eyes.
+    PartSpec("eyelashes", ("helper-l-eyelashes-2", "helper-r-eyelashes-2"), "Body"),
     PartSpec("suit", ("helper-tights",), "Suit"),
 )
 SUIT_GAP = 0.03  # skin this close under the suit (metres) is hidden...

@@ -1,0 +1,133 @@
+// Minimal avatar viewer: loads the default avatar GLB and exposes a script API on window.viewer.
+//   await viewer.ready
+//   viewer.setPose({ jointName: [x, y, z, w], ... })  local rotations (rests are identity), or null = rest
+//   viewer.setMorph(name, weight) / viewer.setMorphs({ name: weight }) ARKit face weights 0..1
+//   viewer.reset()  rest pose, neutral face
+//   viewer.setView("full" | "upper" | "face"), viewer.project(jointName) -> {x, y} canvas pixels
+// Every call renders once (no animation loop: frames are drawn on demand, which keeps it deterministic).
+import * as THREE from "three";
+import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
+
+const params = new URLSearchParams(location.search);
+const src = params.get("src") || "/assets/avatar/avatar.glb";
+const canvas = document.getElementById("viewer");
+const status = document.getElementById("status");
+
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(1);
+renderer.outputColorSpace = THREE.SRGBColorSpace;
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xe9ecef);
+const camera = new THREE.PerspectiveCamera(30, 1, 0.05, 50);
+
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 1.6));
+const key = new THREE.DirectionalLight(0xffffff, 2.2);
+key.position.set(1.2, 2.5, 3.0);
+scene.add(key);
+const fill = new THREE.DirectionalLight(0xffffff, 0.6);
+fill.position.set(-2.0, 1.5, 1.0);
+scene.add(fill);
+
+const joints = new Map(); // name -> Bone
+const morphMeshes = []; // meshes under the "Body" node
+let currentView = params.get("view") || "full";
+
+function resize() {
+  const w = canvas.clientWidth || window.innerWidth;
+  const h = canvas.clientHeight || window.innerHeight;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / h;
+  camera.updateProjectionMatrix();
+}
+
+function jointWorld(name) {
+  const bone = joints.get(name);
+  if (!bone) throw new Error(`unknown joint ${name}`);
+  bone.updateWorldMatrix(true, false);
+  return new THREE.Vector3().setFromMatrixPosition(bone.matrixWorld);
+}
+
+// Frame a vertical span [y0, y1] (metres) centred at x = 0, looking at the signer from +Z.
+function frame(y0, y1, z) {
+  const height = (y1 - y0) * 1.08;
+  const dist = height / 2 / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+  const cy = (y0 + y1) / 2;
+  camera.position.set(0, cy, z + dist);
+  camera.lookAt(0, cy, z);
+  camera.updateMatrixWorld();
+}
+
+function setView(view) {
+  currentView = view;
+  const head = jointWorld("head");
+  const hips = jointWorld("pelvis");
+  if (view === "face") frame(head.y - 0.1, head.y + 0.21, head.z);
+  else if (view === "upper") frame(hips.y - 0.1, head.y + 0.25, hips.z);
+  else if (view === "full") frame(0, head.y + 0.25, hips.z);
+  else throw new Error(`unknown view ${view}`);
+  return render();
+}
+
+function render() {
+  scene.updateMatrixWorld(true);
+  renderer.render(scene, camera);
+}
+
+function setPose(pose) {
+  for (const [name, q] of Object.entries(pose || {})) {
+    const bone = joints.get(name);
+    if (!bone) throw new Error(`unknown joint ${name}`);
+    if (q === null) bone.quaternion.identity();
+    else bone.quaternion.set(q[0], q[1], q[2], q[3]).normalize();
+  }
+  render();
+}
+
+function setMorphs(weights) {
+  for (const [name, w] of Object.entries(weights)) {
+    let found = false;
+    for (const mesh of morphMeshes) {
+      const i = mesh.morphTargetDictionary[name];
+      if (i !== undefined) { mesh.morphTargetInfluences[i] = w; found = true; }
+    }
+    if (!found) throw new Error(`unknown morph target ${name}`);
+  }
+  render();
+}
+
+function reset() {
+  for (const bone of joints.values()) bone.quaternion.identity();
+  for (const mesh of morphMeshes) mesh.morphTargetInfluences.fill(0);
+  render();
+}
+
+function project(name) {
+  const p = jointWorld(name).project(camera);
+  return { x: (p.x + 1) / 2 * canvas.width, y: (1 - p.y) / 2 * canvas.height };
+}
+
+async function load() {
+  const gltf = await new GLTFLoader().loadAsync(src);
+  const root = gltf.scene;
+  root.traverse((o) => {
+    if (o.isBone) joints.set(o.name, o);
+    if (o.isMesh) o.frustumCulled = false; // skinned bounds are rest-pose bounds
+  });
+  const body = root.getObjectByName("Body");
+  if (!body) throw new Error("the avatar has no node named Body");
+  body.traverse((o) => { if (o.isMesh && o.morphTargetDictionary) morphMeshes.push(o); });
+  scene.add(root);
+  resize();
+  setView(currentView);
+  const names = morphMeshes.length ? Object.keys(morphMeshes[0].morphTargetDictionary) : [];
+  status.textContent = `${joints.size} joints, ${names.length} morph targets`;
+  return { joints: [...joints.keys()], morphs: names };
+}
+
+const ready = load().catch((err) => {
+  status.textContent = `error: ${err.message}`;
+  throw err;
+});
+
+window.addEventListener("resize", () => { resize(); render(); });
+window.viewer = { ready, setPose, setMorph: (n, w) => setMorphs({ [n]: w }), setMorphs, reset, setView, project, render };
