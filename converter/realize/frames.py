@@ -1,0 +1,84 @@
+"""Frames of reference and rotation helpers shared by the realisation steps.
+
+The MMS torso frame (upstream `Bone_Spine2`): +x towards the signer's back, +y up, +z towards the
+signer's left. On a world-aligned rig a joint's rest frame is the world, so the MMS axes of a joint
+with world rotation W are `W * AXES`, AXES mapping MMS (x, y, z) onto world (-Z, +Y, +X).
+Euler triples (x, y, z) are `R = Ry(y) Rx(x) Rz(z)` = `Rotation.from_euler("zxy", [z, x, y])`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+# Columns: where the MMS x (back), y (up), z (left) axes point in the world at rest.
+AXES_MATRIX = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+AXES = Rotation.from_matrix(AXES_MATRIX)
+CM = 0.01
+
+
+def mms_euler(x: float, y: float, z: float) -> Rotation:
+    """An MMS Euler triple (radians) as a rotation in MMS axes."""
+    return Rotation.from_euler("zxy", [z, x, y])
+
+
+def mms_frame(world_q: np.ndarray) -> Rotation:
+    """MMS axes (T,) of joints with world rotations (T, 4): local MMS vectors -> world."""
+    return Rotation.from_quat(world_q) * AXES
+
+
+def world_delta(frame: Rotation, delta: Rotation) -> Rotation:
+    """A rotation given in a (per-frame) frame's axes, expressed as a world rotation."""
+    return frame * delta * frame.inv()
+
+
+def power(rot: Rotation, fraction: float | np.ndarray) -> Rotation:
+    """rot ** fraction (the same axis, a fraction of the angle)."""
+    f = np.asarray(fraction, float)
+    rv = rot.as_rotvec()
+    return Rotation.from_rotvec(rv * (f[..., None] if f.ndim else f))
+
+
+def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Batched Hamilton product of xyzw arrays (..., 4): the rotation a * b."""
+    ax, ay, az, aw = np.moveaxis(a, -1, 0)
+    bx, by, bz, bw = np.moveaxis(b, -1, 0)
+    return np.stack(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ],
+        axis=-1,
+    )
+
+
+def quat_inv(a: np.ndarray) -> np.ndarray:
+    out = np.array(a, dtype=float, copy=True)
+    out[..., :3] *= -1
+    return out
+
+
+def quat_exp(v: np.ndarray) -> np.ndarray:
+    """Rotation vectors (..., 3) -> unit quaternions xyzw (..., 4)."""
+    angle = np.linalg.norm(v, axis=-1, keepdims=True)
+    half = 0.5 * angle
+    # sin(half)/angle with its limit 1/2 at zero
+    k = np.where(angle > 1e-12, np.sin(half) / np.maximum(angle, 1e-300), 0.5 - angle**2 / 48)
+    return np.concatenate([v * k, np.cos(half)], axis=-1)
+
+
+def quat_log(q: np.ndarray) -> np.ndarray:
+    """Unit quaternions xyzw (..., 4) -> rotation vectors (..., 3), shortest way (angle <= pi)."""
+    q = np.where(q[..., 3:4] < 0, -q, q)
+    s = np.linalg.norm(q[..., :3], axis=-1, keepdims=True)
+    angle = 2 * np.arctan2(s, q[..., 3:4])
+    k = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 2.0)
+    return q[..., :3] * k
+
+
+def slerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Elementwise slerp of xyzw arrays (..., 4) by weights w (broadcast to (...,))."""
+    rel = quat_log(quat_mul(quat_inv(a), b))
+    return quat_mul(a, quat_exp(rel * np.asarray(w, float)[..., None]))

@@ -1,0 +1,68 @@
+"""Keeping poses human: joint limits on asked rotations, the body guard (hands outside the torso)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+# Largest rotation an inflection may add (radians). Beyond these a human joint chain breaks.
+MAX_DELTA = {"torsoreloc": 0.9, "headrot": 1.4, "domhandrot": 1.75, "ndomhandrot": 1.75}
+WRIST_LIMIT = 1.75  # rad: hand vs forearm, beyond which a wrist would break (recorded poses allowed)
+GUARD_TOLERANCE = 0.005  # m: pushes smaller than this are not worth a warning
+
+
+def clamp_rotation(rot: Rotation, limit: float) -> tuple[Rotation, bool]:
+    """The rotation, its angle clamped to `limit` (same axis); whether it was clamped."""
+    rv = rot.as_rotvec()
+    angle = float(np.linalg.norm(rv))
+    if angle <= limit:
+        return rot, False
+    return Rotation.from_rotvec(rv * (limit / angle)), True
+
+
+def clamp_wrist(local: Rotation, recorded: Rotation, limit: float = WRIST_LIMIT) -> tuple[Rotation, bool]:
+    """Hand local rotations (relative to the forearm, rest = identity) kept within max(limit, recorded)."""
+    rv = local.as_rotvec()
+    angle = np.linalg.norm(rv, axis=1)
+    cap = np.maximum(limit, recorded.magnitude())
+    over = angle > cap + 1e-9
+    if not over.any():
+        return local, False
+    rv[over] *= (cap[over] / angle[over])[:, None]
+    return Rotation.from_rotvec(rv), True
+
+
+@dataclass(frozen=True)
+class Capsule:
+    """The torso as a capsule around the hips-neck segment (per frame)."""
+
+    bottom: np.ndarray  # (n, 3)
+    top: np.ndarray  # (n, 3)
+    radius: float
+
+    def _axis_point(self, p: np.ndarray) -> np.ndarray:
+        seg = self.top - self.bottom
+        u = np.sum((p - self.bottom) * seg, axis=1) / np.maximum(np.sum(seg * seg, axis=1), 1e-12)
+        return self.bottom + np.clip(u, 0.0, 1.0)[:, None] * seg
+
+    def distance(self, p: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(p - self._axis_point(p), axis=1)
+
+    def push_out(self, target: np.ndarray, recorded: np.ndarray) -> tuple[np.ndarray, float]:
+        """Targets moved radially out to max(own depth, min(radius, the recorded hand's depth)).
+
+        Recorded contact with the body stays possible; an edit cannot push the hand deeper than the
+        recording did. Returns the targets and the largest push (m). Continuous in the inputs.
+        """
+        axis_pt = self._axis_point(target)
+        off = target - axis_pt
+        d = np.linalg.norm(off, axis=1)
+        floor = np.minimum(self.radius, self.distance(recorded))
+        need = np.maximum(floor - d, 0.0)
+        if not np.any(need > 0):
+            return target, 0.0
+        direction = off / np.maximum(d, 1e-9)[:, None]
+        out = target + direction * need[:, None]
+        return out, float(need.max())

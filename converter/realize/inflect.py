@@ -1,0 +1,203 @@
+"""Inflections of one row, in upstream's order: torso, head, shoulders, hand path, hand rotation.
+
+Each step edits the row's `Pose` minimally (MMS-SPEC section 4, docs/realization.md). `baseline` is
+the row's retimed, uninflected pose: hand paths and hand orientations are taken from it, relative to
+the torso, so the hands ride on an inflected torso. Identity values are skipped (the recorded motion
+comes back exactly); out-of-limit asks are clamped with a warning naming the row.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ..ik import solve_two_bone, swing
+from .frames import CM, mms_euler, mms_frame, power, world_delta
+from .guard import MAX_DELTA, Capsule, clamp_rotation, clamp_wrist
+from .pose import Pose
+from .report import warning
+from .rig import Rig
+
+ORDER = (
+    "torsoreloc", "headrot", "domshoulderreloc", "ndomshoulderreloc",
+    "domhandreloc", "ndomhandreloc", "domhandrot", "ndomhandrot",
+)
+IDENTITY = {9: (0, 0, 0, 0, 0, 0, 1, 1, 1), 6: (0,) * 6, 3: (0,) * 3}
+
+
+def is_identity(values: tuple[float, ...]) -> bool:
+    return tuple(float(v) for v in values) == IDENTITY[len(values)]
+
+
+def _frame(pose: Pose, j: int) -> Rotation:
+    return mms_frame(pose.world()[0][:, j])
+
+
+def _limited(group: str, rot: Rotation, row: int, warnings: list[dict]) -> Rotation:
+    rot, clamped = clamp_rotation(rot, MAX_DELTA[group])
+    if clamped:
+        warnings.append(warning(
+            "joint-limit", row, f"{group}: the asked rotation exceeds a human joint range; "
+            f"limited to {MAX_DELTA[group]:.2f} rad", column=group,
+            hint="use a smaller angle"))
+    return rot
+
+
+def torso(pose: Pose, rig: Rig, values: tuple[float, ...], row: int, warnings: list[dict]) -> None:
+    """Upper-chest offset (cm) and rotation (rad) in pelvis axes, spread over the spine bones.
+
+    The rotation G (world) is shared evenly: joint k of n turns by G^(k/n), so the recorded bend is
+    kept and the upper chest turns by exactly G. The offset then bends the lower spine joints towards
+    the target (the chain cannot stretch) while the upper chest keeps its new orientation.
+    """
+    chain = rig.spine_chain
+    hips = rig.joint("hips")
+    if not chain or hips is None:
+        warnings.append(warning("unsupported", row, "torsoreloc: this rig has no spine roles", "torsoreloc"))
+        return
+    n = len(chain)
+    pelvis = _frame(pose, hips)
+    G = world_delta(pelvis, _limited("torsoreloc", mms_euler(*values[3:6]), row, warnings))
+    worlds = [pose.world_rot(j) for j in chain]
+    pose.set_world_chain(chain, [power(G, (k + 1) / n) * w for k, w in enumerate(worlds)])
+    offset = np.asarray(values[:3], float) * CM
+    if not np.any(offset) or n < 2:
+        return
+    top, base = chain[-1], chain[0]
+    top_world = pose.world_rot(top)
+    target = pose.position(top) + pelvis.apply(offset)
+    benders = chain[:-1]
+    for _ in range(4):  # each pass removes most of the remaining error (a few mm after two)
+        base_pos = pose.position(base)
+        Q = swing(pose.position(top) - base_pos, target - base_pos)
+        worlds = [pose.world_rot(j) for j in benders]
+        new = [power(Q, (k + 1) / len(benders)) * w for k, w in enumerate(worlds)]
+        pose.set_world_chain(benders, new)
+    pose.set_world_chain([top], [top_world])
+
+
+def head(pose: Pose, rig: Rig, values: tuple[float, ...], row: int, warnings: list[dict]) -> None:
+    """Head rotation in the head's own MMS axes, spread over neck and head, reaching the asked turn."""
+    chain = rig.neck_chain
+    if not chain:
+        warnings.append(warning("unsupported", row, "headrot: this rig has no head role", "headrot"))
+        return
+    G = world_delta(_frame(pose, chain[-1]), _limited("headrot", mms_euler(*values), row, warnings))
+    n = len(chain)
+    worlds = [pose.world_rot(j) for j in chain]
+    pose.set_world_chain(chain, [power(G, (k + 1) / n) * w for k, w in enumerate(worlds)])
+
+
+def shoulder(pose: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
+             warnings: list[dict]) -> None:
+    """The clavicle turns so that its end (the shoulder joint) moves by the offset (torso axes, cm)."""
+    arm = rig.arm(side)
+    clav, end, top = arm["Shoulder"], arm["UpperArm"], rig.joint("upperChest")
+    group = side + "shoulderreloc"
+    if clav is None or end is None or top is None:
+        warnings.append(warning("unsupported", row, f"{group}: this rig has no clavicle role", group))
+        return
+    c, e = pose.position(clav), pose.position(end)
+    target = e + _frame(pose, top).apply(np.asarray(values, float) * CM)
+    Q = swing(e - c, target - c)
+    pose.set_world_chain([clav], [Q * pose.world_rot(clav)])
+
+
+def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
+              warnings: list[dict]) -> None:
+    """Wrist path p' = t + p0 + R S (p - p0) in the torso frame of each frame; two-bone IK for the arm
+    keeping the recorded elbow swivel; the hand keeps its recorded orientation relative to the torso."""
+    arm = rig.arm(side)
+    group = side + "handreloc"
+    top = rig.joint("upperChest")
+    if not rig.arm_ready(side) or top is None:
+        warnings.append(warning("unsupported", row, f"{group}: this rig lacks arm roles", group))
+        return
+    up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
+    sk = rig.skeleton
+    rec_frame, cur_frame = _frame(baseline, top), _frame(pose, top)
+    p = rec_frame.inv().apply(baseline.position(hand) - baseline.position(top))
+    p0 = p[0]
+    t = np.asarray(values[:3], float) * CM
+    R = mms_euler(*values[3:6])
+    S = np.asarray(values[6:9], float)
+    local_target = t + p0 + R.apply((p - p0) * S)
+    target = pose.position(top) + cur_frame.apply(local_target)
+
+    hips, neck = rig.joint("hips"), rig.joint("neck")
+    if hips is not None and neck is not None:
+        capsule = Capsule(pose.position(hips), pose.position(neck), rig.body_radius)
+        recorded_world = pose.position(top) + cur_frame.apply(p)
+        target, pushed = capsule.push_out(target, recorded_world)
+        if pushed > 0.005:
+            warnings.append(warning(
+                "body-guard", row, f"{group}: the hand path went {pushed * 100:.1f} cm into the body; "
+                "kept outside the torso", column=group, hint="move the hand further from the body"))
+
+    root = pose.position(up)
+    l1 = float(np.linalg.norm(sk.offsets[lo]))
+    l2 = float(np.linalg.norm(sk.offsets[hand]))
+    recorded_ratio = np.linalg.norm(pose.position(hand) - root, axis=1) / (l1 + l2)
+    soft = float(np.clip(recorded_ratio.max(), 0.97, 0.998))
+    sol = solve_two_bone(root, target, l1, l2, pose.position(lo), soft_start=soft, max_extension=0.999)
+    if not sol.reached.all():
+        miss = float(np.linalg.norm(sol.wrist - target, axis=1).max())
+        if miss > 0.005:
+            warnings.append(warning(
+                "reach", row, f"{group}: the hand path leaves the arm's reach by up to {miss * 100:.1f} cm; "
+                "the arm stops just short of full extension", column=group))
+    hand_world = cur_frame * rec_frame.inv() * baseline.world_rot(hand)
+    upper_world = swing(pose.world_rot(up).apply(sk.offsets[lo]), sol.upper_dir) * pose.world_rot(up)
+    lower_world = swing(pose.world_rot(lo).apply(sk.offsets[hand]), sol.lower_dir) * pose.world_rot(lo)
+    pose.set_world_chain([up, lo, hand], [upper_world, lower_world, hand_world])
+    _check_wrist(pose, baseline, hand, row, group, warnings)
+
+
+def hand_rotation(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
+                  warnings: list[dict]) -> None:
+    """Spine2^-1 Hand' = D (Spine2^-1 Hand): the delta in torso axes, on the hand's current orientation."""
+    arm = rig.arm(side)
+    group = side + "handrot"
+    hand, top = arm["Hand"], rig.joint("upperChest")
+    if hand is None or top is None:
+        warnings.append(warning("unsupported", row, f"{group}: this rig lacks hand roles", group))
+        return
+    D = _limited(group, mms_euler(*values), row, warnings)
+    G = world_delta(_frame(pose, top), D)
+    pose.set_world_chain([hand], [G * pose.world_rot(hand)])
+    _check_wrist(pose, baseline, hand, row, group, warnings)
+
+
+def _check_wrist(pose: Pose, baseline: Pose, hand: int, row: int, group: str, warnings: list[dict]) -> None:
+    local = Rotation.from_quat(pose.rotations[:, hand])
+    rec = Rotation.from_quat(baseline.rotations[:, hand])
+    fixed, clamped = clamp_wrist(local, rec)
+    if clamped:
+        pose.set_local(hand, fixed)
+        warnings.append(warning(
+            "joint-limit", row, f"{group}: the wrist would bend beyond a human range; limited",
+            column=group, hint="use a smaller hand rotation"))
+
+
+def apply_inflections(pose: Pose, baseline: Pose, rig: Rig, inflections: Mapping[str, tuple[float, ...]],
+                      row: int, warnings: list[dict]) -> list[str]:
+    """Apply a row's inflection groups in upstream's order; returns the groups applied."""
+    done = []
+    for group in ORDER:
+        values = inflections.get(group)
+        if values is None or is_identity(values):
+            continue
+        if group == "torsoreloc":
+            torso(pose, rig, values, row, warnings)
+        elif group == "headrot":
+            head(pose, rig, values, row, warnings)
+        elif group.endswith("shoulderreloc"):
+            shoulder(pose, rig, group[: -len("shoulderreloc")], values, row, warnings)
+        elif group.endswith("handreloc"):
+            hand_path(pose, baseline, rig, group[: -len("handreloc")], values, row, warnings)
+        else:
+            hand_rotation(pose, baseline, rig, group[: -len("handrot")], values, row, warnings)
+        done.append(group)
+    return done

@@ -1,0 +1,33 @@
+"""Retiming: a clip resampled onto the output frames of a row (rotations by slerp, the rest linearly)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..motion import Motion
+from .frames import slerp
+
+
+def clip_times(frame_times: np.ndarray, start: float, end: float, clip: Motion) -> np.ndarray:
+    """Clip-frame coordinates (fractional) of output times: the clip's first frame at `start`, its
+    last at `end` (both ends included, as upstream's linear resampling)."""
+    span = end - start
+    u = np.clip((frame_times - start) / span, 0.0, 1.0) if span > 0 else np.zeros_like(frame_times)
+    return u * (clip.frames - 1)
+
+
+def resample(clip: Motion, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rotations (n, J, 4), root translation (n, 3), face (n, 52) at fractional clip frames."""
+    F = clip.frames
+    pos = np.clip(np.asarray(positions, float), 0.0, F - 1)
+    i0 = np.minimum(np.floor(pos).astype(np.int64), max(F - 2, 0))
+    i1 = np.minimum(i0 + 1, F - 1)
+    w = pos - i0
+    if F == 1:
+        w = np.zeros_like(w)
+    q0, q1 = clip.rotations[i0], clip.rotations[i1]
+    rot = slerp(q0, q1, np.broadcast_to(w[:, None], q0.shape[:2]))
+    lin = w[:, None]
+    root = clip.root_translation[i0] * (1 - lin) + clip.root_translation[i1] * lin
+    face = clip.face[i0] * (1 - lin) + clip.face[i1] * lin
+    return rot, root, face

@@ -1,0 +1,141 @@
+"""Realisation: retiming, composition, holds, arm overrides, transitions, mirror."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+from test_realize_support import ArmOverride, plan, row, synthetic_dictionary, two_rows
+
+from converter.gloss import GlossRef
+from converter.realize import RealizeOptions, realize, row_frames
+from converter.realize.mirror import mirror_motion
+from converter.realize.rig import Rig
+from converter.realize.transitions import end_velocity
+
+D = synthetic_dictionary()
+
+
+def _angle(a, b):
+    return Rotation.from_quat(a.reshape(-1, 4)).inv() * Rotation.from_quat(b.reshape(-1, 4))
+
+
+def test_rows_are_placed_on_the_output_frames_with_clip_ends_at_row_ends():
+    res = realize(two_rows(), D)
+    m = res.motion
+    clip = D.clip(GlossRef("signs", "WAVE"))
+    f0, f1 = row_frames(two_rows().rows[0], 60)
+    assert (f0, f1) == (12, 60)
+    assert _angle(m.rotations[f0], clip.rotations[0]).magnitude().max() < 1e-9
+    assert _angle(m.rotations[f1], clip.rotations[-1]).magnitude().max() < 1e-9
+    assert m.frames == 151
+    assert [a.row for a in m.annotations] == [1, 2]
+    np.testing.assert_allclose(m.face[f0], clip.face[0])
+
+
+def test_nominal_speed_gives_back_the_recorded_frames():
+    p = plan(row(1, "WAVE", 0.0, 0.8))  # 49 frames at 60 fps
+    m = realize(p, D).motion
+    clip = D.clip(GlossRef("signs", "WAVE"))
+    assert _angle(m.rotations[:49], clip.rotations).magnitude().max() < 1e-9
+    np.testing.assert_allclose(m.root_translation[:49], clip.root_translation, atol=1e-12)
+
+
+def test_retiming_slerps_between_recorded_frames():
+    p = plan(row(1, "WAVE", 0.0, 1.6))  # twice as slow: odd output frames are midpoints
+    m = realize(p, D).motion
+    clip = D.clip(GlossRef("signs", "WAVE"))
+    mid = Rotation.from_quat(clip.rotations[:-1].reshape(-1, 4))
+    nxt = Rotation.from_quat(clip.rotations[1:].reshape(-1, 4))
+    half = mid * Rotation.from_rotvec((mid.inv() * nxt).as_rotvec() * 0.5)
+    got = Rotation.from_quat(m.rotations[1:96:2].reshape(-1, 4))
+    assert (got.inv() * half).magnitude().max() < 1e-9
+
+
+def test_transitions_are_velocity_continuous_at_both_joins():
+    res = realize(two_rows(), D)
+    m = res.motion
+    fps = m.fps
+    end1, start2 = 60, 90  # row 1 ends at frame 60, row 2 starts at frame 90
+    w_before = end_velocity(m.rotations[end1 - 1 : end1 + 1], fps, False)
+    w_after = end_velocity(m.rotations[end1 : end1 + 2], fps, True)
+    w_in = end_velocity(m.rotations[start2 - 1 : start2 + 1], fps, False)
+    w_out = end_velocity(m.rotations[start2 : start2 + 2], fps, True)
+    # the velocity changes by no more than one frame's worth of acceleration
+    peak = np.abs(end_velocity(m.rotations, fps, True)).max() + 1
+    assert np.abs(w_after - w_before).max() < 0.25 * peak
+    assert np.abs(w_out - w_in).max() < 0.25 * peak
+    # inside the gap the angle steps change gradually (no spike): bounded second difference
+    steps = _angle(m.rotations[:-1], m.rotations[1:]).magnitude().reshape(m.frames - 1, -1)
+    gap = steps[end1 - 1 : start2 + 1]
+    assert np.abs(np.diff(gap, axis=0)).max() < 0.2 * gap.max()
+
+
+def test_hold_keeps_the_previous_rows_last_pose():
+    p = plan(row(1, "WAVE", 0.0, 0.8), row(2, None, 1.0, 1.5, hold=True), row(3, "NOD", 1.7, 2.3))
+    m = realize(p, D).motion
+    f0, f1 = row_frames(p.rows[1], 60)
+    for f in range(f0, f1 + 1):
+        assert _angle(m.rotations[f], m.rotations[48]).magnitude().max() < 1e-9
+    assert m.annotations[1].hold
+
+
+def test_hold_first_is_a_clear_error():
+    with pytest.raises(ValueError, match="row 1"):
+        realize(plan(row(1, None, 0.0, 0.5, hold=True)), D)
+
+
+def test_arm_override_replaces_one_arm_only():
+    arms = (ArmOverride("dom", GlossRef("signs", "BOTH")),)
+    p = plan(row(1, "NOD", 0.0, 1.0, arms=arms))
+    m = realize(p, D).motion
+    rig = Rig(D.skeleton)
+    right = rig.arm_joints("dom")
+    left = rig.arm_joints("ndom")
+    both = D.clip(GlossRef("signs", "BOTH"))
+    nod = D.clip(GlossRef("signs", "NOD"))
+    # the ends of the row are the ends of both clips
+    assert _angle(m.rotations[60, right], both.rotations[-1, right]).magnitude().max() < 1e-9
+    assert _angle(m.rotations[60, left], nod.rotations[-1, left]).magnitude().max() < 1e-9
+    head = D.skeleton.role_index("head")
+    assert _angle(m.rotations[60, [head]], nod.rotations[-1, [head]]).magnitude().max() < 1e-9
+    np.testing.assert_allclose(m.face[60], nod.face[-1])
+
+
+def test_arm_hold_keeps_that_arm_while_the_body_signs():
+    arms = (ArmOverride("ndom", None, hold=True),)
+    p = plan(row(1, "BOTH", 0.0, 1.0), row(2, "NOD", 1.2, 2.0, arms=arms))
+    m = realize(p, D).motion
+    left = Rig(D.skeleton).arm_joints("ndom")
+    for f in range(72, 121):
+        assert _angle(m.rotations[f, left], m.rotations[60, left]).magnitude().max() < 1e-9
+
+
+def test_unknown_gloss_names_the_row():
+    with pytest.raises(ValueError, match="row 4.*NOPE"):
+        realize(plan(row(4, "NOPE", 0.0, 0.5)), D)
+
+
+def test_speed_far_beyond_the_recording_warns():
+    res = realize(plan(row(3, "WAVE", 0.0, 0.1, speed=8.0)), D)
+    assert any(w["code"] == "speed" and w["row"] == 3 for w in res.warnings)
+
+
+def test_fps_option_changes_the_frame_grid():
+    m = realize(two_rows(), D, RealizeOptions(fps=30)).motion
+    assert m.fps == 30 and m.frames == 76
+
+
+def test_mirror_swaps_sides_and_reflects():
+    res = realize(two_rows(), D)
+    mir = realize(two_rows(), D, RealizeOptions(mirror=True)).motion
+    _, pos = res.motion.world()
+    _, mpos = mir.world()
+    rig = Rig(D.skeleton)
+    partner = rig.mirror_map
+    # mirrored positions = reflected positions of the partner joints (the avatar is symmetric)
+    expect = pos[:, partner] * np.array([-1, 1, 1])
+    assert np.abs(mpos - expect).max() < 2e-3
+    # twice is the identity
+    back = mirror_motion(mir, rig)
+    assert _angle(back.rotations, res.motion.rotations).magnitude().max() < 1e-9
+    # face columns swapped: mouthSmileLeft -> mouthSmileRight
+    np.testing.assert_allclose(mir.face[:, 24], res.motion.face[:, 23])
