@@ -1,0 +1,104 @@
+"""`mms-player check FILE`: read and plan an MMS; print the plan as a table, or the errors."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import TextIO
+
+from converter.mms import check
+from converter.mms.diagnostics import error
+from converter.timeline.lexicon import bvh_folder_nominals
+from converter.timeline.planner import PlanOptions, PlanResult, plan_rows_dict
+
+EXIT_OK = 0
+EXIT_INVALID = 2
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("check", help="validate an MMS and show where each row plays",
+                       description="Read and plan an MMS file. Exit 0 when valid, 2 when not.")
+    p.add_argument("file", metavar="FILE", help="the MMS (.mms.csv; ',' or ';' separated)")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
+                      help="timing from duration/transition (default: inferred)")
+    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute",
+                      help="timing from framestart/frameend, in seconds (default: inferred)")
+    p.add_argument("--dictionary", metavar="DIR", default=None,
+                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
+    p.add_argument("--ignore-gloss-duration", action="store_true",
+                   help="play every sign at its recorded length (as 100%%)")
+    p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
+    p.add_argument("--json", action="store_true", help="print the plan and diagnostics as JSON")
+    p.set_defaults(func=run, mode="auto")
+
+
+def _lexicon(path: str | None, out: TextIO):
+    """(dictionary or None, error diagnostic or None). Without --dictionary a missing demo is not fatal."""
+    try:
+        from converter.dictionary import load_dictionary
+
+        return load_dictionary(path), None
+    except ImportError:
+        # The full BVH backend is not installed: the headers alone give the nominal lengths.
+        if path is not None and Path(path).is_dir():
+            lexicon = bvh_folder_nominals(path)
+            if lexicon.glosses():
+                return lexicon, None
+        return None, error("dictionary", "this kind of dictionary cannot be read here", value=path,
+                           hint="give a folder with index.json")
+    except ValueError as exc:  # DictionaryError is a ValueError
+        if path is None:
+            print(f"note: no dictionary ({exc}); glosses are not checked", file=sys.stderr)
+            return None, None
+        return None, error("dictionary", str(exc), value=path, hint="give a dictionary folder")
+
+
+def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
+    out = out or sys.stdout
+    lexicon, problem = _lexicon(args.dictionary, out)
+    if problem is not None:
+        result = PlanResult(None, [problem], [], None)
+    else:
+        options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
+                              without_inflection=args.without_inflection)
+        result = check(args.file, lexicon, options)
+    if args.json:
+        json.dump(result.to_dict(), out, indent=1, ensure_ascii=False)
+        out.write("\n")
+    else:
+        print_result(result, out)
+    return EXIT_OK if result.ok else EXIT_INVALID
+
+
+def _fmt(x: object) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return f"{x:.3f}" if isinstance(x, float) else str(x)
+
+
+def print_result(result: PlanResult, out: TextIO) -> None:
+    if result.plan is not None:
+        head = ("row", "line", "gloss", "class", "start", "end", "speed", "inflections")
+        table = [head]
+        for r in plan_rows_dict(result.plan):
+            gloss = ("  " + str(r["gloss"])) if r["part_of"] is not None else str(r["gloss"])
+            if r["arms"]:
+                gloss += " [" + ", ".join(f"{a['side']}arm={a['gloss']}" for a in r["arms"]) + "]"
+            speed = "hold" if r["hold"] else _fmt(r["speed"])
+            table.append((str(r["row"]), str(r["line"]), gloss, _fmt(r["class"]), _fmt(r["start"]),
+                          _fmt(r["end"]), speed, ",".join(r["inflections"]) or "-"))
+        widths = [max(len(row[k]) for row in table) for k in range(len(head))]
+        for row in table:
+            out.write("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() + "\n")
+    for d in result.warnings + result.errors:
+        out.write(str(d) + "\n")
+    if result.ok:
+        assert result.plan is not None
+        n = len({r.row for r in result.plan.rows})
+        out.write(f"OK: {n} rows, {result.plan.duration:.3f} s ({result.mode} timing)\n")
+    else:
+        out.write(f"INVALID: {len(result.errors)} error(s)\n")
