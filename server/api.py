@@ -1,0 +1,135 @@
+"""The JSON/HTTP API under /api: check, realise, the upstream-compatible route, the dictionary."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from flask import Blueprint, Response, jsonify, request
+
+from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
+from .errors import ApiError
+from .inputs import Options, check_row_limit, mms_bytes, options_of
+from .jsonable import jsonable
+from .state import state
+
+bp = Blueprint("api", __name__, url_prefix="/api")
+OPENAPI = Path(__file__).with_name("openapi.json")
+MODES = ("auto", "relative", "absolute")
+
+
+def plan_settings(opts: Options) -> PlanSettings:
+    return PlanSettings(mode=opts.choice("mode", "auto", MODES),
+                        without_inflection=opts.flag("without_inflection"),
+                        ignore_gloss_duration=opts.flag("ignore_gloss_duration"))
+
+
+def realize_settings(opts: Options) -> RealizeSettings:
+    return RealizeSettings(fps=opts.number("fps", 60.0, 1.0, state().config.max_fps),
+                           mirror=opts.flag("mirror"))
+
+
+def read_mms() -> bytes:
+    data = mms_bytes(request)
+    check_row_limit(data, state().config.max_rows)
+    return data
+
+
+def _attachment(body: bytes, fmt: str, name: str, warnings: list) -> Response:
+    ext = "json" if fmt in ("json", "paths") else fmt
+    resp = Response(body, mimetype=MIME[fmt])
+    resp.headers["Content-Disposition"] = f'attachment; filename="{name}.{ext}"'
+    resp.headers["X-MMS-Warnings"] = str(len(warnings))
+    return resp
+
+
+@bp.post("/check")
+def check():
+    opts = options_of(request)
+    settings = plan_settings(opts)
+    opts.raise_if_bad()
+    data = read_mms()
+    s = state()
+    status, body = s.compute.run(lambda: s.engine.check_json(data, settings))
+    return jsonify(body), status
+
+
+def realize_response(data: bytes, opts: Options, fmt: str, name: str) -> Response:
+    s = state()
+    psettings, rsettings = plan_settings(opts), realize_settings(opts)
+    embed = opts.flag("embed_avatar")
+    opts.raise_if_bad()
+
+    def work():
+        planned = s.engine.plan(data, psettings)
+        result = s.engine.realize_plan(planned.plan, rsettings)
+        warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+        if fmt == "paths":
+            body = {"rows": jsonable(list(result.motion.annotations)), "duration": planned.plan.duration,
+                    "fps": result.motion.fps, "hand_paths": jsonable(result.hand_paths), "warnings": warnings}
+            return json.dumps(body).encode("utf-8"), warnings
+        return s.engine.write(result, fmt, embed_avatar=embed), warnings
+
+    body, warnings = s.compute.run(work)
+    return _attachment(body, fmt, name, warnings)
+
+
+@bp.post("/realize")
+def realize():
+    opts = options_of(request)
+    fmt = opts.choice("format", "glb", FORMATS)
+    opts.raise_if_bad()
+    return realize_response(read_mms(), opts, fmt, "animation")
+
+
+@bp.post("/mms/animation")
+def upstream_animation():
+    """Upstream's REST route: multipart `file` (or the body) -> upstream's animation JSON."""
+    opts = options_of(request)
+    s = state()
+    psettings, rsettings = plan_settings(opts), realize_settings(opts)
+    opts.raise_if_bad()
+    data = read_mms()
+
+    def work():
+        planned = s.engine.plan(data, psettings)
+        return s.engine.upstream_json(s.engine.realize_plan(planned.plan, rsettings))
+
+    return jsonify(s.compute.run(work))
+
+
+@bp.get("/dictionary")
+def dictionary():
+    return jsonify(state().engine.dictionary_json())
+
+
+@bp.get("/dictionary/<path:gloss>")
+def dictionary_sign(gloss: str):
+    """One sign alone (a one-row plan), for previews: glb (default), gltf, bvh, json or paths."""
+    opts = options_of(request)
+    fmt = opts.choice("format", "glb", FORMATS)
+    rsettings = realize_settings(opts)
+    opts.raise_if_bad()
+    s = state()
+    ref = s.engine.lookup(gloss)
+
+    def work():
+        result = s.engine.realize_plan(s.engine.sign_plan(ref), rsettings)
+        if fmt == "paths":
+            return json.dumps({"rows": jsonable(list(result.motion.annotations)),
+                               "hand_paths": jsonable(result.hand_paths)}).encode("utf-8")
+        return s.engine.write(result, fmt)
+
+    body = s.compute.run(work)
+    return _attachment(body, fmt, "sign", [])
+
+
+@bp.get("/openapi.json")
+def openapi():
+    return Response(OPENAPI.read_bytes(), mimetype="application/json")
+
+
+@bp.route("/<path:_rest>", methods=["GET", "POST", "PUT", "DELETE", "PATCH"])
+def not_found(_rest: str):
+    raise ApiError.one(404, "no such API route", code="not-found", value=request.path[:200],
+                       hint="GET /api/openapi.json lists the routes")

@@ -1,0 +1,48 @@
+"""The Flask app factory: create_app(config) -> app with the API, the web player and video export."""
+
+from __future__ import annotations
+
+import atexit
+from collections.abc import Mapping
+from pathlib import Path
+
+from flask import Flask
+
+from . import api, web
+from .compute import ComputePool
+from .config import ServerConfig
+from .cors import install_cors
+from .engine import Engine
+from .errors import install_error_handlers
+from .state import ServerState
+from .video import routes as video_routes
+from .video.jobs import clean_work_dir
+
+
+def create_app(config: Mapping[str, object] | None = None) -> Flask:
+    """The app. `config` keys are ServerConfig fields (env MMS_PLAYER_<KEY> fills in the rest).
+
+    The dictionary and the avatar are loaded here, once; a bad dictionary path raises DictionaryError.
+    """
+    settings = ServerConfig.from_sources(config)
+    app = Flask(__name__, static_folder=None)
+    app.config["MAX_CONTENT_LENGTH"] = settings.max_request_bytes
+    app.config["MAX_FORM_MEMORY_SIZE"] = settings.max_request_bytes
+    app.config["MAX_FORM_PARTS"] = 20
+    app.json.sort_keys = False
+    clean_work_dir(Path(settings.work_dir))
+    pool = ComputePool(settings.compute_workers, settings.compute_queue, settings.compute_timeout)
+    s = ServerState(config=settings, engine=Engine(settings), compute=pool)
+    app.extensions["mms_player"] = s
+    atexit.register(s.close)
+    install_error_handlers(app)
+    install_cors(app, settings.cors_origins)
+    app.register_blueprint(video_routes.bp)  # before api: /api/video beats the API's catch-all
+    app.register_blueprint(api.bp)
+    app.register_blueprint(web.bp)
+    return app
+
+
+def close_app(app: Flask) -> None:
+    """Stop the app's workers and browsers (tests, the CLI)."""
+    app.extensions["mms_player"].close()

@@ -1,0 +1,167 @@
+"""The engine as the server uses it: the dictionary and avatar loaded once, MMS bytes in, JSON/bytes out.
+
+Every entry point takes the MMS as bytes (never a path) and raises ApiError with the engine's
+diagnostics (row, column, message) for bad input.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from converter.avatar import avatar_path, load_avatar_skeleton
+from converter.dictionary import load_dictionary
+from converter.gloss import GlossRef
+from converter.timeline.plan import Plan, PlannedRow
+
+from .config import ServerConfig
+from .errors import ApiError, problem
+
+FORMATS = ("glb", "gltf", "bvh", "json", "paths")
+MIME = {
+    "glb": "model/gltf-binary",
+    "gltf": "model/gltf+json",
+    "bvh": "application/octet-stream",
+    "json": "application/json",
+    "paths": "application/json",
+}
+
+
+@dataclass(frozen=True)
+class PlanSettings:
+    mode: str = "auto"
+    without_inflection: bool = False
+    ignore_gloss_duration: bool = False
+
+
+@dataclass(frozen=True)
+class RealizeSettings:
+    fps: float = 60.0
+    mirror: bool = False
+
+
+def _dicts(diagnostics) -> list[dict]:
+    return [d.to_dict() if hasattr(d, "to_dict") else dict(d) for d in diagnostics]
+
+
+class Engine:
+    def __init__(self, config: ServerConfig) -> None:
+        self.config = config
+        self.dictionary = load_dictionary(config.dictionary)
+        self.avatar_path: Path = avatar_path()
+        self.avatar_skeleton = load_avatar_skeleton()
+
+    # -- planning ---------------------------------------------------------------------------------
+    def plan(self, data: bytes, settings: PlanSettings):
+        """-> PlanResult with a plan; ApiError(400) with the diagnostics when the MMS has errors."""
+        from converter.mms import check
+        from converter.timeline.planner import PlanOptions
+
+        options = PlanOptions(mode=settings.mode, ignore_gloss_duration=settings.ignore_gloss_duration,
+                              without_inflection=settings.without_inflection)
+        result = check(bytes(data), self.dictionary, options)
+        if result.errors or result.plan is None:
+            raise ApiError(400, _dicts(result.errors) or [problem("the MMS could not be planned",
+                                                                  code="no-plan")],
+                           _dicts(result.warnings))
+        self._check_limits(result.plan)
+        return result
+
+    def check_json(self, data: bytes, settings: PlanSettings) -> tuple[int, dict]:
+        """The `mms-player check --json` answer: (200, plan) or (400, the same shape with errors)."""
+        from converter.mms import check
+        from converter.timeline.planner import PlanOptions
+
+        options = PlanOptions(mode=settings.mode, ignore_gloss_duration=settings.ignore_gloss_duration,
+                              without_inflection=settings.without_inflection)
+        result = check(bytes(data), self.dictionary, options)
+        body = check_document(result)
+        if result.plan is not None and not result.errors:
+            self._check_limits(result.plan)
+        return (400 if body["errors"] else 200), body
+
+    def _check_limits(self, plan: Plan) -> None:
+        rows = len({r.row for r in plan.rows})
+        if rows > self.config.max_rows:
+            raise ApiError.one(413, f"the MMS has {rows} rows, more than the {self.config.max_rows} "
+                                    "this server accepts", code="too-many-rows", value=str(rows),
+                               hint="split it into shorter MMS files")
+        if plan.duration > self.config.max_duration:
+            raise ApiError.one(413, f"the MMS lasts {plan.duration:.1f} s, more than the "
+                                    f"{self.config.max_duration:g} s this server realises",
+                               code="too-long", value=f"{plan.duration:.3f}",
+                               hint="split it, or shorten durations and transitions")
+
+    # -- realisation ------------------------------------------------------------------------------
+    def realize_plan(self, plan: Plan, settings: RealizeSettings):
+        from converter.realize import RealizeOptions, realize
+
+        frames = plan.duration * settings.fps
+        if frames > self.config.max_duration * self.config.max_fps:
+            raise ApiError.one(413, "the animation would have too many frames", code="too-many-frames",
+                               value=f"{frames:.0f}", field="fps", hint="lower fps")
+        return realize(plan, self.dictionary, RealizeOptions(fps=settings.fps, mirror=settings.mirror))
+
+    def write(self, result, fmt: str, embed_avatar: bool = False) -> bytes:
+        """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON)."""
+        from converter.writers import write_motion
+
+        opts: dict[str, object] = {}
+        if fmt in ("glb", "gltf"):
+            opts = {"avatar_skeleton": self.avatar_skeleton,
+                    "embed_avatar": self.avatar_path if embed_avatar else None}
+        return write_motion(result.motion, fmt, **opts)
+
+    def upstream_json(self, result) -> dict:
+        from converter.writers import write_upstream_json
+
+        return write_upstream_json(result.motion)
+
+    # -- the dictionary ---------------------------------------------------------------------------
+    def dictionary_json(self) -> dict:
+        entries = self.dictionary.entries()
+        return {
+            "name": self.dictionary.name,
+            "count": len(entries),
+            "glosses": [{"gloss": str(e.gloss), "class": e.gloss.cls, "name": e.gloss.name,
+                         "duration": round(e.duration, 6), "frames": e.frames, "fps": e.fps,
+                         "source": e.source, "licence": e.licence} for e in entries],
+        }
+
+    def lookup(self, text: str) -> GlossRef:
+        """A known gloss, or 404 with the nearest known ones. Lookup goes through the index only."""
+        gloss = GlossRef.parse(text)
+        if gloss in self.dictionary:
+            return gloss
+        near = [str(g) for g in self.dictionary.nearest(gloss)] if len(text) <= 200 else []
+        hint = f"did you mean {', '.join(near)}?" if near else "GET /api/dictionary lists the glosses"
+        raise ApiError.one(404, "no such gloss in the dictionary", code="unknown-gloss",
+                           value=text[:200], hint=hint)
+
+    def sign_plan(self, gloss: GlossRef) -> Plan:
+        """One sign alone at its recorded length (for previews)."""
+        entry = self.dictionary.entry(gloss)
+        duration = entry.duration
+        row = PlannedRow(row=1, gloss=gloss, text=str(gloss), start=0.0, end=duration, speed=1.0)
+        return Plan(rows=(row,), duration=duration, fps=entry.fps, mode="relative")
+
+
+def check_document(result) -> dict:
+    """The `check --json` shape (contract 1) from a PlanResult."""
+    plan = result.plan if not result.errors else None
+    rows = []
+    if plan is not None:
+        for r in plan.rows:
+            rows.append({
+                "row": r.row,
+                "gloss": r.text,
+                "class": r.gloss.cls if r.gloss is not None else None,
+                "start": round(r.start, 6),
+                "end": round(r.end, 6),
+                "speed": round(r.speed, 6),
+                "hold": r.hold,
+                "inflections": sorted(r.inflections),
+                "part_of": r.row if r.part is not None else None,
+            })
+    return {"rows": rows, "duration": round(plan.duration, 6) if plan else None,
+            "errors": _dicts(result.errors), "warnings": _dicts(result.warnings)}

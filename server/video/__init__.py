@@ -1,0 +1,1 @@
+"""MP4 export: Playwright drives the render page frame by frame; jobs run behind a small runner interface."""

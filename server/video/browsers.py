@@ -1,0 +1,104 @@
+"""One headless Chromium per export worker, reused between jobs and relaunched when it dies.
+
+Playwright's sync API belongs to the thread that started it, so each worker thread owns one
+BrowserSession. Each browser carries a marker switch on its command line so the session can find
+its process (to kill a hung browser, and for tests to prove no process outlives it).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import uuid
+from pathlib import Path
+
+from ..browser import launch_chromium
+
+MARKER = "--mms-player-session"
+
+
+class BrowserSession:
+    def __init__(self) -> None:
+        self.marker = f"{MARKER}={uuid.uuid4().hex}"
+        self._pw = None
+        self._browser = None
+        self.launches = 0
+
+    def browser(self):
+        """The live browser, launching (again) when there is none or it crashed."""
+        if self._browser is not None and not self._browser.is_connected():
+            self.discard()
+        if self._browser is None:
+            if self._pw is None:
+                from playwright.sync_api import sync_playwright
+
+                self._pw = sync_playwright().start()
+            self._browser = launch_chromium(self._pw, args=[self.marker])
+            self.launches += 1
+        return self._browser
+
+    def pids(self) -> list[int]:
+        """This session's Chromium main process and all its descendants (alive now)."""
+        return browser_processes(self.marker)
+
+    def kill(self) -> None:
+        """SIGKILL the browser's processes (a hung page); safe from any thread."""
+        for pid in self.pids():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+
+    def discard(self) -> None:
+        """Forget the browser, closing it if it still answers and killing whatever is left."""
+        browser, self._browser = self._browser, None
+        if browser is not None:
+            try:
+                browser.close()
+            except Exception:  # noqa: BLE001 - a dead browser cannot be closed politely
+                pass
+        self.kill()
+
+    def close(self) -> None:
+        self.discard()
+        if self._pw is not None:
+            try:
+                self._pw.stop()
+            except Exception:  # noqa: BLE001
+                pass
+            self._pw = None
+
+
+def _ppid(pid: int) -> int | None:
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = stat.rsplit(")", 1)[1].split()
+    return None if fields[0] == "Z" else int(fields[1])  # zombies are dead already
+
+
+def browser_processes(marker: str) -> list[int]:
+    """Live processes of the browser launched with `marker`: its main process, then descendants."""
+    procs: dict[int, int] = {}
+    roots = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        pid = int(entry)
+        parent = _ppid(pid)
+        if parent is None:
+            continue
+        procs[pid] = parent
+        try:
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if marker.encode() in cmdline:
+            roots.append(pid)
+    found = list(roots)
+    frontier = set(roots)
+    while frontier:
+        frontier = {pid for pid, parent in procs.items() if parent in frontier and pid not in found}
+        found.extend(sorted(frontier))
+    return found

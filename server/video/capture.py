@@ -1,0 +1,181 @@
+"""Driving the render page (contract 8) in headless Chromium, frame by frame, into an MP4.
+
+The page is opened at a fixed localhost origin whose every request is answered in-process by the
+Flask app (Playwright request interception): no port, no Host header to trust, no request leaving
+the machine, and localhost is a secure context (WebCodecs needs one). Frame k is drawn by
+`await mmsRender.seek(k / fps)`: no wall clock, so two renders give the same frames.
+
+Routes: "webcodecs" encodes inside the page (VideoEncoder + mediabunny MP4 muxer, web/src/export/);
+"ffmpeg" grabs PNG frames from the canvas and pipes them to ffmpeg's libx264.
+"""
+
+from __future__ import annotations
+
+import base64
+import shutil
+import subprocess
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from .spec import RenderRequest, frame_count
+
+ORIGIN = "http://localhost:47913"  # never listened on: requests are answered by the app in-process
+CHUNK = 4 * 1024 * 1024  # bytes of MP4 per transfer out of the page
+PNG_BATCH = 6  # frames grabbed per round trip on the ffmpeg route
+LOAD_TIMEOUT_MS = 120_000
+_FORWARDED_HEADERS = ("content-type", "accept")
+
+Progress = Callable[[int, int], bool]  # (frames done, frames total) -> keep going?
+
+
+class RenderError(Exception):
+    """The page could not render this request (a clear message; not retried)."""
+
+
+class BrowserCrashError(Exception):
+    """The browser died under the job (retried on a fresh browser)."""
+
+
+class CancelledError(Exception):
+    """The job was cancelled or ran out of time."""
+
+
+@dataclass(frozen=True)
+class RenderOutcome:
+    duration: float
+    frames: int
+    rows: list
+    route: str
+
+
+def ffmpeg_exe() -> str:
+    """Debian's ffmpeg when installed, else the binary imageio-ffmpeg ships."""
+    found = shutil.which("ffmpeg")
+    if found:
+        return found
+    import imageio_ffmpeg
+
+    return imageio_ffmpeg.get_ffmpeg_exe()
+
+
+def serve_app_in_page(page, app) -> None:
+    """Answer the page's requests to ORIGIN with the Flask app; abort everything else."""
+    client = app.test_client()
+    lock = threading.Lock()
+
+    def handle(route, request) -> None:
+        url = request.url
+        if not url.startswith(ORIGIN + "/"):
+            route.abort("blockedbyclient")
+            return
+        headers = {k: v for k, v in request.headers.items() if k.lower() in _FORWARDED_HEADERS}
+        with lock:
+            resp = client.open(url[len(ORIGIN):], method=request.method, headers=headers,
+                               data=request.post_data_buffer)
+        route.fulfill(status=resp.status_code, body=resp.get_data(),
+                      headers={k: v for k, v in resp.headers.items() if k.lower() != "content-length"})
+
+    page.route("**/*", handle)
+
+
+def open_render_page(browser, app, request: RenderRequest):
+    """A page with the render page loaded for `request` and the export module installed -> (page, info)."""
+    page = browser.new_page(viewport={"width": min(request.width, 4096), "height": min(request.height, 4096)})
+    page.set_default_timeout(LOAD_TIMEOUT_MS)
+    serve_app_in_page(page, app)
+    page.goto(f"{ORIGIN}/render.html", wait_until="load")
+    page.wait_for_function("() => window.mmsRender && window.mmsRender.ready")
+    page.evaluate("() => window.mmsRender.ready")
+    info = page.evaluate("(a) => window.mmsRender.load(a)", {
+        "mms": request.mms, "options": request.options, "width": request.width, "height": request.height,
+        "camera": request.camera, "subtitles": request.subtitles,
+    })
+    page.add_script_tag(type="module", content=(
+        "import * as Mb from '/export/mediabunny.mjs';"
+        "import { install } from '/export/install.js';"
+        "install(Mb); window.__mmsExportReady = true;"))
+    page.wait_for_function("() => window.__mmsExportReady === true")
+    return page, info
+
+
+def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progress) -> RenderOutcome:
+    """Render `request` into the MP4 file `out` (which the caller renames into place)."""
+    page = None
+    try:
+        try:
+            page, info = open_render_page(browser, app, request)
+        except Exception as exc:  # noqa: BLE001 - sorted into crash vs page error below
+            raise _classify(browser, exc, "the render page failed to load") from exc
+        duration = float(info["duration"])
+        frames = frame_count(duration, request.fps)
+        try:
+            if request.route == "webcodecs":
+                _encode_in_page(page, request, frames, out, progress)
+            else:
+                _encode_with_ffmpeg(page, request, frames, out, progress)
+        except (CancelledError, RenderError):
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise _classify(browser, exc, "the export failed") from exc
+        return RenderOutcome(duration, frames, list(info.get("rows") or []), request.route)
+    finally:
+        if page is not None:
+            try:
+                page.close()
+            except Exception:  # noqa: BLE001 - the browser may be gone
+                pass
+
+
+def _classify(browser, exc: Exception, what: str) -> Exception:
+    if isinstance(exc, CancelledError | RenderError | BrowserCrashError):
+        return exc
+    if not browser.is_connected() or "closed" in str(exc).lower() or "crash" in str(exc).lower():
+        return BrowserCrashError(f"the browser died during the export ({str(exc).splitlines()[0][:200]})")
+    message = str(exc).splitlines()[0][:300] if str(exc) else exc.__class__.__name__
+    if "cancelled" in message:
+        return CancelledError("cancelled")
+    return RenderError(f"{what}: {message}")
+
+
+def _encode_in_page(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
+    page.expose_function("mmsExportProgress", lambda done, total: bool(progress(int(done), int(total))))
+    size = int(page.evaluate("(o) => window.mmsExport.encode(o)", {"fps": request.fps, "frames": frames}))
+    with open(out, "wb") as f:
+        for start in range(0, size, CHUNK):
+            piece = page.evaluate("([s, n]) => window.mmsExport.chunk(s, n)", [start, CHUNK])
+            f.write(base64.b64decode(piece))
+    page.evaluate("() => window.mmsExport.release()")
+
+
+def ffmpeg_command(request: RenderRequest, out: Path) -> list[str]:
+    return [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y",
+            "-f", "image2pipe", "-framerate", str(request.fps), "-c:v", "png", "-i", "-",
+            "-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p",
+            "-r", str(request.fps), "-movflags", "+faststart", "-f", "mp4", str(out)]
+
+
+def _encode_with_ffmpeg(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
+    proc = subprocess.Popen(ffmpeg_command(request, out), stdin=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        for start in range(0, frames, PNG_BATCH):
+            count = min(PNG_BATCH, frames - start)
+            pngs = page.evaluate("([s, n, f]) => window.mmsExport.pngFrames(s, n, f)",
+                                 [start, count, request.fps])
+            for png in pngs:
+                proc.stdin.write(base64.b64decode(png))
+            if not progress(start + count, frames):
+                raise CancelledError("cancelled")
+        proc.stdin.close()
+        err = proc.stderr.read().decode("utf-8", "replace")
+        if proc.wait() != 0:
+            raise RenderError(f"ffmpeg failed: {err.strip()[:300]}")
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for stream in (proc.stdin, proc.stderr):
+            if stream and not stream.closed:
+                stream.close()

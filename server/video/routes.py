@@ -1,0 +1,165 @@
+"""/api/video: start an MP4 export, follow it (status, server-sent events), fetch the MP4 and WebVTT."""
+
+from __future__ import annotations
+
+import json
+import re
+import threading
+import time
+
+from flask import Blueprint, Response, current_app, jsonify, request, send_file
+
+from ..api import plan_settings, read_mms
+from ..errors import ApiError
+from ..inputs import Options, options_of
+from ..state import ServerState, state
+from .jobs import FINISHED, InProcessRunner, QueueFullError
+from .spec import CAMERAS, ROUTES, RenderRequest, frame_count, output_size
+
+bp = Blueprint("video", __name__, url_prefix="/api/video")
+DEFAULT_ROUTE = "webcodecs"  # the faster route measured here (docs/performance.md)
+JOB_ID = re.compile(r"^[0-9a-f]{32}$")
+HEARTBEAT = 15.0  # seconds between SSE comments while nothing changes
+_start_lock = threading.Lock()
+
+
+def runner(s: ServerState | None = None):
+    """The app's job runner, started on first use (worker threads; browsers launch with the first job)."""
+    s = s or state()
+    if s.video is None:
+        with _start_lock:
+            if s.video is None:
+                c = s.config
+                s.video = InProcessRunner(current_app._get_current_object(), c.work_dir, c.video_workers,
+                                          c.video_queue, c.video_timeout, c.video_retries, c.video_keep_jobs)
+    return s.video
+
+
+def _param(opts: Options, name: str) -> str:
+    """Upstream spells the size options with dashes (res-x); underscores work too."""
+    alt = name.replace("-", "_")
+    return alt if alt in opts.values and name not in opts.values else name
+
+
+def render_request(opts: Options, mms: str, duration: float) -> RenderRequest:
+    c = state().config
+    res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
+    res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
+    pct = opts.number(_param(opts, "render-size-pct"), 100.0, 1.0, 100.0)
+    fps = opts.integer("fps", 60, 1, int(c.max_fps))
+    subtitles = opts.flag("subtitles")
+    camera = opts.choice("camera", "front", CAMERAS)
+    route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
+    passed = ("mode", "without_inflection", "ignore_gloss_duration", "mirror")
+    realize_opts = {k: opts.values[k] for k in passed if k in opts.values}
+    realize_opts["fps"] = str(fps)
+    opts.raise_if_bad()
+    width, height = output_size(res_x, res_y, pct)
+    frames = frame_count(duration, fps)
+    if frames > c.video_max_frames:
+        raise ApiError.one(413, f"the video would have {frames} frames, more than the {c.video_max_frames} "
+                                "this server renders", code="too-many-frames", field="fps", value=str(frames),
+                           hint="lower fps, or a shorter MMS")
+    return RenderRequest(mms=mms, width=width, height=height, fps=fps, subtitles=subtitles, camera=camera,
+                         route=DEFAULT_ROUTE if route == "auto" else route, options=realize_opts)
+
+
+@bp.post("")
+def start():
+    opts = options_of(request)
+    settings = plan_settings(opts)
+    data = read_mms()
+    s = state()
+    planned = s.compute.run(lambda: s.engine.plan(data, settings))
+    req = render_request(opts, data.decode("utf-8-sig", "replace"), planned.plan.duration)
+    try:
+        job_id = runner(s).submit(req)
+    except QueueFullError as exc:
+        raise ApiError.one(429, f"too many video exports waiting ({exc}); try again later",
+                           code="queue-full") from None
+    body = runner(s).status(job_id)
+    body["links"] = _links(job_id)
+    resp = jsonify(body)
+    resp.status_code = 202
+    resp.headers["Location"] = f"/api/video/{job_id}"
+    return resp
+
+
+def _links(job_id: str) -> dict:
+    base = f"/api/video/{job_id}"
+    return {"self": base, "file": f"{base}/file", "vtt": f"{base}/vtt", "events": f"{base}/events"}
+
+
+def _job(job_id: str) -> dict:
+    status = runner().status(job_id) if JOB_ID.match(job_id) else None
+    if status is None:
+        raise ApiError.one(404, "no such video job", code="unknown-job", value=job_id[:64])
+    return status
+
+
+@bp.get("/<job_id>")
+def status(job_id: str):
+    body = _job(job_id)
+    body["links"] = _links(job_id)
+    return jsonify(body)
+
+
+@bp.delete("/<job_id>")
+def cancel(job_id: str):
+    _job(job_id)
+    cancelled = runner().cancel(job_id)
+    return jsonify({**runner().status(job_id), "cancel_requested": cancelled})
+
+
+def _finished_file(job_id: str, kind: str):
+    body = _job(job_id)
+    path = runner().file(job_id, kind)
+    if path is None:
+        if body["state"] in FINISHED:
+            raise ApiError.one(404 if body["state"] != "done" else 410, f"the job {body['state']}: no file",
+                               code="no-file", value=body.get("error"))
+        raise ApiError.one(409, f"the video is not ready (state {body['state']})", code="not-ready",
+                           hint="wait for state 'done' (GET /api/video/<id> or /events)")
+    return path
+
+
+@bp.get("/<job_id>/file")
+def file(job_id: str):
+    path = _finished_file(job_id, "mp4")
+    return send_file(path, mimetype="video/mp4", as_attachment=True, download_name="mms.mp4")
+
+
+@bp.get("/<job_id>/vtt")
+def vtt(job_id: str):
+    path = _finished_file(job_id, "vtt")
+    return send_file(path, mimetype="text/vtt", as_attachment=False, download_name="mms.vtt")
+
+
+@bp.get("/<job_id>/events")
+def events(job_id: str):
+    """Server-sent events: one `progress` event per change, then one `done`/`failed`/`cancelled`."""
+    first = _job(job_id)
+    run = runner()
+
+    def stream():
+        last = None
+        current = first
+        while True:
+            if current is None:
+                return
+            if current != last:
+                kind = current["state"] if current["state"] in FINISHED else "progress"
+                yield f"event: {kind}\ndata: {json.dumps(current)}\n\n"
+                if current["state"] in FINISHED:
+                    return
+                last = current
+            else:
+                yield ": keep-alive\n\n"
+            if hasattr(run, "wait"):
+                current = run.wait(job_id, timeout=HEARTBEAT, since=last)
+            else:  # a runner without change notification (e.g. a distributed queue): poll
+                time.sleep(0.5)
+                current = run.status(job_id)
+
+    return Response(stream(), mimetype="text/event-stream",
+                    headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})

@@ -1,0 +1,79 @@
+"""The web build (web/dist after `npm run build`), the avatar, and the in-page export module.
+
+Every URL maps to a fixed file or into one fixed folder through werkzeug's safe_join; nothing a
+request says can reach outside those.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from flask import Blueprint, send_file, send_from_directory
+
+from .config import ROOT
+from .errors import ApiError
+from .state import state
+
+bp = Blueprint("web", __name__)
+EXPORT_DIR = ROOT / "web" / "src" / "export"
+MEDIABUNNY = ROOT / "node_modules" / "mediabunny" / "dist" / "bundles" / "mediabunny.mjs"
+EXPORT_FILES = {"install.js": EXPORT_DIR / "install.js", "mms-export.js": EXPORT_DIR / "mms-export.js",
+                "mediabunny.mjs": MEDIABUNNY}
+
+
+def _missing(what: str) -> ApiError:
+    return ApiError.one(404, f"{what} is not built", code="not-built",
+                        hint="run `npm run build` (the web build goes to web/dist/)")
+
+
+def _dist() -> Path:
+    return Path(state().config.web_dist)
+
+
+def _page(name: str):
+    path = _dist() / name
+    if not path.is_file():
+        raise _missing(name)
+    return send_file(path, max_age=0)
+
+
+@bp.get("/")
+def index():
+    return _page("index.html")
+
+
+@bp.get("/mms-player.js")
+def widget():
+    return _page("mms-player.js")
+
+
+@bp.get("/render.html")
+def render_page():
+    path = state().config.render_page_path
+    if not path.is_file():
+        raise _missing("render.html")
+    return send_file(path, max_age=0)
+
+
+@bp.get("/assets/avatar.glb")
+def avatar():
+    path = state().engine.avatar_path
+    if not path.is_file():
+        raise ApiError.one(404, "the avatar is not built", code="not-built", hint="mms-player avatar build")
+    return send_file(path, mimetype="model/gltf-binary", max_age=3600)
+
+
+@bp.get("/export/<name>")
+def export_module(name: str):
+    path = EXPORT_FILES.get(name)
+    if path is None or not path.is_file():
+        raise ApiError.one(404, "no such export module", code="not-found", value=name[:100])
+    return send_file(path, mimetype="text/javascript", max_age=0)
+
+
+@bp.get("/<path:name>")
+def web_file(name: str):
+    """Other files of the build (vite's hashed assets, icons); 404 JSON outside web/dist."""
+    if not (_dist() / "index.html").is_file() and not _dist().is_dir():
+        raise _missing("the web player")
+    return send_from_directory(_dist(), name, max_age=3600 if name.startswith("assets/") else 0)

@@ -1,0 +1,23 @@
+// Installs window.mmsExport on a render page: `import { install } from '/export/install.js'`
+// after the page has set window.mmsRender. The driver (server/video/) calls these functions.
+import { base64Slice, exportMp4, pngFrame } from './mms-export.js';
+
+export function install(Mb, render = window.mmsRender) {
+  let last = null;
+  window.mmsExport = {
+    async encode(opts) {
+      last = null;
+      const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel
+      last = await exportMp4(render, Mb, { ...opts, onProgress: progress ? (d, n) => progress(d, n) : undefined });
+      return last.length;
+    },
+    chunk(start, length) { return base64Slice(last, start, length); },
+    release() { last = null; },
+    async pngFrames(start, count, fps) {
+      const out = [];
+      for (let k = start; k < start + count; k++) out.push(await pngFrame(render, k / fps));
+      return out;
+    },
+  };
+  return window.mmsExport;
+}

@@ -1,0 +1,73 @@
+// In-page MP4 export (WebCodecs VideoEncoder + mediabunny's MP4 muxer), driving a render page that
+// follows contract 8: for frame k it awaits render.seek(k / fps), then encodes render.canvas.
+// Self-contained: the mediabunny namespace is passed in, so this module works bundled or served raw.
+
+const PROGRESS_EVERY = 5; // frames between progress reports
+
+/** H.264 codec strings to try, highest level first (level 5.2 covers 4K at 60 fps; Main as fallback). */
+export const AVC_CODECS = ['avc1.640034', 'avc1.64002a', 'avc1.640028', 'avc1.4d0034', 'avc1.4d0028', 'avc1.42001f'];
+
+export async function pickAvcCodec(width, height, fps, bitrate) {
+  if (typeof VideoEncoder === 'undefined') throw new Error('WebCodecs VideoEncoder is not available (secure context?)');
+  for (const codec of AVC_CODECS) {
+    const cfg = { codec, width, height, bitrate, framerate: fps };
+    try {
+      const res = await VideoEncoder.isConfigSupported(cfg);
+      if (res.supported) return codec;
+    } catch {
+      // try the next one
+    }
+  }
+  throw new Error(`no H.264 encoder for ${width}x${height} at ${fps} fps in this browser`);
+}
+
+/** A bitrate for an avatar video: about 0.1 bits per pixel per frame, at least 1 Mbit/s. */
+export const defaultBitrate = (width, height, fps) => Math.max(1e6, Math.round(width * height * fps * 0.1));
+
+/**
+ * Encodes `frames` frames of `render` at `fps` into an MP4. `onProgress(done, total)` may return
+ * false to cancel (the export then throws 'cancelled'). Resolves to the MP4 as a Uint8Array.
+ */
+export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeconds = 2, onProgress } = {}) {
+  const canvas = render.canvas;
+  const { width, height } = canvas;
+  const rate = bitrate || defaultBitrate(width, height, fps);
+  const codec = await pickAvcCodec(width, height, fps, rate);
+  const output = new Mb.Output({ format: new Mb.Mp4OutputFormat({ fastStart: 'in-memory' }), target: new Mb.BufferTarget() });
+  const source = new Mb.CanvasSource(canvas, {
+    codec: 'avc', bitrate: rate, fullCodecString: codec, keyFrameInterval: keyFrameSeconds, latencyMode: 'quality',
+  });
+  output.addVideoTrack(source, { frameRate: fps });
+  await output.start();
+  try {
+    for (let k = 0; k < frames; k++) {
+      await render.seek(k / fps);
+      await source.add(k / fps, 1 / fps);
+      if (onProgress && (k % PROGRESS_EVERY === PROGRESS_EVERY - 1 || k === frames - 1)) {
+        if ((await onProgress(k + 1, frames)) === false) throw new Error('cancelled');
+      }
+    }
+    await output.finalize();
+  } catch (err) {
+    await output.cancel().catch(() => {});
+    throw err;
+  }
+  return new Uint8Array(output.target.buffer);
+}
+
+/** Base64 of bytes[start, start + length) (for handing the file to the driver in pieces). */
+export function base64Slice(bytes, start, length) {
+  const part = bytes.subarray(start, Math.min(bytes.length, start + length));
+  let s = '';
+  for (let i = 0; i < part.length; i += 0x8000) s += String.fromCharCode.apply(null, part.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+/** PNG of the render canvas at time t, as base64 (the ffmpeg route's frame grab). */
+export async function pngFrame(render, t) {
+  await render.seek(t);
+  const blob = await new Promise((resolve, reject) => render.canvas.toBlob(
+    (b) => (b ? resolve(b) : reject(new Error('canvas.toBlob failed'))), 'image/png'));
+  const bytes = new Uint8Array(await blob.arrayBuffer());
+  return base64Slice(bytes, 0, bytes.length);
+}
