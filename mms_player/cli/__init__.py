@@ -10,6 +10,7 @@ import sys
 # One module per subcommand group; each registers itself.
 COMMAND_MODULES: tuple[str, ...] = (
     "check",
+    "avatar",
 )
 
 

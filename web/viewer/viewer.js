@@ -3,7 +3,8 @@
 //   viewer.setPose({ jointName: [x, y, z, w], ... })  local rotations (rests are identity), or null = rest
 //   viewer.setMorph(name, weight) / viewer.setMorphs({ name: weight }) ARKit face weights 0..1
 //   viewer.reset()  rest pose, neutral face
-//   viewer.setView("full" | "upper" | "face"), viewer.project(jointName) -> {x, y} canvas pixels
+//   viewer.setView("full" | "upper" | "face"), viewer.frameJoint(name, size, azimuthDeg, elevationDeg)
+//   viewer.project(jointName) -> {x, y} canvas pixels
 // Every call renders once (no animation loop: frames are drawn on demand, which keeps it deterministic).
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
@@ -65,6 +66,19 @@ function setView(view) {
   else if (view === "upper") frame(hips.y - 0.1, head.y + 0.25, hips.z);
   else if (view === "full") frame(0, head.y + 0.25, hips.z);
   else throw new Error(`unknown view ${view}`);
+  return render();
+}
+
+// Look at a joint's current position from a direction (degrees; azimuth 0 = from +Z, 90 = from +X).
+function frameJoint(name, size = 0.3, azimuth = 0, elevation = 0) {
+  const target = jointWorld(name);
+  const dist = size / 2 / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+  const az = THREE.MathUtils.degToRad(azimuth);
+  const el = THREE.MathUtils.degToRad(elevation);
+  const dir = new THREE.Vector3(Math.sin(az) * Math.cos(el), Math.sin(el), Math.cos(az) * Math.cos(el));
+  camera.position.copy(target).addScaledVector(dir, dist);
+  camera.lookAt(target);
+  camera.updateMatrixWorld();
   return render();
 }
 
@@ -130,4 +144,4 @@ const ready = load().catch((err) => {
 });
 
 window.addEventListener("resize", () => { resize(); render(); });
-window.viewer = { ready, setPose, setMorph: (n, w) => setMorphs({ [n]: w }), setMorphs, reset, setView, project, render };
+window.viewer = { ready, setPose, setMorph: (n, w) => setMorphs({ [n]: w }), setMorphs, reset, setView, frameJoint, project, render };
