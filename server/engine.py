@@ -75,10 +75,9 @@ class Engine:
         options = PlanOptions(mode=settings.mode, ignore_gloss_duration=settings.ignore_gloss_duration,
                               without_inflection=settings.without_inflection)
         result = check(bytes(data), self.dictionary, options)
-        body = check_document(result)
-        if result.plan is not None and not result.errors:
+        if result.ok:
             self._check_limits(result.plan)
-        return (400 if body["errors"] else 200), body
+        return (200 if result.ok else 400), result.to_dict()
 
     def _check_limits(self, plan: Plan) -> None:
         rows = len({r.row for r in plan.rows})
@@ -144,24 +143,3 @@ class Engine:
         duration = entry.duration
         row = PlannedRow(row=1, gloss=gloss, text=str(gloss), start=0.0, end=duration, speed=1.0)
         return Plan(rows=(row,), duration=duration, fps=entry.fps, mode="relative")
-
-
-def check_document(result) -> dict:
-    """The `check --json` shape (contract 1) from a PlanResult."""
-    plan = result.plan if not result.errors else None
-    rows = []
-    if plan is not None:
-        for r in plan.rows:
-            rows.append({
-                "row": r.row,
-                "gloss": r.text,
-                "class": r.gloss.cls if r.gloss is not None else None,
-                "start": round(r.start, 6),
-                "end": round(r.end, 6),
-                "speed": round(r.speed, 6),
-                "hold": r.hold,
-                "inflections": sorted(r.inflections),
-                "part_of": r.row if r.part is not None else None,
-            })
-    return {"rows": rows, "duration": round(plan.duration, 6) if plan else None,
-            "errors": _dicts(result.errors), "warnings": _dicts(result.warnings)}

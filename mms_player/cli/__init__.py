@@ -11,6 +11,8 @@ import sys
 COMMAND_MODULES: tuple[str, ...] = (
     "check",
     "avatar",
+    "serve",
+    "render",
 )
 
 
