@@ -1,0 +1,99 @@
+"""GLB/glTF writer: structure, compactness, validity (Khronos validator), round trip of the values."""
+
+import json
+
+import numpy as np
+import pygltflib
+from gltf_validator import problems, validate
+from scipy.spatial.transform import Rotation
+from test_realize_support import synthetic_dictionary, two_rows
+
+from converter.avatar import avatar_path
+from converter.realize import realize
+from converter.writers import write_motion
+from converter.writers.glb import continuous_quats, write_glb
+from converter.writers.gltf_pack import read_glb
+
+D = synthetic_dictionary()
+MOTION = realize(two_rows(), D).motion
+
+
+def _doc(data):
+    return read_glb(data)
+
+
+def test_animation_targets_joint_nodes_by_name_and_body_weights(tmp_path):
+    doc, blob = _doc(write_glb(MOTION, D.skeleton))
+    anim = doc["animations"][0]
+    assert anim["name"] == "mms"
+    names = [doc["nodes"][c["target"]["node"]]["name"] for c in anim["channels"]]
+    paths = {c["target"]["path"] for c in anim["channels"]}
+    assert {"rotation", "translation", "weights"} <= paths
+    assert "Body" in names and "hand_r" in names
+    # still joints (the legs in these clips) get no channel
+    assert "calf_l" not in names
+    extras = anim["extras"]
+    assert extras["fps"] == 60 and abs(extras["duration"] - MOTION.duration) < 1e-9
+    assert [r["row"] for r in extras["rows"]] == [1, 2]
+
+
+def test_rotations_survive_quantisation(tmp_path):
+    path = tmp_path / "a.glb"
+    path.write_bytes(write_glb(MOTION, D.skeleton))
+    g = pygltflib.GLTF2().load(str(path))
+    blob = g.binary_blob()
+    anim = g.animations[0]
+    hand = [i for i, n in enumerate(g.nodes) if n.name == "hand_r"][0]
+    ch = [c for c in anim.channels if c.target.node == hand and c.target.path == "rotation"][0]
+    acc = g.accessors[anim.samplers[ch.sampler].output]
+    view = g.bufferViews[acc.bufferView]
+    raw = np.frombuffer(blob, np.int16, acc.count * 4, view.byteOffset + (acc.byteOffset or 0))
+    q = raw.reshape(-1, 4) / 32767.0
+    want = MOTION.rotations[:, D.skeleton.index("hand_r")]
+    err = (Rotation.from_quat(q).inv() * Rotation.from_quat(want)).magnitude()
+    assert err.max() < 1e-3
+
+
+def test_validator_reports_no_errors_or_warnings(tmp_path):
+    for name, data in (("anim.glb", write_glb(MOTION, D.skeleton)),
+                       ("anim.gltf", write_motion(MOTION, "gltf", avatar_skeleton=D.skeleton))):
+        path = tmp_path / name
+        path.write_bytes(data)
+        report = validate(path)
+        assert problems(report) == [], (name, problems(report))
+
+
+def test_embedded_avatar_is_self_contained_and_valid(tmp_path):
+    path = tmp_path / "full.glb"
+    path.write_bytes(write_motion(MOTION, "glb", avatar_skeleton=D.skeleton, embed_avatar=avatar_path()))
+    doc, _ = _doc(path.read_bytes())
+    assert any("skin" in n for n in doc["nodes"]) and doc["animations"][0]["name"] == "mms"
+    report = validate(path)
+    assert problems(report) == [], problems(report)
+
+
+def test_sign_continuity_of_quaternions():
+    q = Rotation.random(50, random_state=0).as_quat()[:, None]
+    q[1::2] *= -1
+    c = continuous_quats(q)
+    assert np.all(np.sum(c[1:] * c[:-1], -1) >= 0)
+    assert np.allclose(np.abs(c), np.abs(q))
+
+
+def test_upstream_json_shape():
+    data = json.loads(write_motion(MOTION, "json"))
+    assert data["bones"] == list(D.skeleton.names)
+    assert abs(float(data["samplingRate"]) - 1 / 60) < 1e-12
+    assert len(data["animData"]) == MOTION.frames
+    first = data["animData"][0]["rotationsDatas"]
+    assert len(first) == D.skeleton.joint_count
+    w, x, y, z = (float(v) for v in first[D.skeleton.index("hand_r")]["boneRotation"])
+    assert isinstance(first[0]["boneRotation"][0], str)
+    np.testing.assert_allclose([x, y, z, w], MOTION.rotations[0, D.skeleton.index("hand_r")], atol=1e-6)
+
+
+def test_unknown_format_is_a_clear_error():
+    import pytest
+
+    with pytest.raises(ValueError, match="unknown output format"):
+        write_motion(MOTION, "fbx")
