@@ -1,0 +1,49 @@
+// Dictionary browser: search the server's glosses; insert a row or preview the sign alone.
+import { el } from './dom.js';
+
+/** Accepts {glosses|entries|signs: [...]} or a list; items as strings or {gloss|name|id, duration, ...}. */
+export function normaliseDictionary(data) {
+  const list = Array.isArray(data) ? data : (data?.glosses || data?.entries || data?.signs || []);
+  return list.map((item) => (typeof item === 'string' ? { gloss: item }
+    : { gloss: String(item.gloss ?? item.name ?? item.id ?? ''), duration: item.duration, source: item.source,
+      cls: item.class ?? item.cls }))
+    .filter((e) => e.gloss);
+}
+
+export class DictionaryPanel extends EventTarget {
+  constructor(container, api) {
+    super();
+    this.api = api;
+    this.entries = [];
+    this.search = el('input', { type: 'search', class: 'dict-search', placeholder: 'Search glosses…', 'aria-label': 'search glosses',
+      oninput: () => this.render() });
+    this.count = el('div', { class: 'dict-count' });
+    this.list = el('ul', { class: 'dict-list' });
+    container.append(this.search, this.count, this.list);
+  }
+
+  async load() {
+    try {
+      this.entries = normaliseDictionary(await this.api.dictionary());
+      this.entries.sort((a, b) => a.gloss.localeCompare(b.gloss));
+    } catch (err) {
+      this.count.textContent = `Dictionary unavailable: ${err.message}`;
+      return;
+    }
+    this.render();
+  }
+
+  render() {
+    const q = this.search.value.trim().toLowerCase();
+    const hits = q ? this.entries.filter((e) => e.gloss.toLowerCase().includes(q)) : this.entries;
+    const shown = hits.slice(0, 300);
+    this.count.textContent = `${hits.length} of ${this.entries.length} glosses${hits.length > shown.length ? ` (first ${shown.length} shown)` : ''}`;
+    this.list.replaceChildren(...shown.map((e) => el('li', { class: 'dict-item', dataset: { gloss: e.gloss } },
+      el('span', { class: 'dict-gloss', text: e.gloss, title: e.gloss }),
+      el('span', { class: 'dict-dur', text: Number.isFinite(e.duration) ? `${e.duration.toFixed(2)} s` : '' }),
+      el('button', { class: 'icon-btn', title: `Preview ${e.gloss}`, 'aria-label': `preview ${e.gloss}`, text: '▶',
+        onclick: () => this.dispatchEvent(new CustomEvent('preview', { detail: e })) }),
+      el('button', { class: 'icon-btn', title: `Insert ${e.gloss} as a row`, 'aria-label': `insert ${e.gloss}`, text: '+',
+        onclick: () => this.dispatchEvent(new CustomEvent('insert', { detail: e })) }))));
+  }
+}

@@ -1,0 +1,71 @@
+// Downloads: GLB, BVH and upstream JSON straight from /api/realize; MP4 through a video job.
+
+export function saveBlob(blob, name) {
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+const EXT = { glb: 'glb', bvh: 'bvh', json: 'json' };
+
+export async function downloadRealization(api, mms, format, params, baseName) {
+  const blob = await api.realizeBlob(mms, format, params);
+  saveBlob(blob, `${baseName}.${EXT[format]}`);
+}
+
+/** Runs a video job, reporting progress (0..1) through onProgress; resolves with the file URL. */
+export async function renderVideo(api, mms, params, onProgress) {
+  const job = await api.startVideo(mms, params);
+  const id = job.id ?? job.job_id ?? job.job?.id;
+  if (id === undefined || id === null) throw new Error('the server did not return a video job id');
+  await waitForJob(api, id, onProgress);
+  return api.videoFileUrl(id);
+}
+
+const DONE = ['done', 'finished', 'complete', 'completed', 'succeeded', 'success'];
+const FAILED = ['error', 'failed', 'failure', 'cancelled', 'canceled'];
+
+/** Progress from the job's server-sent events; polling GET /api/video/<id> when SSE is unavailable. */
+function waitForJob(api, id, onProgress) {
+  return new Promise((resolve, reject) => {
+    let finished = false;
+    let polling = false;
+    let source = null;
+    const finish = (err) => {
+      if (finished) return;
+      finished = true;
+      source?.close();
+      if (err) reject(err); else resolve();
+    };
+    const settle = (status, type = '') => {
+      const state = String(status.state ?? status.status ?? type).toLowerCase();
+      const p = Number(status.progress);
+      if (Number.isFinite(p)) onProgress(p > 1 ? p / 100 : p);
+      if (DONE.includes(state)) finish();
+      else if (FAILED.includes(state)) {
+        const e = status.error;
+        finish(new Error((e && (e.message || e)) || status.message || 'video export failed'));
+      }
+    };
+    const poll = async () => {
+      if (polling || finished) return;
+      polling = true;
+      while (!finished) {
+        try { settle(await api.videoStatus(id)); } catch (err) { finish(err); }
+        if (!finished) await new Promise((r) => setTimeout(r, 600));
+      }
+    };
+    if (typeof EventSource === 'function') {
+      source = new EventSource(api.videoEventsUrl(id));
+      const handle = (type) => (e) => { try { settle(JSON.parse(e.data), type); } catch { /* not JSON: keep-alive */ } };
+      source.onmessage = handle('');
+      for (const type of ['progress', 'status', 'done', 'error']) source.addEventListener(type, handle(type === 'progress' || type === 'status' ? '' : type));
+      source.onerror = () => { source.close(); poll(); };
+    } else poll();
+  });
+}

@@ -1,0 +1,67 @@
+// The spreadsheet-like view of the MMS rows: one input per cell, diagnostics marked on row and cell.
+import { diagText, el } from './dom.js';
+
+export class TableView extends EventTarget {
+  constructor(container, doc) {
+    super();
+    this.doc = doc;
+    this.container = container;
+    this.selected = -1;
+    this.table = el('table', { class: 'mms-table' });
+    this.empty = el('p', { class: 'empty-note', text: 'No rows yet. Paste a CSV, open an example or insert a sign from the dictionary.' });
+    container.append(this.table, this.empty);
+    doc.addEventListener('change', (e) => { if (e.detail.source !== 'table') this.render(); });
+    this.render();
+  }
+
+  render() {
+    const { header, rows } = this.doc;
+    const headRow = el('tr', {}, el('th', { class: 'rownum', text: '#' }),
+      header.map((h) => el('th', { text: h, title: h })), el('th', { class: 'actions' }));
+    const body = rows.map((cells, r) => el('tr', { dataset: { row: String(r + 1) }, class: r === this.selected ? 'selected' : '' },
+      el('td', { class: 'rownum', text: String(r + 1), onclick: () => this.select(r) }),
+      cells.map((value, c) => el('td', { dataset: { col: header[c] } }, el('input', {
+        value, spellcheck: false, 'aria-label': `row ${r + 1} ${header[c]}`,
+        oninput: (e) => this.doc.setCell(r, c, e.target.value, 'table'),
+        onfocus: () => this.select(r),
+      }))),
+      el('td', { class: 'actions' }, el('button', { class: 'icon-btn', title: 'Delete row', 'aria-label': `delete row ${r + 1}`,
+        text: '×', onclick: () => this.doc.deleteRow(r) }))));
+    this.table.replaceChildren(el('thead', {}, headRow), el('tbody', {}, body));
+    this.empty.hidden = rows.length > 0 || header.length > 0;
+    this._mark();
+  }
+
+  select(r, { silent = false } = {}) {
+    if (r === this.selected) return;
+    this.selected = r;
+    for (const tr of this.table.querySelectorAll('tbody tr')) tr.classList.toggle('selected', Number(tr.dataset.row) === r + 1);
+    if (!silent) this.dispatchEvent(new CustomEvent('select', { detail: { index: r } }));
+  }
+
+  setDiagnostics(diags) { this.diags = diags; this._mark(); }
+
+  _mark() {
+    for (const n of this.table.querySelectorAll('.has-error, .has-warning')) {
+      n.classList.remove('has-error', 'has-warning');
+      n.removeAttribute('title');
+    }
+    for (const d of this.diags || []) {
+      if (!d.row) continue;
+      const tr = this.table.querySelector(`tbody tr[data-row="${Number(d.row)}"]`);
+      if (!tr) continue;
+      const cls = d.severity === 'warning' ? 'has-warning' : 'has-error';
+      if (!tr.classList.contains('has-error')) tr.classList.add(cls);
+      const c = d.column ? this.doc.column(d.column) : -1;
+      const td = c >= 0 ? tr.children[c + 1] : tr.children[0];
+      if (!td.classList.contains('has-error')) td.classList.add(cls);
+      td.title = td.title ? `${td.title}\n${diagText(d)}` : diagText(d);
+    }
+  }
+
+  focusCell(row, column) {
+    const c = column ? this.doc.column(column) : 0;
+    const input = this.table.querySelector(`tbody tr[data-row="${Number(row)}"] td:nth-child(${Math.max(c, 0) + 2}) input`);
+    input?.focus();
+  }
+}

@@ -1,0 +1,91 @@
+// Per-row inflection tuning: sliders for each group of the selected row, written back into the MMS.
+import { el } from './dom.js';
+import { INFLECTION_GROUPS } from './inflections.js';
+
+export class TuningPanel {
+  constructor(container, doc) {
+    this.doc = doc;
+    this.index = -1;
+    this.title = el('div', { class: 'panel-title', text: 'Select a row to tune its inflections.' });
+    this.body = el('div', { class: 'tuning-groups' });
+    container.append(this.title, this.body);
+    this.open = new Set(['domhandreloc']);
+    doc.addEventListener('change', (e) => { if (e.detail.source !== 'tuning') this.render(); else this._refreshBadges(); });
+  }
+
+  setRow(index) { this.index = index; this.render(); }
+
+  _filled(group) {
+    return group.params.every((p) => this.doc.get(this.index, p.column).trim() !== '');
+  }
+
+  render() {
+    const row = this.doc.rows[this.index];
+    if (!row) {
+      this.title.textContent = 'Select a row (in the table or the timeline) to tune its inflections.';
+      this.body.replaceChildren();
+      return;
+    }
+    this.title.textContent = `Row ${this.index + 1} · ${this.doc.get(this.index, 'maingloss') || '(no gloss)'}`;
+    this.body.replaceChildren(...INFLECTION_GROUPS.map((g) => this._group(g)));
+  }
+
+  _group(group) {
+    const filled = this._filled(group);
+    const details = el('details', { class: `tgroup${filled ? ' on' : ''}`, dataset: { group: group.name }, open: this.open.has(group.name) });
+    details.addEventListener('toggle', () => { if (details.open) this.open.add(group.name); else this.open.delete(group.name); });
+    const reset = el('button', { class: 'link-btn', text: 'Reset', title: 'Remove this inflection from the row',
+      onclick: (e) => { e.preventDefault(); this._reset(group); } });
+    details.append(el('summary', {}, el('span', { class: 'tg-name', text: group.label }),
+      el('span', { class: 'tg-badge', text: filled ? 'on' : 'off' }), reset));
+    for (const p of group.params) details.append(this._slider(group, p));
+    return details;
+  }
+
+  _slider(group, p) {
+    const raw = this.doc.get(this.index, p.column).trim();
+    const value = raw === '' || !Number.isFinite(Number(raw.replace(',', '.'))) ? p.identity : Number(raw.replace(',', '.'));
+    const range = el('input', { type: 'range', min: String(p.min), max: String(p.max), step: String(p.step), value: String(value),
+      dataset: { column: p.column }, 'aria-label': `${group.label} ${p.label} (${p.unit})` });
+    const num = el('input', { type: 'number', class: 'tnum', step: String(p.step), value: String(value), 'aria-label': `${p.column} value` });
+    const apply = (v) => {
+      range.value = String(v);
+      num.value = String(v);
+      this._set(group, p, v);
+    };
+    range.addEventListener('input', () => apply(Number(range.value)));
+    num.addEventListener('change', () => { if (Number.isFinite(Number(num.value))) apply(Number(num.value)); });
+    range.addEventListener('dblclick', () => apply(p.identity));
+    return el('label', { class: 'tparam' }, el('span', { class: 'tp-label', text: p.label }), range, num,
+      el('span', { class: 'tp-unit', text: p.unit }));
+  }
+
+  /** A group is all-or-nothing per row: touching one slider fills the others with identity values. */
+  _set(group, p, v) {
+    const values = {};
+    if (!this._filled(group)) {
+      for (const q of group.params) {
+        const cur = this.doc.get(this.index, q.column).trim();
+        values[q.column] = cur === '' ? q.identity : cur;
+      }
+    }
+    values[p.column] = +v.toFixed(4);
+    this.doc.setValues(this.index, values, 'tuning');
+  }
+
+  _reset(group) {
+    if (this.doc.rows[this.index] === undefined) return;
+    const values = Object.fromEntries(group.params.filter((q) => this.doc.column(q.column) >= 0).map((q) => [q.column, '']));
+    if (Object.keys(values).length) this.doc.setValues(this.index, values, 'tuning-reset');
+  }
+
+  _refreshBadges() {
+    for (const g of INFLECTION_GROUPS) {
+      const d = this.body.querySelector(`details[data-group="${g.name}"]`);
+      if (!d) continue;
+      const on = this._filled(g);
+      d.classList.toggle('on', on);
+      d.querySelector('.tg-badge').textContent = on ? 'on' : 'off';
+    }
+  }
+}

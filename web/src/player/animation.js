@@ -1,0 +1,109 @@
+// The "mms" animation of a GLB from the server, read as plain data, then bound onto an avatar instance.
+import {
+  AnimationClip, InterpolateDiscrete, InterpolateLinear, NumberKeyframeTrack,
+  QuaternionKeyframeTrack, VectorKeyframeTrack,
+} from 'three';
+import { parseGlb, readAccessor } from './glb.js';
+
+const FACE_NODE = 'Body';
+
+/**
+ * Reads animations[0] of a GLB: channels as {node, path, times, values, interpolation} (node = glTF node
+ * name), plus the extras (rows, duration, fps). Cubic-spline samplers are reduced to their values.
+ */
+export function readAnimationGlb(arrayBuffer) {
+  const gltf = parseGlb(arrayBuffer);
+  const anim = (gltf.json.animations || [])[0];
+  if (!anim) throw new Error('the GLB has no animation');
+  const channels = [];
+  let end = 0;
+  for (const ch of anim.channels) {
+    const node = gltf.json.nodes[ch.target.node];
+    if (!node || !node.name) continue;
+    const sampler = anim.samplers[ch.sampler];
+    const times = readAccessor(gltf, sampler.input);
+    let values = readAccessor(gltf, sampler.output);
+    let interpolation = sampler.interpolation || 'LINEAR';
+    if (interpolation === 'CUBICSPLINE') {
+      values = dropTangents(values, times.length);
+      interpolation = 'LINEAR';
+    }
+    if (times.length) end = Math.max(end, times[times.length - 1]);
+    channels.push({ node: node.name, path: ch.target.path, times, values, interpolation });
+  }
+  const extras = anim.extras || {};
+  const rows = Array.isArray(extras.rows) ? extras.rows.map(normaliseRow) : [];
+  const duration = Number.isFinite(extras.duration) ? extras.duration : end;
+  return { name: anim.name || 'mms', channels, rows, duration, fps: extras.fps || 60 };
+}
+
+function dropTangents(values, count) {
+  const size = values.length / (count * 3);
+  const out = new Float32Array(count * size);
+  for (let i = 0; i < count; i++) out.set(values.subarray((i * 3 + 1) * size, (i * 3 + 2) * size), i * size);
+  return out;
+}
+
+function normaliseRow(r, i) {
+  return {
+    row: r.row ?? i + 1,
+    gloss: String(r.gloss ?? ''),
+    start: Number(r.start) || 0,
+    end: Number(r.end) || 0,
+    hold: Boolean(r.hold),
+    part_of: r.part_of ?? null,
+    inflections: Array.isArray(r.inflections) ? r.inflections.map(String) : [],
+  };
+}
+
+/** Objects of an avatar instance by their glTF node name (GLTFLoader keeps it in userData.name). */
+export function nodesByName(root) {
+  const map = new Map();
+  root.traverse((o) => {
+    const name = o.userData?.name ?? o.name;
+    if (name && !map.has(name)) map.set(name, o);
+  });
+  return map;
+}
+
+/** The meshes with morph targets under the avatar's face node (one glTF mesh may become several). */
+export function faceMeshes(root) {
+  const body = nodesByName(root).get(FACE_NODE);
+  const meshes = [];
+  (body || root).traverse((o) => { if (o.morphTargetInfluences?.length) meshes.push(o); });
+  return meshes;
+}
+
+/**
+ * An AnimationClip whose tracks target the given avatar instance's objects by uuid (robust to the
+ * renaming three.js does), so one animation can drive several avatar instances.
+ */
+export function bindAnimation(animation, root) {
+  const nodes = nodesByName(root);
+  const faces = faceMeshes(root);
+  const tracks = [];
+  const missing = [];
+  for (const ch of animation.channels) {
+    const mode = ch.interpolation === 'STEP' ? InterpolateDiscrete : InterpolateLinear;
+    if (ch.path === 'weights') {
+      for (const mesh of faces) {
+        const n = mesh.morphTargetInfluences.length;
+        const count = ch.times.length;
+        const stride = ch.values.length / count;
+        const values = new Float32Array(count * n);
+        const k = Math.min(n, stride);
+        for (let i = 0; i < count; i++) values.set(ch.values.subarray(i * stride, i * stride + k), i * n);
+        tracks.push(new NumberKeyframeTrack(`${mesh.uuid}.morphTargetInfluences`, ch.times, values, mode));
+      }
+      continue;
+    }
+    const target = nodes.get(ch.node);
+    if (!target) { missing.push(ch.node); continue; }
+    const Track = { rotation: QuaternionKeyframeTrack, translation: VectorKeyframeTrack, scale: VectorKeyframeTrack }[ch.path];
+    const prop = { rotation: 'quaternion', translation: 'position', scale: 'scale' }[ch.path];
+    if (!Track) continue;
+    tracks.push(new Track(`${target.uuid}.${prop}`, ch.times, ch.values, mode));
+  }
+  const clip = new AnimationClip(animation.name, animation.duration, tracks);
+  return { clip, missing };
+}

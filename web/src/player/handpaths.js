@@ -1,0 +1,103 @@
+// The current row's wrist paths in 3D: before inflection (dashed, grey) and after (solid, coloured).
+import { BufferGeometry, Float32BufferAttribute, Group, Line, LineBasicMaterial, LineDashedMaterial } from 'three';
+
+const COLOURS = { dom: '#e8590c', ndom: '#1c7ed6' };
+
+/**
+ * Accepts the server's paths answer ({hand_paths: [{row, side, before, after}]}), or {rows: [...]} / a list; per row
+ * {row, dom: {before, after}, ndom: {...}} or {row, dom_before, dom_after, ...}; points [[x, y, z], ...]
+ * or flat [x, y, z, ...]. Returns Map row -> {dom: {before, after}, ndom: {...}} of flat Float32Arrays.
+ */
+export function normalisePaths(data) {
+  if (Array.isArray(data?.hand_paths)) {
+    // The server's shape: one entry per row and side {row, side: "dom"|"ndom", times, before, after}.
+    const out = new Map();
+    for (const p of data.hand_paths) {
+      if (!p || !['dom', 'ndom'].includes(p.side)) continue;
+      const before = flat(p.before);
+      const after = flat(p.after);
+      if (!before && !after) continue;
+      if (!out.has(p.row)) out.set(p.row, {});
+      out.get(p.row)[p.side] = { before, after };
+    }
+    return out;
+  }
+  const list = Array.isArray(data) ? data : (data?.rows || data?.paths || []);
+  const out = new Map();
+  list.forEach((entry, i) => {
+    if (!entry) return;
+    const row = entry.row ?? i + 1;
+    const sides = {};
+    for (const side of ['dom', 'ndom']) {
+      const s = entry[side] || {};
+      const before = flat(s.before ?? entry[`${side}_before`]);
+      const after = flat(s.after ?? entry[`${side}_after`]);
+      if (before || after) sides[side] = { before, after };
+    }
+    out.set(row, sides);
+  });
+  return out;
+}
+
+function flat(points) {
+  if (!Array.isArray(points) || points.length === 0) return null;
+  const arr = Array.isArray(points[0]) ? points.flat() : points;
+  const nums = Float32Array.from(arr, Number);
+  return nums.length >= 6 && nums.every(Number.isFinite) ? nums : null;
+}
+
+export class HandPaths {
+  constructor(scene) {
+    this.group = new Group();
+    this.group.renderOrder = 10;
+    this.group.visible = false;
+    scene.add(this.group);
+    this.paths = new Map();
+    this._row = null;
+    this._visible = false;
+  }
+
+  setData(data) {
+    this.paths = normalisePaths(data);
+    this._row = null;
+  }
+
+  get visible() { return this._visible; }
+  set visible(on) { this._visible = on; this.group.visible = on; this._row = null; }
+
+  /** Shows the paths of the first active row that has some (nothing when hidden). */
+  update(activeRows) {
+    if (!this._visible) return;
+    const row = activeRows.map((r) => r.row).find((r) => this.paths.has(r)) ?? null;
+    if (row === this._row) return;
+    this._row = row;
+    this._clear();
+    const sides = row === null ? {} : this.paths.get(row);
+    for (const [side, { before, after }] of Object.entries(sides)) {
+      if (before) this._line(before, new LineDashedMaterial({ color: '#5c6470', dashSize: 0.012, gapSize: 0.008, depthTest: false, transparent: true, opacity: 0.9 }), true);
+      if (after) this._line(after, new LineBasicMaterial({ color: COLOURS[side], depthTest: false, transparent: true }), false);
+    }
+  }
+
+  get shownRow() { return this._row; }
+
+  _line(points, material, dashed) {
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new Float32BufferAttribute(points, 3));
+    const line = new Line(geometry, material);
+    if (dashed) line.computeLineDistances();
+    line.renderOrder = 10;
+    line.frustumCulled = false;
+    this.group.add(line);
+  }
+
+  _clear() {
+    for (const line of [...this.group.children]) {
+      line.geometry.dispose();
+      line.material.dispose();
+      this.group.remove(line);
+    }
+  }
+
+  dispose() { this._clear(); this.group.removeFromParent(); }
+}

@@ -1,0 +1,299 @@
+// The player core shared by the editor, the widget and the render page: one avatar instance, one
+// renderer, an AnimationMixer driven by `seek(t)` (a pure function of time) and a playback clock.
+import {
+  AnimationMixer, LoopOnce, PerspectiveCamera, Scene, SkeletonHelper, Vector3, WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { bindAnimation, nodesByName, readAnimationGlb } from './animation.js';
+import { instantiateAvatar, measureAvatar } from './avatar.js';
+import { CAMERA_PRESETS, presetView } from './cameras.js';
+import { Caption } from './caption.js';
+import { HandPaths } from './handpaths.js';
+import { installStyles } from './styles.js';
+import { buildStage } from './stage.js';
+import { crossings, rowsAt } from './rows.js';
+
+export const MIN_RATE = 0.25;
+export const MAX_RATE = 2;
+
+/**
+ * Events (EventTarget): ready, load {duration, rows}, play, pause, ended, timeupdate {time},
+ * glossstart / glossend {row, gloss, start, end}, frame {time, ms}.
+ */
+export class MmsPlayer extends EventTarget {
+  constructor(container, options = {}) {
+    super();
+    this.options = { avatarUrl: '/assets/avatar.glb', orbit: true, caption: true, pixelRatio: null,
+      preserveDrawingBuffer: false, camera: 'front', fov: 30, ...options };
+    this.container = container;
+    this.duration = 0;
+    this.rows = [];
+    this.fps = 60;
+    this.loop = false;
+    this._rate = 1;
+    this.direction = 1;
+    this._time = 0;
+    this._playing = false;
+    this._disposed = false;
+    this._dirty = true;
+    this._lastTick = null;
+    this._seekedSinceTick = true;
+    this.lastFrame = { updateMs: 0, renderMs: 0, totalMs: 0 };
+    installStyles(container);
+    container.classList.add('mmsp-host');
+
+    this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: this.options.preserveDrawingBuffer,
+      powerPreference: 'high-performance' });
+    this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
+    this.canvas = this.renderer.domElement;
+    this.canvas.classList.add('mmsp-canvas');
+    container.appendChild(this.canvas);
+    this.scene = new Scene();
+    buildStage(this.scene, this.renderer);
+    this.camera = new PerspectiveCamera(this.options.fov, 1, 0.05, 50);
+    this.cameraName = this.options.camera;
+    if (this.options.orbit) {
+      this.controls = new OrbitControls(this.camera, this.canvas);
+      this.controls.enableDamping = false;
+      this.controls.addEventListener('change', () => { this._dirty = true; });
+    }
+    this.caption = this.options.caption ? new Caption(container) : null;
+    this.handPaths = new HandPaths(this.scene);
+
+    this._resizeObserver = new ResizeObserver(() => this.resize());
+    this._resizeObserver.observe(container);
+    this.resize();
+    this.ready = this._loadAvatar();
+    this._raf = requestAnimationFrame((now) => this._tick(now));
+  }
+
+  async _loadAvatar() {
+    this.avatar = await instantiateAvatar(this.options.avatarUrl);
+    if (this._disposed) return this;
+    this.scene.add(this.avatar);
+    this.avatar.updateMatrixWorld(true);
+    this.nodes = nodesByName(this.avatar);
+    this.avatarSize = measureAvatar(this.avatar);
+    this.mixer = new AnimationMixer(this.avatar);
+    this.skeletonHelper = new SkeletonHelper(this.avatar);
+    this.skeletonHelper.visible = false;
+    this.skeletonHelper.material.color.set('#ff3d7f');
+    this.skeletonHelper.material.linewidth = 2;
+    this.scene.add(this.skeletonHelper);
+    this.setCamera(this.cameraName);
+    this._dirty = true;
+    this.dispatchEvent(new CustomEvent('ready'));
+    return this;
+  }
+
+  // ---- animation ----
+
+  /** Loads an animation GLB (ArrayBuffer). keepTime: keep the playhead (clamped) and play state. */
+  async loadGlb(arrayBuffer, { keepTime = false } = {}) {
+    const animation = readAnimationGlb(arrayBuffer);
+    await this.ready;
+    return this.setAnimation(animation, { keepTime });
+  }
+
+  setAnimation(animation, { keepTime = false } = {}) {
+    if (this._disposed) return { duration: 0, rows: [] };
+    const { clip, missing } = bindAnimation(animation, this.avatar);
+    if (this.action) {
+      this.action.stop();
+      this.mixer.uncacheClip(this.action.getClip());
+    }
+    this.mixer.stopAllAction();
+    this.action = this.mixer.clipAction(clip);
+    this.action.setLoop(LoopOnce, 1);
+    this.action.clampWhenFinished = true;
+    this.action.play();
+    this.animation = animation;
+    this.missingNodes = missing;
+    this.duration = animation.duration;
+    this.rows = animation.rows;
+    this.fps = animation.fps;
+    const t = keepTime ? Math.min(this._time, this.duration) : 0;
+    if (!keepTime) this.pause();
+    this.seek(t);
+    const info = { duration: this.duration, rows: this.rows };
+    this.dispatchEvent(new CustomEvent('load', { detail: info }));
+    return info;
+  }
+
+  // ---- time ----
+
+  get currentTime() { return this._time; }
+  set currentTime(t) { this.seek(t); }
+  get paused() { return !this._playing; }
+  get playbackRate() { return this._rate; }
+  set playbackRate(r) {
+    const v = Number(r);
+    this._rate = Number.isFinite(v) ? Math.min(MAX_RATE, Math.max(MIN_RATE, v)) : 1;
+  }
+
+  /** Renders exactly the pose at time t (clamped to [0, duration]); no state carried from earlier frames. */
+  seek(t) {
+    const time = Math.min(Math.max(Number(t) || 0, 0), this.duration || 0);
+    this._time = time;
+    this._seekedSinceTick = true;
+    this._render();
+    this.dispatchEvent(new CustomEvent('timeupdate', { detail: { time } }));
+    return time;
+  }
+
+  play() {
+    if (!this.action || this._playing) return;
+    if (this.direction > 0 && this._time >= this.duration) this._time = 0;
+    if (this.direction < 0 && this._time <= 0) this._time = this.duration;
+    this._playing = true;
+    this._lastTick = null;
+    this._seekedSinceTick = true;
+    this.dispatchEvent(new CustomEvent('play'));
+  }
+
+  pause() {
+    if (!this._playing) return;
+    this._playing = false;
+    this.dispatchEvent(new CustomEvent('pause'));
+  }
+
+  toggle() { if (this._playing) this.pause(); else this.play(); }
+
+  /** Steps by whole frames of the animation's frame rate (pauses first). */
+  step(frames) {
+    this.pause();
+    const dt = 1 / (this.fps || 60);
+    this.seek(Math.round(this._time / dt + frames) * dt);
+  }
+
+  activeRows(t = this._time) { return rowsAt(this.rows, t); }
+
+  _tick(now) {
+    if (this._disposed) return;
+    this._raf = requestAnimationFrame((n) => this._tick(n));
+    if (this._playing) {
+      const dt = this._lastTick === null ? 0 : Math.min((now - this._lastTick) / 1000, 0.25);
+      this._lastTick = now;
+      this._advance(dt * this._rate * this.direction);
+    } else if (this._dirty) {
+      this._render();
+    }
+  }
+
+  _advance(delta) {
+    const from = this._time;
+    let to = from + delta;
+    let ended = false;
+    if (to >= this.duration && delta > 0) {
+      if (this.loop && this.duration > 0) to %= this.duration;
+      else { to = this.duration; ended = true; }
+    } else if (to <= 0 && delta < 0) {
+      if (this.loop && this.duration > 0) to = this.duration + (to % this.duration);
+      else { to = 0; ended = true; }
+    }
+    const inclusive = this._seekedSinceTick;
+    if (delta > 0) {
+      const wrapped = to < from;
+      const spans = wrapped ? [[from, this.duration, inclusive], [0, to, true]] : [[from, to, inclusive]];
+      for (const [a, b, inc] of spans) {
+        for (const ev of crossings(this.rows, a, b, inc)) {
+          this.dispatchEvent(new CustomEvent(ev.type, { detail: ev.detail }));
+        }
+      }
+    }
+    this.seek(to);
+    this._seekedSinceTick = false;
+    if (ended) {
+      this._playing = false;
+      this.dispatchEvent(new CustomEvent('pause'));
+      this.dispatchEvent(new CustomEvent('ended'));
+    }
+  }
+
+  // ---- rendering ----
+
+  _render() {
+    if (this._disposed) return;
+    const t0 = performance.now();
+    if (this.action) {
+      // clampWhenFinished pauses the action at the end; a seek must start from a clean state.
+      this.action.paused = false;
+      this.action.enabled = true;
+      this.mixer.setTime(this._time);
+    }
+    if (this.avatar) this.avatar.updateMatrixWorld(true);
+    if (this.caption) this.caption.show(this.activeRows());
+    this.handPaths.update(this.activeRows());
+    const t1 = performance.now();
+    this.renderer.render(this.scene, this.camera);
+    const t2 = performance.now();
+    this.lastFrame = { updateMs: t1 - t0, renderMs: t2 - t1, totalMs: t2 - t0 };
+    this._dirty = false;
+    this.dispatchEvent(new CustomEvent('frame', { detail: { time: this._time, ms: t2 - t0 } }));
+  }
+
+  /** Re-renders now (e.g. after a camera change) without touching the time. */
+  render() { this._render(); }
+
+  resize() {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    this.setSize(w, h);
+  }
+
+  setSize(w, h) {
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    if (this.nodes && this._autoFramed) this.setCamera(this.cameraName);
+    this._render();
+  }
+
+  // ---- view ----
+
+  get cameraPresets() { return CAMERA_PRESETS; }
+
+  setCamera(name) {
+    if (!CAMERA_PRESETS.includes(name)) name = 'front';
+    this.cameraName = name;
+    if (!this.nodes) return;
+    const view = presetView(name, this.nodes, this.avatarSize.height, this.camera.fov, this.camera.aspect);
+    this.camera.position.copy(view.position);
+    this.camera.lookAt(view.target);
+    if (this.controls) { this.controls.target.copy(view.target); this.controls.update(); }
+    this._autoFramed = true;
+    if (this.controls) this.controls.addEventListener('start', () => { this._autoFramed = false; }, { once: true });
+    this._dirty = true;
+  }
+
+  set skeletonVisible(on) { if (this.skeletonHelper) this.skeletonHelper.visible = !!on; this._dirty = true; }
+  get skeletonVisible() { return !!this.skeletonHelper?.visible; }
+
+  /** Hand paths per row (POST /api/realize?format=paths); drawn for the current row while shown. */
+  setHandPaths(data) { this.handPaths.setData(data); this._dirty = true; }
+  set handPathsVisible(on) { this.handPaths.visible = !!on; this._dirty = true; }
+  get handPathsVisible() { return this.handPaths.visible; }
+
+  /** World position of a joint of the avatar as currently posed (for tests and overlays). */
+  jointWorldPosition(name) {
+    const o = this.nodes?.get(name);
+    if (!o) return null;
+    const p = o.getWorldPosition(new Vector3());
+    return [p.x, p.y, p.z];
+  }
+
+  dispose() {
+    if (this._disposed) return;
+    this._disposed = true;
+    cancelAnimationFrame(this._raf);
+    this._resizeObserver.disconnect();
+    this.controls?.dispose();
+    this.mixer?.stopAllAction();
+    this.handPaths.dispose();
+    this.caption?.dispose();
+    // Avatar geometry is shared with the other players of the page: only the context goes.
+    this.renderer.dispose();
+    this.renderer.forceContextLoss(); // frees the WebGL context at once (browsers cap live contexts)
+    this.canvas.remove();
+  }
+}
