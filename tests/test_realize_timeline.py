@@ -114,11 +114,6 @@ def test_unknown_gloss_names_the_row():
         realize(plan(row(4, "NOPE", 0.0, 0.5)), D)
 
 
-def test_speed_far_beyond_the_recording_warns():
-    res = realize(plan(row(3, "WAVE", 0.0, 0.1, speed=8.0)), D)
-    assert any(w["code"] == "speed" and w["row"] == 3 for w in res.warnings)
-
-
 def test_fps_option_changes_the_frame_grid():
     m = realize(two_rows(), D, RealizeOptions(fps=30)).motion
     assert m.fps == 30 and m.frames == 76

@@ -16,12 +16,9 @@ from ..timeline.plan import Plan, PlannedRow
 from .inflect import apply_inflections
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
-from .report import warning
 from .resample import clip_times, resample
 from .rig import Rig
 from .transitions import end_velocity, fill_gap, fill_gap_linear, linear_velocity
-
-SPEED_LIMIT = 3.0  # rows asking more than this times the recorded speed are beyond human signing
 
 
 @dataclass(frozen=True)
@@ -112,9 +109,9 @@ def _clip(dictionary: Dictionary, gloss: GlossRef, row: int) -> Motion:
     return clip
 
 
-def _retimed(clip: Motion, row: PlannedRow, first: int, last: int, fps: float):
+def _retimed(clip: Motion, start: float, end: float, first: int, last: int, fps: float):
     times = np.arange(first, last + 1) / fps
-    return resample(clip, clip_times(times, row.start, row.end, clip))
+    return resample(clip, clip_times(times, start, end, clip))
 
 
 def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary, rig: Rig, fps: float,
@@ -129,7 +126,8 @@ def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary,
         root = np.broadcast_to(previous.root[-1], (n, 3)).copy()
         face = np.broadcast_to(previous.face[-1], (n, len(ARKIT_BLENDSHAPES))).copy()
     else:
-        rot, root, face = _retimed(_clip(dictionary, row.gloss, row.row), row, first, last, fps)
+        clip = _clip(dictionary, row.gloss, row.row)
+        rot, root, face = _retimed(clip, row.start, row.end, first, last, fps)
     for arm in row.arms:
         joints = rig.arm_joints(arm.side)
         if arm.hold or arm.gloss is None:
@@ -137,7 +135,9 @@ def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary,
                 raise ValueError(f"row {row.row}: {arm.side}arm <HOLD> needs a previous row to hold")
             rot[:, joints] = previous.rotations[-1, joints]
         else:
-            arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), row, first, last, fps)
+            # The arm plays over its own span (a compound's whole row), sampled at this part's frames.
+            start, end = (arm.start, arm.end) if arm.end > arm.start else (row.start, row.end)
+            arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, first, last, fps)
             rot[:, joints] = arm_rot[:, joints]
     if row.inflections:
         baseline = Pose(dictionary.skeleton, rot, root)
@@ -146,11 +146,6 @@ def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary,
         if done:
             rot = pose.rotations
             _record_paths(row, first, fps, baseline, pose, rig, done, paths)
-    if row.speed > SPEED_LIMIT:
-        warnings.append(warning(
-            "speed", row.row, f"row {row.row} plays {row.text} at {row.speed:.1f}x its recorded speed, "
-            "far beyond human signing", column="duration", value=f"{row.speed:.2f}",
-            hint="give the row more time"))
     return _Segment(row, first, rot, root, face)
 
 
@@ -229,6 +224,9 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     rot, root, face = _compose(segments, total, skeleton.joint_count, fps)
     motion = Motion(skeleton, fps, rot, root, face,
                     annotations=tuple(_annotation(s.row) for s in segments))
+    lines = {r.row: r.line for r in plan.rows if r.line}
+    for w in warnings:
+        w["line"] = lines.get(w["row"], w["line"])
     if options.mirror:
         motion = mirror_motion(motion, rig)
         paths = [HandPath(p.row, p.side, p.times, mirror_points(p.before), mirror_points(p.after))
