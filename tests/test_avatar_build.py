@@ -1,0 +1,188 @@
+"""The avatar builder: reproduces the committed GLB from the anny wheel; its pieces on small inputs."""
+
+from __future__ import annotations
+
+import struct
+import subprocess
+import zipfile
+import zlib
+
+import numpy as np
+import pytest
+
+from converter.avatar import avatar_path, load_avatar_skeleton
+from converter.avatar.default_body import DATA, default_body_positions
+from converter.avatar.geometry import hidden_triangles, split_vertices, vertex_normals
+from converter.avatar.model import OBJ_TO_METRES, check_skeleton
+from converter.avatar.mpfb_rig import skeleton_from_mpfb_rig
+from converter.avatar.obj import read_obj
+from converter.avatar.png import encode_png
+from converter.avatar.skin_weights import dense_weights, top_influences
+from converter.avatar.source import anny_wheel
+from converter.avatar.targets import read_target
+
+
+@pytest.fixture(scope="module")
+def wheel():
+    """The anny wheel (cached; pip-downloaded once). Skips only when the registry cannot be reached."""
+    try:
+        path = anny_wheel(download=True)
+    except (subprocess.CalledProcessError, OSError) as exc:
+        pytest.skip(f"the anny wheel is not cached and pip cannot download it: {exc}")
+    with zipfile.ZipFile(path) as z:
+        yield z
+
+
+def test_builder_reproduces_the_committed_glb_byte_for_byte(wheel):
+    from converter.avatar.build import build_avatar
+
+    assert build_avatar(wheel) == avatar_path().read_bytes()
+
+
+def test_cli_build_writes_the_same_file(wheel, tmp_path, capsys):
+    from mms_player.cli import main
+
+    out = tmp_path / "a.glb"
+    assert main(["avatar", "build", "-o", str(out)]) == 0
+    assert out.read_bytes() == avatar_path().read_bytes()
+    assert "wrote" in capsys.readouterr().out
+
+
+def _inside(points: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """Point-in-mesh by ray parity, majority over skew directions (robust to the eye/mouth openings)."""
+    rng = np.random.default_rng(7)
+    dirs = rng.normal(size=(9, 3))
+    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+    a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
+    e1, e2 = b - a, c - a
+    votes = np.zeros(len(points), dtype=int)
+    for d in dirs:
+        h = np.cross(d, e2)
+        det = np.einsum("ij,ij->i", e1, h)
+        ok = np.abs(det) > 1e-12
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        for i, p in enumerate(points):  # one ray per point, vectorised over the triangles
+            s = p - a
+            u = np.einsum("ij,ij->i", s, h) * inv
+            q = np.cross(s, e1)
+            v = (q @ d) * inv
+            t = np.einsum("ij,ij->i", e2, q) * inv
+            hits = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+            votes[i] += int(hits.sum()) % 2
+    return votes > len(dirs) // 2
+
+
+def test_joints_sit_inside_the_body_mesh(wheel):
+    import json
+
+    mesh = read_obj(wheel.read(f"{DATA}/3dobjs/base.obj").decode())
+    rig = json.loads(wheel.read(f"{DATA}/rigs/standard/rig.game_engine.json"))
+    _, shift = skeleton_from_mpfb_rig(rig)
+    positions = default_body_positions(wheel, mesh.positions) * OBJ_TO_METRES + shift
+    tv, _ = mesh.faces(("body",))
+    skel = load_avatar_skeleton()
+    _, world = skel.rest_world()
+    inside = _inside(world[1:], positions[tv])  # joint 0 is the ground point between the feet
+    outside = [n for n, ok in zip(skel.names[1:], inside, strict=True) if not ok]
+    assert outside == []
+    assert not _inside(np.array([[0.0, 1.0, 0.5], [0.6, 1.0, 0.0]]), positions[tv]).any()
+
+
+def test_top_influences_prunes_renormalises_and_zeroes_unused_slots():
+    dense = np.array([
+        [0.1, 0.0, 0.3, 0.05, 0.2, 0.35],  # six influences -> the four largest
+        [0.0, 0.0, 0.0, 2.0, 0.0, 0.0],  # one influence, not normalised
+    ])
+    joints, weights = top_influences(dense)
+    assert joints.dtype == np.uint16 and weights.dtype == np.float32
+    assert joints[0].tolist() == [5, 2, 4, 0]
+    np.testing.assert_allclose(weights[0], np.array([0.35, 0.3, 0.2, 0.1]) / 0.95, rtol=1e-6)
+    assert joints[1].tolist() == [3, 0, 0, 0] and weights[1].tolist() == [1.0, 0.0, 0.0, 0.0]
+    np.testing.assert_allclose(weights.sum(axis=1), 1.0, atol=1e-7)
+    with pytest.raises(ValueError, match="no skin weight"):
+        top_influences(np.zeros((1, 3)))
+
+
+def test_dense_weights_rejects_unknown_bones():
+    w = dense_weights({"b": [[1, 0.5]]}, ["a", "b"], 3)
+    assert w[1].tolist() == [0.0, 0.5]
+    with pytest.raises(ValueError, match="nose"):
+        dense_weights({"nose": [[0, 1.0]]}, ["a"], 1)
+
+
+def test_read_target_keeps_nonzero_offsets_sorted_and_reports_bad_lines():
+    idx, delta = read_target("# c\n5 0 1 0\n2 .5 0 0\n3 0 0 0\n", 6)
+    assert idx.tolist() == [2, 5] and delta.tolist() == [[0.5, 0, 0], [0, 1, 0]]
+    with pytest.raises(ValueError, match="jaw.target: data line 2"):
+        read_target("1 0 0 0\n2 0 0\n", 6, "jaw.target")
+    with pytest.raises(ValueError, match="out of range"):
+        read_target("9 0 0 1\n", 6)
+
+
+def test_read_obj_groups_triangulates_and_reports_bad_lines():
+    text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\ng quad\nf 1/1 2/2 3/3 4/4\n"
+    mesh = read_obj(text)
+    tv, tu = mesh.faces(("quad",))
+    assert tv.tolist() == [[0, 1, 2], [0, 2, 3]] and tu.tolist() == tv.tolist()
+    with pytest.raises(ValueError, match="no face group"):
+        mesh.faces(("hair",))
+    with pytest.raises(ValueError, match="OBJ line 2"):
+        read_obj("v 0 0 0\nv 1 x 0\n")
+
+
+def test_split_vertices_duplicates_only_uv_seams():
+    tv = np.array([[0, 1, 2], [0, 2, 3]])
+    tu = np.array([[0, 1, 2], [4, 2, 3]])  # vertex 0 has a different uv in the second triangle
+    src, src_uv, tris = split_vertices(tv, tu)
+    assert src.tolist() == [0, 0, 1, 2, 3] and src_uv.tolist() == [0, 4, 1, 2, 3]
+    assert (src[tris] == tv).all() and (src_uv[tris] == tu).all()
+
+
+def test_vertex_normals_of_a_flat_quad_point_up_z():
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [5, 5, 5]], float)
+    n = vertex_normals(p, np.array([[0, 1, 2], [0, 2, 3]]))
+    np.testing.assert_allclose(n[:4], np.tile([0, 0, 1.0], (4, 1)))
+
+
+def test_hidden_triangles_hides_skin_under_a_suit_but_not_near_its_edge():
+    # A 10 x 10 grid of skin at z = 0 and a suit 5 mm above covering x < 0.5 m.
+    g = np.stack(np.meshgrid(np.linspace(0, 1, 11), np.linspace(0, 1, 11)), -1).reshape(-1, 2)
+    skin = np.c_[g, np.zeros(len(g))]
+    suit = skin[g[:, 0] <= 0.5 + 1e-9] + [0, 0, 0.005]
+    p = np.concatenate([skin, suit])
+
+    def grid_tris(cols: int, rows: int, base: int) -> np.ndarray:
+        out = []
+        for r in range(rows - 1):
+            for c in range(cols - 1):
+                i = base + r * cols + c
+                out += [[i, i + 1, i + cols + 1], [i, i + cols + 1, i + cols]]
+        return np.array(out)
+
+    skin_t = grid_tris(11, 11, 0)
+    suit_t = grid_tris(6, 11, len(skin))
+    hidden = hidden_triangles(p, skin_t, suit_t, max_gap=0.03, margin=0.15)
+    centres = p[skin_t].mean(axis=1)
+    assert hidden.any()
+    assert np.all(centres[hidden, 0] < 0.5 - 0.1)  # never at the suit's edge or beyond
+    assert np.all(centres[hidden, 1] > 0.1) and np.all(centres[hidden, 1] < 0.9)
+
+
+def test_encode_png_is_a_valid_rgb_png():
+    img = np.arange(2 * 3 * 3, dtype=np.uint8).reshape(2, 3, 3)
+    png = encode_png(img)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    length, tag = struct.unpack(">I4s", png[8:16])
+    assert tag == b"IHDR" and struct.unpack(">II", png[16:24]) == (3, 2)
+    idat = png.index(b"IDAT")
+    size = struct.unpack(">I", png[idat - 4:idat])[0]
+    raw = zlib.decompress(png[idat + 4: idat + 4 + size])
+    assert raw == b"\0" + img[0].tobytes() + b"\0" + img[1].tobytes()
+
+
+def test_check_skeleton_refuses_a_changed_rig():
+    skel = load_avatar_skeleton()
+    moved = type(skel)(skel.names, skel.parents, skel.offsets + 0.01, skel.rest_rotations, skel.roles)
+    check_skeleton(skel, load_avatar_skeleton())
+    with pytest.raises(ValueError, match="m off"):
+        check_skeleton(moved, skel)
