@@ -125,6 +125,9 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
 
     lines = (data_at + 1).tolist()  # spreadsheet lines: record index + 1 (header line included)
     n = len(data_at)
+    if n == 0:
+        out.add(error("no-rows", "the MMS has a header but no rows", line=header_at + 1,
+                      hint="add one line per sign under the header"))
     col = {c: cells[j].iloc[data_at].reset_index(drop=True) for c, j in col_of.items()}
     ctx = _Context(lines, out)
     _check_extra_cells(header, cells, data_at, ctx)

@@ -336,10 +336,11 @@ class _Planner:
 
     def _check_order(self, order: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> bool:
         ok = True
-        if (np.diff(order) < 0).any():
-            first = self.rows[int(order[np.flatnonzero(np.diff(order) < 0)[0] + 1])]
-            self.warn(first, "framestart", "order", "rows are not in framestart order; they play in time "
-                      "order", f"{first.framestart:g}", "sort the rows by framestart")
+        back = np.flatnonzero(np.diff(starts) < 0)  # in file order: a row starting before its predecessor
+        if len(back):
+            early = self.rows[int(back[0]) + 1]
+            self.warn(early, "framestart", "order", f"the row starts before row {early.row - 1}; rows play "
+                      "in framestart order", f"{early.framestart:g}", "sort the rows by framestart")
         first = self.rows[int(order[0])]
         if first.hold and not self.rows[0].hold:
             self.err(first, "maingloss", "hold-first", "<HOLD> is the first row in time: there is no "
