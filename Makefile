@@ -5,7 +5,9 @@ STAMP := .venv/.installed
 
 .PHONY: setup serve test lint bench clean
 
-setup: $(STAMP) node_modules/.installed
+WEB_SOURCES := $(shell find web/src web/public web/*.html vite.config.js -type f 2>/dev/null)
+
+setup: $(STAMP) node_modules/.installed web/dist/.built
 
 $(STAMP): pyproject.toml
 	bash scripts/system-deps.sh
@@ -16,6 +18,10 @@ $(STAMP): pyproject.toml
 
 node_modules/.installed: package.json package-lock.json
 	npm ci --no-audit --no-fund
+	touch $@
+
+web/dist/.built: node_modules/.installed $(WEB_SOURCES)
+	npm run build
 	touch $@
 
 serve: setup
