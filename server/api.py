@@ -8,7 +8,6 @@ from pathlib import Path
 from flask import Blueprint, Response, jsonify, request
 
 from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
-from .errors import ApiError
 from .inputs import Options, check_row_limit, mms_bytes, options_of
 from .jsonable import jsonable
 from .state import state
@@ -127,9 +126,3 @@ def dictionary_sign(gloss: str):
 @bp.get("/openapi.json")
 def openapi():
     return Response(OPENAPI.read_bytes(), mimetype="application/json")
-
-
-@bp.route("/<path:_rest>", methods=["GET", "POST", "PUT", "DELETE", "PATCH"])
-def not_found(_rest: str):
-    raise ApiError.one(404, "no such API route", code="not-found", value=request.path[:200],
-                       hint="GET /api/openapi.json lists the routes")

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from flask import Blueprint, send_file, send_from_directory
+from flask import Blueprint, current_app, request, send_file, send_from_directory
+from werkzeug.exceptions import HTTPException, MethodNotAllowed, NotFound
 
 from .config import ROOT
 from .errors import ApiError
@@ -74,6 +75,20 @@ def export_module(name: str):
 @bp.get("/<path:name>")
 def web_file(name: str):
     """Other files of the build (vite's hashed assets, icons); 404 JSON outside web/dist."""
+    if name.startswith("api/"):  # an API route asked with the wrong method, or no such route
+        raise _api_miss("/" + name)
     if not (_dist() / "index.html").is_file() and not _dist().is_dir():
         raise _missing("the web player")
     return send_from_directory(_dist(), name, max_age=3600 if name.startswith("assets/") else 0)
+
+
+def _api_miss(path: str) -> HTTPException:
+    adapter = current_app.url_map.bind_to_environ(request.environ)
+    allowed = []
+    for method in ("POST", "DELETE"):
+        try:
+            adapter.match(path, method=method)
+            allowed.append(method)
+        except HTTPException:
+            pass
+    return MethodNotAllowed(valid_methods=allowed) if allowed else NotFound()
