@@ -1,0 +1,120 @@
+"""Shared fixtures and helpers of the web end-to-end tests (imported by tests/test_web_*.py).
+
+The real server (server.create_app) runs in a thread on a free port; web/dist is built first when it
+is missing or older than its sources.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import shutil
+import subprocess
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+WEB = ROOT / "web"
+DIST = WEB / "dist"
+EXAMPLES = WEB / "public" / "examples"
+SOURCES = [WEB / "src", WEB / "public", WEB / "index.html", WEB / "render.html", ROOT / "vite.config.js",
+           ROOT / "package.json"]
+OUTPUTS = [DIST / "index.html", DIST / "render.html", DIST / "mms-player.js"]
+
+
+def _newest(paths: list[Path]) -> float:
+    times = []
+    for p in paths:
+        if p.is_dir():
+            times += [f.stat().st_mtime for f in p.rglob("*") if f.is_file() and "export" not in f.parts]
+        elif p.exists():
+            times.append(p.stat().st_mtime)
+    return max(times, default=0.0)
+
+
+def build_web() -> None:
+    """`npm run build` when web/dist is missing or stale (the export folder is S's, built elsewhere)."""
+    if all(p.exists() for p in OUTPUTS) and min(p.stat().st_mtime for p in OUTPUTS) >= _newest(SOURCES):
+        return
+    npm = shutil.which("npm")
+    if npm is None:
+        pytest.skip("npm is not installed: cannot build web/dist")
+    done = subprocess.run([npm, "run", "build"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, f"npm run build failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}"
+
+
+@pytest.fixture(scope="session")
+def web_build() -> Path:
+    build_web()
+    return DIST
+
+
+@pytest.fixture(scope="session")
+def live_server(web_build):
+    """Base URL of the real Flask app (create_app) served by werkzeug on a free port."""
+    from werkzeug.serving import make_server
+
+    from server import create_app
+
+    app = create_app({"web_dist": str(web_build)})
+    httpd = make_server("127.0.0.1", 0, app, threaded=True)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_port}"
+    httpd.shutdown()
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map, ".js": "text/javascript",
+                      ".csv": "text/csv"}
+
+    def log_message(self, *args) -> None:
+        pass
+
+
+@pytest.fixture(scope="session")
+def other_origin(tmp_path_factory):
+    """(base URL, folder) of a second static server: a page of another origin than the player's server."""
+    folder = tmp_path_factory.mktemp("other-origin")
+    handler = functools.partial(_Quiet, directory=str(folder))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}", folder
+    httpd.shutdown()
+
+
+def example(name: str) -> str:
+    return (EXAMPLES / name).read_text(encoding="utf-8")
+
+
+# Renders the player's frame at time t and reads the canvas back in the same task (a screenshot of
+# the WebGL canvas, overlays excluded): base64 RGBA, width, height.
+GRAB_JS = """async ({t, expr}) => {
+  const player = eval(expr);
+  player.pause();
+  player.seek(t);
+  const c = player.canvas;
+  const out = document.createElement('canvas');
+  out.width = c.width; out.height = c.height;
+  const ctx = out.getContext('2d');
+  ctx.drawImage(c, 0, 0);
+  const data = ctx.getImageData(0, 0, out.width, out.height).data;
+  let s = '';
+  for (let i = 0; i < data.length; i += 0x8000) {
+    s += String.fromCharCode.apply(null, data.subarray(i, i + 0x8000));
+  }
+  return {b64: btoa(s), width: out.width, height: out.height};
+}"""
+
+
+def grab(page, t: float, expr: str = "window.mmsEditor.player") -> np.ndarray:
+    """The player's rendered frame at time t as an (H, W, 3) uint8 array."""
+    import base64
+
+    r = page.evaluate(GRAB_JS, {"t": t, "expr": expr})
+    rgba = np.frombuffer(base64.b64decode(r["b64"]), np.uint8).reshape(r["height"], r["width"], 4)
+    return rgba[:, :, :3].copy()

@@ -1,0 +1,120 @@
+"""<mms-player> embedded in a page of another origin, and the render page of the video export."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from test_web_support import example, grab, live_server, other_origin, web_build  # noqa: F401  (fixtures)
+
+pytestmark = pytest.mark.e2e
+
+MMS_A = "maingloss,duration,transition\nINDEX,0.4,0.2\nNICHT,0.5,0.3\nINDEX,0.4,0.3\n"
+
+PAGE = """<!doctype html>
+<html><head><meta charset="utf-8"><title>embed</title></head>
+<body style="margin:0;background:#fff">
+<mms-player id="a" src="a.mms.csv" controls speed="2" style="width:300px;height:380px"></mms-player>
+<mms-player id="b" server="{server}" style="width:300px;height:380px"></mms-player>
+<script type="module">
+  import '{server}/mms-player.js';
+  window.events = [];
+  for (const id of ['a', 'b']) {{
+    const el = document.getElementById(id);
+    for (const type of ['ready', 'play', 'pause', 'ended', 'glossstart', 'glossend', 'error']) {{
+      el.addEventListener(type, (e) => window.events.push({{id, type, detail: e.detail}}));
+    }}
+  }}
+  document.getElementById('b').setAttribute('mms', {mms_b});
+</script>
+</body></html>
+"""
+
+
+@pytest.fixture
+def embed(browser, live_server, other_origin):  # noqa: F811
+    import json
+
+    base, folder = other_origin
+    (folder / "a.mms.csv").write_text(MMS_A, encoding="utf-8")
+    mms_b = json.dumps(example("HandRot-INDEX-X5.mms.csv"))
+    (folder / "embed.html").write_text(PAGE.format(server=live_server, mms_b=mms_b), encoding="utf-8")
+    page = browser.new_page(viewport={"width": 700, "height": 420})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(f"{base}/embed.html")
+    page.wait_for_function("window.events && window.events.filter((e) => e.type === 'ready').length === 2",
+                           timeout=30_000)
+    yield page
+    page.close()
+    assert not errors, f"errors in the page: {errors}"
+
+
+def events(page, id_: str, type_: str) -> list:
+    return page.evaluate(f"window.events.filter((e) => e.id === '{id_}' && e.type === '{type_}')")
+
+
+def test_two_widgets_on_another_origin_play_and_report_glosses(embed, live_server):  # noqa: F811
+    assert embed.evaluate("location.origin") != live_server
+    glosses = embed.evaluate("document.getElementById('a').glosses")
+    assert [g["gloss"] for g in glosses] == ["INDEX", "NICHT", "INDEX"]
+    duration = embed.evaluate("document.getElementById('a').duration")
+    assert duration == pytest.approx(max(g["end"] for g in glosses), abs=0.05)
+    assert embed.evaluate("document.getElementById('a').playbackRate") == 2
+    embed.evaluate("document.getElementById('a').play()")
+    embed.wait_for_function("window.events.some((e) => e.id === 'a' && e.type === 'ended')", timeout=30_000)
+    starts = [e["detail"] for e in events(embed, "a", "glossstart")]
+    assert [s["row"] for s in starts] == [1, 2, 3]
+    assert [s["gloss"] for s in starts] == ["INDEX", "NICHT", "INDEX"]
+    assert [e["detail"]["row"] for e in events(embed, "a", "glossend")] == [1, 2, 3]
+    assert embed.evaluate("document.getElementById('a').paused")
+    # The other widget has its own canvas and was not started.
+    assert embed.evaluate("document.getElementById('b').paused")
+    assert embed.evaluate("document.getElementById('b').duration") > 1
+    assert not events(embed, "b", "glossstart")
+    canvases = embed.evaluate("[...document.querySelectorAll('mms-player')]"
+                              ".map((e) => e.shadowRoot.querySelectorAll('canvas').length)")
+    assert canvases == [1, 1]
+
+
+def test_widget_survives_reinsertion_and_space_toggles(embed):
+    b = "document.getElementById('b')"
+    embed.evaluate(f"{b}.currentTime = 0.7")
+    embed.evaluate(f"window.kept = {b}; {b}.remove()")
+    assert embed.evaluate("window.kept.shadowRoot.querySelectorAll('canvas').length") == 0
+    embed.evaluate("document.body.appendChild(window.kept)")
+    embed.wait_for_function("window.events.filter((e) => e.id === 'b' && e.type === 'ready').length === 2")
+    assert embed.evaluate("window.kept.shadowRoot.querySelectorAll('canvas').length") == 1
+    assert embed.evaluate("window.kept.currentTime") == pytest.approx(0.7, abs=1e-6)
+    frame = grab(embed, 0.7, "window.kept._player")
+    assert frame.std() > 5  # the avatar is drawn again
+    embed.focus("#b")
+    embed.keyboard.press("Space")
+    assert embed.evaluate("window.kept.paused") is False
+    embed.keyboard.press("Space")
+    assert embed.evaluate("window.kept.paused") is True
+
+
+def test_widget_reports_server_errors(embed):
+    embed.evaluate("document.getElementById('a').setAttribute('mms', 'maingloss,duration\\nINDEX,-1\\n')")
+    embed.wait_for_function("window.events.some((e) => e.id === 'a' && e.type === 'error')")
+    err = events(embed, "a", "error")[0]["detail"]["errors"][0]
+    assert err["row"] == 1 and err["message"]
+
+
+def test_render_page_contract(browser, live_server):  # noqa: F811
+    page = browser.new_page(viewport={"width": 400, "height": 400})
+    page.goto(f"{live_server}/render.html")
+    page.wait_for_function("window.mmsRender && true")
+    page.evaluate("window.mmsRender.ready")
+    info = page.evaluate("""(mms) => window.mmsRender.load({mms, width: 240, height: 320, camera: 'front',
+        subtitles: true})""", MMS_A)
+    assert [r["gloss"] for r in info["rows"]] == ["INDEX", "NICHT", "INDEX"] and info["duration"] > 1
+    grab_js = """async (t) => { await window.mmsRender.seek(t); const c = window.mmsRender.canvas;
+        const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        return Array.from(px.filter((_, i) => i % 4 === 0)); }"""
+    t = info["rows"][1]["start"] + 0.1
+    first = np.array(page.evaluate(grab_js, t))
+    page.evaluate(grab_js, 0.05)
+    again = np.array(page.evaluate(grab_js, t))
+    assert first.size == 240 * 320 and np.array_equal(first, again)
+    page.close()
