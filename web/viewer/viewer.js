@@ -4,7 +4,7 @@
 //   viewer.setMorph(name, weight) / viewer.setMorphs({ name: weight }) ARKit face weights 0..1
 //   viewer.reset()  rest pose, neutral face
 //   viewer.setView("full" | "upper" | "face"), viewer.frameJoint(name, size, azimuthDeg, elevationDeg)
-//   viewer.project(jointName) -> {x, y} canvas pixels
+//   viewer.project(jointName | [x, y, z]) -> {x, y} canvas pixels
 // Every call renders once (no animation loop: frames are drawn on demand, which keeps it deterministic).
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
@@ -115,8 +115,10 @@ function reset() {
   render();
 }
 
-function project(name) {
-  const p = jointWorld(name).project(camera);
+// Canvas pixel position of a joint (by name) or of a world point [x, y, z].
+function project(what) {
+  const world = typeof what === "string" ? jointWorld(what) : new THREE.Vector3(...what);
+  const p = world.project(camera);
   return { x: (p.x + 1) / 2 * canvas.width, y: (1 - p.y) / 2 * canvas.height };
 }
 
