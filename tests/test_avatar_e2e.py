@@ -1,7 +1,7 @@
 """The avatar in the viewer page (web/viewer/), headless Chromium + SwiftShader WebGL2.
 
 Screenshots go to pytest's tmp folder; assertions use pixel statistics of the WebGL canvas
-(read back via a 2D canvas) against the plain background.
+(read back with viewer.pixels()) against the plain background.
 """
 
 from __future__ import annotations
@@ -19,17 +19,6 @@ pytestmark = pytest.mark.e2e
 
 BACKGROUND = np.array([0xE9, 0xEC, 0xEF])
 SIZE = {"width": 480, "height": 600}
-_PIXELS_JS = """() => {
-  const src = document.getElementById('viewer');
-  const c = document.createElement('canvas');
-  c.width = src.width; c.height = src.height;
-  const ctx = c.getContext('2d');
-  ctx.drawImage(src, 0, 0);
-  const data = ctx.getImageData(0, 0, c.width, c.height).data;
-  let bin = '';
-  for (let i = 0; i < data.length; i += 0x8000) bin += String.fromCharCode.apply(null, data.subarray(i, i + 0x8000));
-  return [c.width, c.height, btoa(bin)];
-}"""
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +36,10 @@ def page(browser, static_server):
 
 
 def pixels(page) -> np.ndarray:
-    w, h, data = page.evaluate(_PIXELS_JS)
-    return np.frombuffer(base64.b64decode(data), dtype=np.uint8).reshape(h, w, 4)[..., :3].astype(int)
+    """(H, W, 3) int RGB of the WebGL canvas (read with viewer.pixels())."""
+    got = page.evaluate("() => viewer.pixels()")
+    rgba = np.frombuffer(base64.b64decode(got["rgba"]), dtype=np.uint8)
+    return rgba.reshape(got["height"], got["width"], 4)[..., :3].astype(int)
 
 
 def foreground(img: np.ndarray) -> np.ndarray:
@@ -154,7 +145,9 @@ def test_jaw_open_and_blink_change_mouth_and_both_eyes(page, tmp_path):
     assert share_near(blink, eye_l, radius) + share_near(blink, eye_r, radius) > 0.9
     # Closed lids hide the white of the eyes: bright, unsaturated pixels near the eyes disappear.
     ys, xs = np.mgrid[0:rest.shape[0], 0:rest.shape[1]]
-    near_eyes = (np.hypot(xs - eye_l[0], ys - eye_l[1]) < radius) | (np.hypot(xs - eye_r[0], ys - eye_r[1]) < radius)
+    near_eyes = np.zeros(rest.shape[:2], dtype=bool)
+    for eye in (eye_l, eye_r):
+        near_eyes |= np.hypot(xs - eye[0], ys - eye[1]) < radius
 
     def whites(img: np.ndarray) -> int:
         bright = (img.min(axis=-1) > 190) & (img.max(axis=-1) - img.min(axis=-1) < 30)

@@ -4,7 +4,7 @@
 //   viewer.setMorph(name, weight) / viewer.setMorphs({ name: weight }) ARKit face weights 0..1
 //   viewer.reset()  rest pose, neutral face
 //   viewer.setView("full" | "upper" | "face"), viewer.frameJoint(name, size, azimuthDeg, elevationDeg)
-//   viewer.project(jointName | [x, y, z]) -> {x, y} canvas pixels
+//   viewer.project(jointName | [x, y, z]) -> {x, y} canvas pixels; viewer.pixels() -> {width, height, rgba}
 // Every call renders once (no animation loop: frames are drawn on demand, which keeps it deterministic).
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
@@ -122,6 +122,20 @@ function project(what) {
   return { x: (p.x + 1) / 2 * canvas.width, y: (1 - p.y) / 2 * canvas.height };
 }
 
+// The canvas as raw RGBA bytes, base64 (row 0 at the top): quick to move to a test or script.
+function pixels() {
+  const gl = renderer.getContext();
+  const w = gl.drawingBufferWidth;
+  const h = gl.drawingBufferHeight;
+  const flipped = new Uint8Array(w * h * 4);
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, flipped);
+  const rows = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++) rows.set(flipped.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
+  let bin = "";
+  for (let i = 0; i < rows.length; i += 0x8000) bin += String.fromCharCode.apply(null, rows.subarray(i, i + 0x8000));
+  return { width: w, height: h, rgba: btoa(bin) };
+}
+
 async function load() {
   const gltf = await new GLTFLoader().loadAsync(src);
   const root = gltf.scene;
@@ -146,4 +160,7 @@ const ready = load().catch((err) => {
 });
 
 window.addEventListener("resize", () => { resize(); render(); });
-window.viewer = { ready, setPose, setMorph: (n, w) => setMorphs({ [n]: w }), setMorphs, reset, setView, frameJoint, project, render };
+window.viewer = {
+  ready, setPose, setMorph: (n, w) => setMorphs({ [n]: w }), setMorphs, reset,
+  setView, frameJoint, project, render,
+  pixels };
