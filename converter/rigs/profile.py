@@ -158,13 +158,15 @@ def detect_profile(
 ) -> RigProfile:
     """The profile whose bone names best cover `names`; `NO_PROFILE` when none covers `min_score`.
 
-    Ties go to the profile matching more bones. A rig needs at least 3 matching bones.
+    Ties go to the profile matching more bones, then more with the same spelling. A rig needs at least
+    3 matching bones.
     """
     names = list(names)
-    best, best_key = NO_PROFILE, (min_score, 0)
+    best, best_key = NO_PROFILE, (min_score, 0, 0)
     for p in candidates if candidates is not None else builtin_profiles():
-        found = len(p.resolve(names))
-        key = (p.score(names), found)
+        found = p.resolve(names)
+        exact = sum(1 for r, n in found.items() if p.roles[r] == n)  # ties: same spelling wins
+        key = (p.score(names), len(found), exact)
         if key[0] >= min_score and key > best_key:
             best, best_key = p, key
     return best
