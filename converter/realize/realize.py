@@ -18,7 +18,7 @@ from .mirror import mirror_motion, mirror_points
 from .pose import Pose
 from .resample import clip_times, resample
 from .rig import Rig
-from .transitions import end_velocity, fill_gap, fill_gap_linear, linear_velocity
+from .transitions import fill_gap, fill_gap_linear
 
 
 @dataclass(frozen=True)
@@ -185,13 +185,9 @@ def _compose(segments: list[_Segment], total: int, J: int, fps: float):
         if gap <= 0:
             continue
         sl = slice(seg.last + 1, nxt.first)
-        rot[sl] = fill_gap(seg.rotations[-1], end_velocity(seg.rotations, fps, False),
-                           nxt.rotations[0], end_velocity(nxt.rotations, fps, True), gap, fps)
-        root[sl] = fill_gap_linear(seg.root[-1], linear_velocity(seg.root, fps, False),
-                                   nxt.root[0], linear_velocity(nxt.root, fps, True), gap, fps)
-        face[sl] = np.clip(fill_gap_linear(seg.face[-1], linear_velocity(seg.face, fps, False),
-                                           nxt.face[0], linear_velocity(nxt.face, fps, True), gap, fps),
-                           0.0, 1.0)
+        rot[sl] = fill_gap(seg.rotations, nxt.rotations, gap, fps)
+        root[sl] = fill_gap_linear(seg.root, nxt.root, gap, fps)
+        face[sl] = np.clip(fill_gap_linear(seg.face, nxt.face, gap, fps), 0.0, 1.0)
     return rot, root, face
 
 

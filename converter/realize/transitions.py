@@ -1,11 +1,14 @@
 """Transitions: filling the gap between two rows smoothly, velocity-continuous at both ends.
 
-Each side is extrapolated from its end with its own velocity, decaying (time constant tau) so it
-never runs away: `A(t) = qA exp(wA tau (1 - e^(-t/tau)))`, and likewise `B` backwards from the next
-row's start. The gap is the slerp from A(t) to B(t) by the quintic minimum-jerk weight
-`w(u) = 10u^3 - 15u^4 + 6u^5` (w' = w'' = 0 at both ends). At the gap's ends the blend is exactly the
-neighbouring clip and its velocity, so angular velocity is continuous across both joins (upstream
-eases every Euler channel to zero velocity instead: the "disruption of flow").
+Each side of the gap is carried on from its clip's end with that end's own angular velocity w,
+along `A(t) = qA exp(w f(t))` with `f(t) = t exp(-(t/tau)^2 / 2)`: f' = 1 and f'' = 0 at t = 0,
+and f dies out after a few tau, so a fast end decelerates smoothly instead of running away (and
+never swings further than 0.61 w tau). The next clip is carried back from its start the same way.
+The gap is the slerp from A(t) to B(t) by the minimum-jerk weight `w(u) = 10u^3 - 15u^4 + 6u^5`
+(w' = w'' = 0 at both ends): at each end the motion is exactly the clip's pose and velocity, with no
+step in acceleration either. Upstream instead eases every Euler channel to zero velocity at both
+ends: the "disruption of flow" of the paper's study. The clips' end accelerations are not carried:
+the recorded clips oscillate frame to frame, and extrapolating their accelerations overshoots.
 Root translation and face weights follow the same scheme, linearly.
 """
 
@@ -15,7 +18,8 @@ import numpy as np
 
 from .frames import quat_exp, quat_inv, quat_log, quat_mul, slerp
 
-MAX_TAU = 0.08  # s: how long an end velocity carries into the gap at most
+TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
+MAX_TAU = 0.15  # s ... and at most this long
 
 
 def end_velocity(values: np.ndarray, fps: float, at_start: bool) -> np.ndarray:
@@ -36,36 +40,32 @@ def minimum_jerk(u: np.ndarray) -> np.ndarray:
     return u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def _decay(t: np.ndarray, tau: float) -> np.ndarray:
-    """tau (1 - e^(-t/tau)): slope 1 at 0, bounded by tau."""
-    return tau * -np.expm1(-t / tau)
+def carry(t: np.ndarray, tau: float) -> np.ndarray:
+    """f(t) = t exp(-(t/tau)^2 / 2): slope 1 and no curvature at 0, fading after a few tau."""
+    return t * np.exp(-0.5 * (t / tau) ** 2)
 
 
-def fill_gap(
-    qa: np.ndarray, wa: np.ndarray, qb: np.ndarray, wb: np.ndarray, frames: int, fps: float
-) -> np.ndarray:
-    """Rotations (frames, J, 4) strictly between an end pose qa (J, 4) with velocity wa (J, 3) and a
-    start pose qb with velocity wb, `frames + 1` frame steps apart."""
+def _grid(frames: int, fps: float) -> tuple[np.ndarray, float, float]:
     h = (frames + 1) / fps
-    t = np.arange(1, frames + 1) / fps
-    tau = min(MAX_TAU, h / 4)
-    ea = _decay(t, tau)[:, None, None]
-    eb = _decay(h - t, tau)[:, None, None]
-    a = quat_mul(qa[None], quat_exp(wa[None] * ea))
-    b = quat_mul(qb[None], quat_exp(-wb[None] * eb))
-    w = np.broadcast_to(minimum_jerk(t / h)[:, None], a.shape[:2])
-    return slerp(a, b, w)
+    return np.arange(1, frames + 1) / fps, h, min(TAU_FRACTION * h, MAX_TAU)
 
 
-def fill_gap_linear(
-    va: np.ndarray, da: np.ndarray, vb: np.ndarray, db: np.ndarray, frames: int, fps: float
-) -> np.ndarray:
+def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> np.ndarray:
+    """Rotations (frames, J, 4) strictly between the clip `before` (n, J, 4), ending at frame e, and
+    the clip `after`, starting at frame e + frames + 1."""
+    t, h, tau = _grid(frames, fps)
+    wa, wb = end_velocity(before, fps, False), end_velocity(after, fps, True)
+    a = quat_mul(before[-1][None], quat_exp(wa[None] * carry(t, tau)[:, None, None]))
+    b = quat_mul(after[0][None], quat_exp(-wb[None] * carry(h - t, tau)[:, None, None]))
+    return slerp(a, b, np.broadcast_to(minimum_jerk(t / h)[:, None], a.shape[:2]))
+
+
+def fill_gap_linear(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> np.ndarray:
     """The same for vectors (root translation, face weights): (frames, ...) strictly inside the gap."""
-    h = (frames + 1) / fps
-    t = np.arange(1, frames + 1) / fps
-    tau = min(MAX_TAU, h / 4)
-    shape = (frames,) + (1,) * va.ndim
-    a = va[None] + da[None] * _decay(t, tau).reshape(shape)
-    b = vb[None] - db[None] * _decay(h - t, tau).reshape(shape)
+    t, h, tau = _grid(frames, fps)
+    shape = (frames,) + (1,) * (before.ndim - 1)
+    va, vb = linear_velocity(before, fps, False), linear_velocity(after, fps, True)
+    a = before[-1][None] + va[None] * carry(t, tau).reshape(shape)
+    b = after[0][None] - vb[None] * carry(h - t, tau).reshape(shape)
     w = minimum_jerk(t / h).reshape(shape)
     return a * (1 - w) + b * w
