@@ -1,0 +1,121 @@
+"""`mms-player dictionary list|info|import|build-demo`: inspect, convert and build sign dictionaries."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from converter.dictionary import Dictionary, DictionaryError, Entry, load_dictionary
+from converter.gloss import GlossRef
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("dictionary", help="list, inspect, import or build sign dictionaries",
+                       description="Sign dictionaries: our format (index.json), BVH folders, the demo.")
+    dsub = p.add_subparsers(dest="dictionary_command", required=True, metavar="ACTION")
+    where = {"default": None, "help": "dictionary folder (default: the built-in demo dictionary)"}
+    ls = dsub.add_parser("list", help="list the glosses with class, duration, frames and source")
+    ls.add_argument("--dictionary", **where)
+    ls.add_argument("--json", action="store_true", help="print JSON")
+    ls.set_defaults(func=run_list)
+    info = dsub.add_parser("info", help="describe one gloss's entry and clip")
+    info.add_argument("gloss", help="gloss-ID with class prefix, e.g. fa:A, num:5, INDEX")
+    info.add_argument("--dictionary", **where)
+    info.add_argument("--json", action="store_true", help="print JSON")
+    info.set_defaults(func=run_info)
+    imp = dsub.add_parser("import", help="convert a BVH folder (<class>/<GLOSS>.bvh) into our format")
+    imp.add_argument("source", type=Path, help="folder of BVH files")
+    imp.add_argument("-o", "--output", type=Path, required=True, help="folder to write (created)")
+    imp.add_argument("--mapping", type=Path, default=None, help="CSV/JSON: gloss, class -> BVH file")
+    imp.add_argument("--units", choices=("cm", "m"), default=None, help="BVH length unit (default: detect)")
+    imp.add_argument("--up", choices=("y", "z"), default=None, help="BVH up axis (default: detect)")
+    imp.set_defaults(func=run_import)
+    bd = dsub.add_parser("build-demo", help="compile the demo DGS dictionary from its sign descriptions")
+    bd.add_argument("-o", "--output", type=Path, default=None,
+                    help="folder to write (default: assets/dictionary/demo)")
+    bd.set_defaults(func=run_build_demo)
+
+
+def entry_summary(e: Entry) -> dict:
+    return {"id": e.gloss.name, "class": e.gloss.cls, "gloss": str(e.gloss), "duration": round(e.duration, 4),
+            "frames": e.frames, "fps": e.fps, "source": e.source}
+
+
+def dictionary_summary(d: Dictionary) -> dict:
+    keep = ("name", "description", "licence", "synthetic", "notes", "format")
+    return {**{k: d.meta[k] for k in keep if k in d.meta and isinstance(d.meta[k], str | bool)},
+            "name": d.name, "count": len(d), "glosses": [entry_summary(e) for e in d.entries()]}
+
+
+def run_list(args: argparse.Namespace) -> int:
+    d = load_dictionary(args.dictionary)
+    summary = dictionary_summary(d)
+    if args.json:
+        print(json.dumps(summary, indent=1, ensure_ascii=False))
+        return 0
+    flag = " (SYNTHETIC, not validated by signers)" if d.meta.get("synthetic") else ""
+    print(f"{d.name}: {len(d)} glosses{flag}")
+    print(f"{'gloss':<24} {'class':<8} {'duration':>8} {'frames':>6}  source")
+    for g in summary["glosses"]:
+        print(f"{g['gloss']:<24} {g['class']:<8} {g['duration']:>7.3f}s {g['frames']:>6}  {g['source']}")
+    return 0
+
+
+def run_info(args: argparse.Namespace) -> int:
+    d = load_dictionary(args.dictionary)
+    gloss = GlossRef.parse(args.gloss)
+    entry = d.entry(gloss)
+    if entry is None:
+        near = ", ".join(str(g) for g in d.nearest(gloss)) or "none"
+        raise DictionaryError(f"gloss {args.gloss!r} is not in dictionary {d.name!r} (nearest: {near})")
+    clip = d.clip(gloss)
+    moving = sorted(
+        d.skeleton.role_of.get(n, n)
+        for j, n in enumerate(d.skeleton.names)
+        if (abs(clip.rotations[:, j] - clip.rotations[:1, j]).max() > 1e-4)
+    )
+    extra = {k: v for k, v in entry.extra.items() if k != "clip_path"}
+    info = {**entry_summary(entry), "licence": entry.licence, **extra,
+            "skeleton": d.skeleton.name, "joints": d.skeleton.joint_count, "moving": moving,
+            "face": bool(clip.face.max() > 0), "dictionary": d.name,
+            "synthetic": bool(d.meta.get("synthetic", False))}
+    if args.json:
+        print(json.dumps(info, indent=1, ensure_ascii=False))
+        return 0
+    for k, v in info.items():
+        shown = ", ".join(map(str, v)) if isinstance(v, list) else v
+        print(f"{k + ':':<13} {shown}")
+    return 0
+
+
+def run_import(args: argparse.Namespace) -> int:
+    from converter.dictionary.bvh_folder import load_bvh_folder
+    from converter.dictionary.store import ClipRecord, write_dictionary
+
+    if not args.source.is_dir():
+        raise DictionaryError(f"{args.source}: not a folder of BVH files")
+    start = time.perf_counter()
+    d = load_bvh_folder(args.source, mapping=args.mapping, units=args.units, up=args.up)
+    if not d.skeleton.roles:
+        raise DictionaryError(f"{args.source}: the BVH rig was not recognised (no joint roles); "
+                              "rename its joints to a known profile (MPFB, upstream, Mixamo, VRM)")
+    clips = [ClipRecord(e.gloss, d.clip(e.gloss), source=e.source, licence=e.licence) for e in d.entries()]
+    meta = {"name": args.output.name, "description": f"imported from BVH folder {args.source}",
+            "synthetic": False, "source": str(args.source), "licence": "as the source's",
+            "notes": "converted by mms-player dictionary import"}
+    write_dictionary(args.output, d.skeleton, clips, meta)
+    print(f"wrote {args.output} ({len(clips)} glosses) in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+def run_build_demo(args: argparse.Namespace) -> int:
+    from converter.dictionary.demo import build_demo
+
+    start = time.perf_counter()
+    out = build_demo(args.output)
+    size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
+    print(f"wrote {out} ({len(load_dictionary(out))} glosses, {size / 1e3:.0f} kB) "
+          f"in {time.perf_counter() - start:.1f} s")
+    return 0
