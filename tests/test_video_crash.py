@@ -1,0 +1,97 @@
+"""A browser that dies under a video job: the job is retried on a fresh browser (or fails), no partial
+file is reported done, and no Chromium process outlives the runner."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+from pages.video_media import ffprobe
+
+from server import close_app, create_app
+from server.video.browsers import browser_processes
+from server.video.jobs import InProcessRunner
+from server.video.spec import RenderRequest
+
+pytestmark = pytest.mark.e2e
+PAGE = Path(__file__).parent / "pages" / "video_render.html"
+MMS = "maingloss,duration,transition\nINDEX,6,0.2\n"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+def _survivors(pids: list[int], grace: float = 5.0) -> list[int]:
+    """The pids still alive after `grace` seconds (SIGKILL is delivered asynchronously)."""
+    end = time.time() + grace
+    while True:
+        alive = [pid for pid in pids if _alive(pid)]
+        if not alive or time.time() > end:
+            return alive
+        time.sleep(0.1)
+
+
+@pytest.fixture()
+def app(tmp_path):
+    app = create_app({"work_dir": str(tmp_path / "video"), "render_page": str(PAGE)})
+    yield app
+    close_app(app)
+
+
+def _wait(runner, job_id, pred, timeout=60.0):
+    end = time.time() + timeout
+    status = runner.status(job_id)
+    while not pred(status) and time.time() < end:
+        status = runner.wait(job_id, timeout=0.5, since=status)
+    return status
+
+
+@pytest.mark.parametrize("retries, expected", [(1, "done"), (0, "failed")])
+def test_killed_browser_retries_or_fails_cleanly(app, tmp_path, retries, expected):
+    work = tmp_path / "jobs"
+    runner = InProcessRunner(app, work, workers=1, retries=retries)
+    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs")
+    try:
+        job_id = runner.submit(request)
+        _wait(runner, job_id, lambda s: s["frames_done"] >= 5)
+        session = runner.sessions[0]
+        victims = session.pids()
+        assert victims, "the job's browser was not found"
+        session.kill()
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"))
+        assert status["state"] == expected, status
+        assert status["attempts"] == retries + 1
+        assert not _survivors(victims), "processes of the killed browser survive"
+        assert not list(work.glob("*.part")) and not list(work.glob(".*.part"))
+        if expected == "done":
+            info = ffprobe(runner.file(job_id))
+            assert info["frames"] == status["frames_total"] == 62
+        else:
+            assert runner.file(job_id) is None and not list(work.glob("*.mp4"))
+            assert "browser died" in status["error"]
+    finally:
+        markers = [s.marker for s in runner.sessions]
+        runner.close()
+    leftover = _survivors([pid for m in markers for pid in browser_processes(m)])
+    assert not leftover, f"orphan Chromium processes: {leftover}"
+
+
+def test_start_cleans_the_work_dir(tmp_path):
+    work = tmp_path / "video"
+    work.mkdir()
+    stale = [work / "0123.mp4", work / ".0123.1.mp4.part", work / "0123.vtt"]
+    for path in stale:
+        path.write_bytes(b"partial")
+    keep = work / "notes.txt"
+    keep.write_text("not ours")
+    app = create_app({"work_dir": str(work)})
+    close_app(app)
+    assert not any(p.exists() for p in stale) and keep.exists()
+    assert os.access(work, os.W_OK)
