@@ -256,10 +256,10 @@ def test_speeds_far_beyond_the_recording_warn() -> None:
     assert "4.0x" in d.message
 
 
-def test_a_plan_longer_than_an_hour_is_an_error() -> None:
-    text = "maingloss,duration,transition\n" + "INDEX,50,50\n" * 40
+def test_a_plan_longer_than_a_day_is_an_error() -> None:
+    text = "maingloss,duration,transition\n" + "INDEX,50,50\n" * 900
     d = one(plan_text(text), "too-long")
-    assert d.row == 40
+    assert d.row == 900 and "86400 s" in d.message
 
 
 def test_without_a_lexicon_seconds_plan_and_percent_rows_say_what_is_missing() -> None:

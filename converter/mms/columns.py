@@ -23,7 +23,7 @@ assert len(ALL_COLUMNS) == 46
 # Hard bounds (inclusive). A value outside is an error: it is a typo or a unit mix-up (mm for cm,
 # degrees for radians, hours for seconds), never a sign a human could perform.
 MAX_ROW_SECONDS = 60.0  # one row (duration, hold, framestart..frameend span)
-MAX_TIMELINE_SECONDS = 3600.0  # framestart / frameend / the whole plan
+MAX_TIMELINE_SECONDS = 24 * 3600.0  # framestart / frameend / the whole plan (a day of signing)
 MAX_TRANSITION_SECONDS = 60.0
 MIN_PERCENT, MAX_PERCENT = 1.0, 1000.0  # `N%` durations
 MAX_ANGLE = 2 * math.pi + 1e-6  # radians, every rotation column

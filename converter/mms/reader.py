@@ -106,20 +106,20 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
         out.add(error("csv-syntax", f"not a well-formed CSV table: {exc}",
                       hint="check quotes (\") and separators"))
         return MmsTable((), (), out.result(), delimiter=sep, source=name)
-    frame = frame.fillna("")
-    cells = {j: frame[col].str.strip() for j, col in enumerate(frame.columns)}
-    nonempty = np.zeros(len(frame), dtype=bool)
-    for s in cells.values():
-        nonempty |= (s != "").to_numpy()
-    records = np.flatnonzero(nonempty)
+    grid = frame.to_numpy(dtype=object, na_value="")
+    if _needs_strip(text, sep):
+        for j in range(grid.shape[1]):
+            grid[:, j] = [c.strip() for c in grid[:, j].tolist()]
+    records = np.flatnonzero((grid != "").any(axis=1))
     if len(records) == 0:
         out.add(error("empty", "the MMS has no header and no rows",
                       hint="the first line names the columns (at least maingloss)"))
         return MmsTable((), (), out.result(), delimiter=sep, source=name)
     header_at = int(records[0])
     data_at = records[1:]
-    header = [str(cells[j].iloc[header_at]) for j in range(len(cells))]
-    col_of = _map_header(header, cells, data_at, out)
+    header = [str(h) for h in grid[header_at]]
+    data = grid[data_at]
+    col_of = _map_header(header, data, out)
     if "maingloss" not in col_of:
         return MmsTable((), tuple(col_of), out.result(), delimiter=sep, source=name)
 
@@ -128,18 +128,18 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
     if n == 0:
         out.add(error("no-rows", "the MMS has a header but no rows", line=header_at + 1,
                       hint="add one line per sign under the header"))
-    col = {c: cells[j].iloc[data_at].reset_index(drop=True) for c, j in col_of.items()}
+    col = {c: data[:, j] for c, j in col_of.items()}
     ctx = _Context(lines, out)
-    _check_extra_cells(header, cells, data_at, ctx)
+    _check_extra_cells(header, data, ctx)
     gloss = col["maingloss"]
-    for i in np.flatnonzero((gloss == "").to_numpy()):
+    for i in np.flatnonzero(gloss == ""):
         ctx.err(i, "maingloss", "empty-gloss", "the row has no maingloss", "",
                 "write the gloss to sign, or <HOLD> to keep the previous pose")
     arms = {side: _none_if_empty(col[side]) if side in col else [None] * n for side in ("domarm", "ndomarm")}
     if n:
-        if is_hold(gloss.iloc[0]):
+        if is_hold(gloss[0]):
             ctx.err(0, "maingloss", "hold-first", "<HOLD> cannot be the first row: there is no previous "
-                    "pose to hold", gloss.iloc[0], "start with a sign (e.g. gest:PAUSENPOSITION)")
+                    "pose to hold", gloss[0], "start with a sign (e.g. gest:PAUSENPOSITION)")
         for side in ("domarm", "ndomarm"):
             if is_hold(arms[side][0]):
                 ctx.err(0, side, "hold-first", f"<HOLD> in {side} cannot be in the first row: the arm "
@@ -183,15 +183,22 @@ class _Context:
                              value=value, hint=hint))
 
 
-def _map_header(header: list[str], cells: dict[int, pd.Series], data_at: np.ndarray,
-                out: _Collector) -> dict[str, int]:
+def _needs_strip(text: str, sep: str) -> bool:
+    """Cells need trimming only when white space touches a separator or a line end, or with quotes."""
+    if '"' in text or text[:1].isspace() or text.rstrip("\n")[-1:].isspace():
+        return True
+    spaces = " " if sep == "\t" else " \t"
+    return any(w + d in text or d + w in text for w in spaces for d in (sep, "\n"))
+
+
+def _map_header(header: list[str], data: np.ndarray, out: _Collector) -> dict[str, int]:
     """canonical column name -> position; unknown names warned, duplicates are errors."""
     col_of: dict[str, int] = {}
     unknown: list[int] = []
     for j, raw in enumerate(header):
         key = cols.canonical(raw)
         if not key:
-            if (cells[j].iloc[data_at] != "").any():
+            if (data[:, j] != "").any():
                 out.add(warning("unnamed-column", f"column {j + 1} has no name; its cells are ignored",
                                 line=1, hint="give the column a name from the MMS column list"))
             continue
@@ -224,31 +231,36 @@ def _map_header(header: list[str], cells: dict[int, pd.Series], data_at: np.ndar
     return col_of
 
 
-def _check_extra_cells(header: list[str], cells: dict[int, pd.Series], data_at: np.ndarray,
-                       ctx: _Context) -> None:
-    for j in range(len(header)):
+def _check_extra_cells(header: list[str], data: np.ndarray, ctx: _Context) -> None:
+    for j in range(1, len(header)):
         if header[j]:
             continue
-        column = cells[j].iloc[data_at].reset_index(drop=True)
-        filled = np.flatnonzero((column != "").to_numpy())
-        if len(filled) and all(h == "" for h in header[j:]) and j > 0:
+        filled = np.flatnonzero(data[:, j] != "")
+        if len(filled) and all(h == "" for h in header[j:]):
             for i in filled[:5]:
                 ctx.warn(i, None, "extra-cells", f"the row has more cells than the header (cell {j + 1}); "
-                         "they are ignored", column.iloc[i], "remove the extra cells or name the column")
+                         "they are ignored", data[i, j], "remove the extra cells or name the column")
             return
 
 
-def _to_float(s: pd.Series) -> tuple[np.ndarray, np.ndarray, bool]:
-    """-> (values with NaN where empty or bad, empty mask, decimal commas used)."""
-    empty = (s == "").to_numpy()
-    has_comma = s.str.contains(",", regex=False)
-    used = bool(has_comma.any())
-    t = s.str.replace(",", ".", regex=False) if used else s
-    v = pd.to_numeric(t.where(~empty, None), errors="coerce").to_numpy(dtype=float)
+def _to_float(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Cells -> (values with NaN where empty or bad, empty mask, decimal commas used)."""
+    empty = s == ""
+    v = pd.to_numeric(s, errors="coerce")
+    v = np.array(v, dtype=float)
+    used = False
+    for i in np.flatnonzero(~empty & np.isnan(v)):  # only the cells pandas could not read
+        cell = s[i]
+        if "," in cell and "." not in cell:
+            try:
+                v[i] = float(cell.replace(",", "."))
+                used = True
+            except ValueError:
+                pass
     return v, empty, used
 
 
-def _numbers(s: pd.Series, column: str, ctx: _Context, lo: float, hi: float,
+def _numbers(s: np.ndarray, column: str, ctx: _Context, lo: float, hi: float,
              unit: str) -> tuple[np.ndarray, bool]:
     v, empty, used = _to_float(s)
     _report_bad(s, v, empty, column, ctx, unit)
@@ -256,22 +268,22 @@ def _numbers(s: pd.Series, column: str, ctx: _Context, lo: float, hi: float,
     return v, used
 
 
-def _report_bad(s: pd.Series, v: np.ndarray, empty: np.ndarray, column: str, ctx: _Context,
+def _report_bad(s: np.ndarray, v: np.ndarray, empty: np.ndarray, column: str, ctx: _Context,
                 unit: str, pct_ok: bool = False) -> None:
     bad = ~empty & ~np.isfinite(v)
     example = "0.5 or 80%" if pct_ok else ("0.5" if unit == "s" else "1.5 (or 1,5)")
     for i in np.flatnonzero(bad):
-        ctx.err(i, column, "bad-number", f"{column} must be a finite number ({unit})", s.iloc[i],
+        ctx.err(i, column, "bad-number", f"{column} must be a finite number ({unit})", s[i],
                 f"write a number such as {example}, or leave the cell empty")
 
 
-def _report_range(s: pd.Series, v: np.ndarray, column: str, ctx: _Context, lo: float, hi: float,
+def _report_range(s: np.ndarray, v: np.ndarray, column: str, ctx: _Context, lo: float, hi: float,
                   unit: str) -> None:
     with np.errstate(invalid="ignore"):
         out = np.isfinite(v) & ((v < lo) | (v > hi))
     for i in np.flatnonzero(out):
         ctx.err(i, column, "out-of-range", f"{column} = {v[i]:g} {unit} is outside {lo:g}..{hi:g} {unit}",
-                s.iloc[i], _range_hint(unit))
+                s[i], _range_hint(unit))
 
 
 def _range_hint(unit: str) -> str:
@@ -288,10 +300,10 @@ _TIMING_BOUNDS = {
 }
 
 
-def _durations(s: pd.Series, ctx: _Context) -> tuple[np.ndarray, np.ndarray, bool]:
+def _durations(s: np.ndarray, ctx: _Context) -> tuple[np.ndarray, np.ndarray, bool]:
     """Seconds, or `N%` of the recording (value N/100, pct mask True)."""
-    pct = s.str.endswith("%").to_numpy()
-    body = s.str.rstrip("%").str.strip() if pct.any() else s
+    pct = np.array([c.endswith("%") for c in s.tolist()], dtype=bool)
+    body = np.array([c.rstrip("%").strip() for c in s.tolist()], dtype=object) if pct.any() else s
     v, empty, used = _to_float(body)
     empty = empty & ~pct  # a lone "%" is bad, not empty
     _report_bad(s, v, empty, "duration", ctx, "s", pct_ok=True)
@@ -299,18 +311,18 @@ def _durations(s: pd.Series, ctx: _Context) -> tuple[np.ndarray, np.ndarray, boo
         bad_pct = pct & np.isfinite(v) & ((v < cols.MIN_PERCENT) | (v > cols.MAX_PERCENT))
         bad_sec = ~pct & np.isfinite(v) & ((v < 0) | (v > cols.MAX_ROW_SECONDS))
     for i in np.flatnonzero(bad_pct):
-        ctx.err(i, "duration", "out-of-range", f"duration {s.iloc[i]} is outside "
-                f"{cols.MIN_PERCENT:g}%..{cols.MAX_PERCENT:g}% of the recording", s.iloc[i],
+        ctx.err(i, "duration", "out-of-range", f"duration {s[i]} is outside "
+                f"{cols.MIN_PERCENT:g}%..{cols.MAX_PERCENT:g}% of the recording", s[i],
                 "100% plays the sign as recorded, 50% twice as fast")
     for i in np.flatnonzero(bad_sec):
         ctx.err(i, "duration", "out-of-range",
-                f"duration = {v[i]:g} s is outside 0..{cols.MAX_ROW_SECONDS:g} s", s.iloc[i],
+                f"duration = {v[i]:g} s is outside 0..{cols.MAX_ROW_SECONDS:g} s", s[i],
                 "durations are in seconds (0.5), or a percentage of the recording (80%)")
     v = np.where(pct, v / 100.0, v)
     return v, pct, used
 
 
-def _inflections(col: dict[str, pd.Series], n: int,
+def _inflections(col: dict[str, np.ndarray], n: int,
                  ctx: _Context) -> tuple[dict[str, tuple[np.ndarray, np.ndarray]], bool]:
     """group -> (values (n, k), complete-and-valid mask (n,)). Partly filled rows are errors."""
     groups: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -355,13 +367,13 @@ def _inflections(col: dict[str, pd.Series], n: int,
     return groups, used
 
 
-def _none_if_empty(s: pd.Series) -> list[str | None]:
+def _none_if_empty(s: np.ndarray) -> list[str | None]:
     return [v or None for v in s.tolist()]
 
 
-def _build_rows(n: int, lines: list[int], gloss: pd.Series, arms: dict[str, list[str | None]],
+def _build_rows(n: int, lines: list[int], gloss: np.ndarray, arms: dict[str, list[str | None]],
                 timing: dict[str, np.ndarray], dur: np.ndarray, pct: np.ndarray,
-                dur_text: pd.Series | None, groups: dict[str, tuple[np.ndarray, np.ndarray]]
+                dur_text: np.ndarray | None, groups: dict[str, tuple[np.ndarray, np.ndarray]]
                 ) -> tuple[MmsRow, ...]:
     def column(c: str) -> list[float | None]:
         if c not in timing:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from ..gloss import HOLD, GlossRef
 from .diagnostics import Diagnostic, errors_of, warnings_of
@@ -30,7 +31,7 @@ class MmsRow:
     transition: float | None = None  # seconds
     inflections: Mapping[str, tuple[float, ...]] = field(default_factory=dict)  # filled groups only
 
-    @property
+    @cached_property  # asked for often by the planner; a frozen dataclass still has a __dict__
     def hold(self) -> bool:
         return is_hold(self.maingloss)
 
