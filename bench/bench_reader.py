@@ -65,7 +65,8 @@ def main() -> None:
     print(f"MMS of {rows} rows x {len(ALL_COLUMNS)} columns ({len(text) / 1e6:.1f} MB), "
           f"{len(result.plan.rows)} planned rows, {result.plan.duration:.0f} s of signing")
     print(f"read {read_s * 1000:.0f} ms + plan {plan_s * 1000:.0f} ms = {total * 1000:.0f} ms (best of 5); "
-          f"median {median * 1000:.0f} ms; first run {runs[0][2] * 1000:.0f} ms; check(bytes) {one_call * 1000:.0f} ms; goal < 500 ms: "
+          f"median {median * 1000:.0f} ms; first run {runs[0][2] * 1000:.0f} ms; "
+          f"check(bytes) {one_call * 1000:.0f} ms; goal < 500 ms: "
           f"{'OK' if total < 0.5 else 'MISSED'}")
 
 
