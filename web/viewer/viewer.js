@@ -48,10 +48,11 @@ function jointWorld(name) {
   return new THREE.Vector3().setFromMatrixPosition(bone.matrixWorld);
 }
 
-// Frame a vertical span [y0, y1] (metres) centred at x = 0, looking at the signer from +Z.
-function frame(y0, y1, z) {
+// Frame a vertical span [y0, y1] and at least +-halfWidth around x = 0 (metres), seen from +Z.
+function frame(y0, y1, z, halfWidth = 0) {
   const height = (y1 - y0) * 1.08;
-  const dist = height / 2 / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+  const tan = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+  const dist = Math.max(height / 2 / tan, (halfWidth * 1.08) / (tan * camera.aspect));
   const cy = (y0 + y1) / 2;
   camera.position.set(0, cy, z + dist);
   camera.lookAt(0, cy, z);
@@ -62,8 +63,8 @@ function setView(view) {
   currentView = view;
   const head = jointWorld("head");
   const hips = jointWorld("pelvis");
-  if (view === "face") frame(head.y - 0.1, head.y + 0.21, head.z);
-  else if (view === "upper") frame(hips.y - 0.1, head.y + 0.25, hips.z);
+  if (view === "face") frame(head.y - 0.1, head.y + 0.21, head.z, 0.11);
+  else if (view === "upper") frame(hips.y - 0.1, head.y + 0.2, hips.z, 0.42);
   else if (view === "full") frame(0, head.y + 0.25, hips.z);
   else throw new Error(`unknown view ${view}`);
   return render();
