@@ -165,3 +165,20 @@ def test_hand_paths_report_before_and_after():
     np.testing.assert_allclose(dom.before, BASE_P[:, HAND_R], atol=1e-12)
     np.testing.assert_allclose(dom.after, p[:, HAND_R], atol=1e-12)
     assert dom.to_dict()["row"] == 1
+
+
+def test_wrist_clamp_limits_bend_and_twist_but_keeps_recorded_range():
+    from converter.realize.guard import WRIST_BEND, clamp_wrist, swing_twist
+
+    axis = np.array([1.0, 0, 0])
+    bend = Rotation.from_rotvec(np.tile([0, 0, 2.5], (4, 1)))
+    fixed, clamped = clamp_wrist(bend, Rotation.identity(4), axis)
+    assert clamped and np.allclose(fixed.magnitude(), WRIST_BEND)
+    small = Rotation.from_rotvec(np.tile([0.5, 0.3, 0.2], (4, 1)))
+    same, clamped = clamp_wrist(small, Rotation.identity(4), axis)
+    assert not clamped and (same.inv() * small).magnitude().max() < 1e-12
+    _, clamped = clamp_wrist(bend, bend, axis)  # the recording bent that far: allowed
+    assert not clamped
+    sw, tw = swing_twist(small, axis)
+    assert (sw * tw * small.inv()).magnitude().max() < 1e-12
+    assert np.allclose(np.cross(tw.as_rotvec(), axis), 0, atol=1e-12)

@@ -9,7 +9,8 @@ from scipy.spatial.transform import Rotation
 
 # Largest rotation an inflection may add (radians). Beyond these a human joint chain breaks.
 MAX_DELTA = {"torsoreloc": 0.9, "headrot": 1.4, "domhandrot": 1.75, "ndomhandrot": 1.75}
-WRIST_LIMIT = 1.75  # rad: hand vs forearm, beyond which a wrist would break (recorded poses allowed)
+WRIST_BEND = 1.6  # rad: hand vs forearm, bending (flexion, deviation); the recording may go further
+WRIST_TWIST = 2.0  # rad: roll about the forearm (pronation, supination)
 GUARD_TOLERANCE = 0.005  # m: pushes smaller than this are not worth a warning
 
 
@@ -22,16 +23,38 @@ def clamp_rotation(rot: Rotation, limit: float) -> tuple[Rotation, bool]:
     return Rotation.from_rotvec(rv * (limit / angle)), True
 
 
-def clamp_wrist(local: Rotation, recorded: Rotation, limit: float = WRIST_LIMIT) -> tuple[Rotation, bool]:
-    """Hand local rotations (relative to the forearm, rest = identity) kept within max(limit, recorded)."""
-    rv = local.as_rotvec()
+def swing_twist(rot: Rotation, axis: np.ndarray) -> tuple[Rotation, Rotation]:
+    """rot = swing * twist, twist about the unit `axis` (local), swing perpendicular to it."""
+    q = rot.as_quat()
+    proj = np.sum(q[:, :3] * axis, axis=1, keepdims=True) * axis
+    tw = np.concatenate([proj, q[:, 3:]], axis=1)
+    n = np.linalg.norm(tw, axis=1, keepdims=True)
+    tw = np.where(n > 1e-12, tw / np.maximum(n, 1e-300), [0.0, 0.0, 0.0, 1.0])
+    twist = Rotation.from_quat(tw)
+    return rot * twist.inv(), twist
+
+
+def _cap(rot: Rotation, recorded: Rotation, limit: float) -> tuple[Rotation, np.ndarray]:
+    rv = rot.as_rotvec()
     angle = np.linalg.norm(rv, axis=1)
     cap = np.maximum(limit, recorded.magnitude())
     over = angle > cap + 1e-9
-    if not over.any():
-        return local, False
     rv[over] *= (cap[over] / angle[over])[:, None]
-    return Rotation.from_rotvec(rv), True
+    return Rotation.from_rotvec(rv), over
+
+
+def clamp_wrist(local: Rotation, recorded: Rotation, forearm_axis: np.ndarray) -> tuple[Rotation, bool]:
+    """Hand local rotations (relative to the forearm, rest = identity) kept human: the bend (swing)
+    within WRIST_BEND and the roll about the forearm (twist) within WRIST_TWIST, or within what the
+    recording itself did."""
+    axis = forearm_axis / np.linalg.norm(forearm_axis)
+    sw, tw = swing_twist(local, axis)
+    rsw, rtw = swing_twist(recorded, axis)
+    sw2, over_s = _cap(sw, rsw, WRIST_BEND)
+    tw2, over_t = _cap(tw, rtw, WRIST_TWIST)
+    if not (over_s.any() or over_t.any()):
+        return local, False
+    return sw2 * tw2, True
 
 
 @dataclass(frozen=True)

@@ -173,7 +173,7 @@ def hand_rotation(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple
 def _check_wrist(pose: Pose, baseline: Pose, hand: int, row: int, group: str, warnings: list[dict]) -> None:
     local = Rotation.from_quat(pose.rotations[:, hand])
     rec = Rotation.from_quat(baseline.rotations[:, hand])
-    fixed, clamped = clamp_wrist(local, rec)
+    fixed, clamped = clamp_wrist(local, rec, pose.skeleton.offsets[hand])
     if clamped:
         pose.set_local(hand, fixed)
         warnings.append(warning(
