@@ -13,11 +13,11 @@ function handReloc(prefix) {
 
 export const INFLECTION_GROUPS = [
   { name: 'torsoreloc', label: 'Torso', params: [...axes('torsoreloc', ['x', 'y', 'z'], CM(20)), ...axes('torsoreloc', ['ax', 'ay', 'az'], RAD(0.8))] },
-  { name: 'headrot', label: 'Head rotation', params: axes('headrot', ['x', 'y', 'z'], RAD(1.2)) },
-  { name: 'domshoulderreloc', label: 'Dominant shoulder', params: axes('domshoulderreloc', ['x', 'y', 'z'], CM(8)) },
-  { name: 'ndomshoulderreloc', label: 'Non-dominant shoulder', params: axes('ndomshoulderreloc', ['x', 'y', 'z'], CM(8)) },
-  { name: 'domhandreloc', label: 'Dominant hand path', params: handReloc('domhandreloc') },
-  { name: 'ndomhandreloc', label: 'Non-dominant hand path', params: handReloc('ndomhandreloc') },
-  { name: 'domhandrot', label: 'Dominant hand rotation', params: axes('domhandrot', ['x', 'y', 'z'], RAD(3.14)) },
-  { name: 'ndomhandrot', label: 'Non-dominant hand rotation', params: axes('ndomhandrot', ['x', 'y', 'z'], RAD(3.14)) },
+  { name: 'headrot', label: 'Head', params: axes('headrot', ['x', 'y', 'z'], RAD(1.2)) },
+  { name: 'domshoulderreloc', label: 'Shoulder · dom', params: axes('domshoulderreloc', ['x', 'y', 'z'], CM(8)) },
+  { name: 'ndomshoulderreloc', label: 'Shoulder · ndom', params: axes('ndomshoulderreloc', ['x', 'y', 'z'], CM(8)) },
+  { name: 'domhandreloc', label: 'Hand path · dom', params: handReloc('domhandreloc') },
+  { name: 'ndomhandreloc', label: 'Hand path · ndom', params: handReloc('ndomhandreloc') },
+  { name: 'domhandrot', label: 'Hand rotation · dom', params: axes('domhandrot', ['x', 'y', 'z'], RAD(3.14)) },
+  { name: 'ndomhandrot', label: 'Hand rotation · ndom', params: axes('ndomhandrot', ['x', 'y', 'z'], RAD(3.14)) },
 ];

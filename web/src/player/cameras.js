@@ -24,7 +24,7 @@ export function presetView(name, nodes, height, fovDeg, aspect) {
   const halfFov = (fovDeg * Math.PI) / 360;
   const fit = (halfH, halfW) => Math.max(halfH / Math.tan(halfFov), halfW / (Math.tan(halfFov) * aspect));
   let target = new Vector3(0, (top + bottom) / 2, head.z);
-  let dist = fit(((top - bottom) / 2) * 1.06, height * 0.44);
+  let dist = fit(((top - bottom) / 2) * 1.06, height * 0.34);
   let dir = new Vector3(0, 0.06, 1);
   if (name === 'three-quarter') dir = new Vector3(-0.7, 0.1, 0.75);
   else if (name === 'side') dir = new Vector3(-1, 0.06, 0.05);

@@ -1,7 +1,7 @@
 // The player core shared by the editor, the widget and the render page: one avatar instance, one
 // renderer, an AnimationMixer driven by `seek(t)` (a pure function of time) and a playback clock.
 import {
-  AnimationMixer, LoopOnce, PerspectiveCamera, Scene, SkeletonHelper, Vector3, WebGLRenderer,
+  AnimationMixer, Color, LoopOnce, PerspectiveCamera, Scene, SkeletonHelper, Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { bindAnimation, nodesByName, readAnimationGlb } from './animation.js';
@@ -41,6 +41,7 @@ export class MmsPlayer extends EventTarget {
     this.lastFrame = { updateMs: 0, renderMs: 0, totalMs: 0 };
     installStyles(container);
     container.classList.add('mmsp-host');
+    if (getComputedStyle(container).position === 'static') container.style.position = 'relative'; // caption anchor
 
     this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: this.options.preserveDrawingBuffer,
       powerPreference: 'high-performance' });
@@ -77,8 +78,7 @@ export class MmsPlayer extends EventTarget {
     this.mixer = new AnimationMixer(this.avatar);
     this.skeletonHelper = new SkeletonHelper(this.avatar);
     this.skeletonHelper.visible = false;
-    this.skeletonHelper.material.color.set('#ff3d7f');
-    this.skeletonHelper.material.linewidth = 2;
+    this.skeletonHelper.setColors(new Color('#ff2d75'), new Color('#ffb000'));
     this.scene.add(this.skeletonHelper);
     this.setCamera(this.cameraName);
     this._dirty = true;

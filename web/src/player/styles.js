@@ -1,7 +1,7 @@
 // The player's own CSS, installed once per document or shadow root the player lives in.
 
 export const PLAYER_CSS = `
-.mmsp-host { position: relative; overflow: hidden; }
+.mmsp-host { overflow: hidden; }
 .mmsp-canvas { display: block; width: 100%; height: 100%; outline: none; touch-action: none; }
 .mmsp-caption { position: absolute; left: 50%; bottom: 14px; transform: translateX(-50%);
   display: flex; flex-direction: column; align-items: center; gap: 4px; pointer-events: none;
