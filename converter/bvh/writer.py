@@ -68,7 +68,6 @@ def _frame_matrix(motion: Motion, fmt: BvhFormat) -> np.ndarray:
     """(T, channels) values in file units, axes and channel order."""
     T = motion.frames
     C = fmt.axis_matrix
-    Rc = fmt.axis_rotation
     perm = [motion.skeleton.index(n) for n in fmt.names]  # file order (depth first) from ours
     rotations = motion.rotations[:, perm]
     starts = np.cumsum([0] + [len(c) for c in fmt.channels])
@@ -83,8 +82,9 @@ def _frame_matrix(motion: Motion, fmt: BvhFormat) -> np.ndarray:
             groups[order][1].append(cols)
     for order, (joints, cols) in groups.items():
         full = order + "".join(a for a in "XYZ" if a not in order)  # fewer than 3 axes: drop the rest
-        q = Rotation.from_quat(rotations[:, joints].reshape(-1, 4))
-        ang = (Rc.inv() * q * Rc).as_euler(full, degrees=True).reshape(T, len(joints), 3)
+        q = rotations[:, joints].reshape(-1, 4).copy()
+        q[:, :3] = q[:, :3] @ C  # C^-1 R C: the same angle about the axis C^T a (C is a rotation)
+        ang = Rotation.from_quat(q).as_euler(full, degrees=True).reshape(T, len(joints), 3)
         ang = np.unwrap(ang, period=360.0, axis=0)[..., : len(order)]
         data[:, np.array(cols)] = ang
     root_file = motion.root_translation @ C / fmt.unit  # C orthogonal: file = C^T @ gltf

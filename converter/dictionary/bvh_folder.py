@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..bvh import BvhError, BvhFormat, peek_bvh, read_bvh
@@ -74,9 +75,10 @@ class _ClipLoader:
             clip = read_bvh(file, units=self._fmt.unit, up=self._fmt.up, left=self._fmt.left)
         except BvhError as e:
             raise DictionaryError(str(e)) from None
-        if clip.skeleton.names == self._skeleton.names:
+        same = clip.skeleton.names == self._skeleton.names
+        if same and np.allclose(clip.skeleton.offsets, self._skeleton.offsets, atol=1e-6):
             return clip.motion.with_(skeleton=self._skeleton)
-        from ..retarget import retarget  # a file on another rig: bring it onto the dictionary's
+        from ..retarget import retarget  # another rig, or other proportions: bring it onto the dictionary's
 
         return retarget(clip.motion, self._skeleton)
 
