@@ -174,3 +174,15 @@ def test_many_bad_cells_are_capped_with_a_summary() -> None:
     table = read_mms(text)
     assert len(table.diagnostics) <= 201
     assert table.diagnostics[-1].code == "too-many-problems" and "800 more" in table.diagnostics[-1].message
+
+
+def test_blank_lines_above_the_header_and_quoted_newlines_keep_spreadsheet_lines() -> None:
+    table = read_mms('\n  \nmaingloss,duration\n"IN\nDEX",1\n\nNICHT,x\n')
+    assert [(r.row, r.line) for r in table.rows] == [(1, 4), (2, 6)]
+    d = one(table, "bad-number")
+    assert (d.row, d.line, d.column) == (2, 6, "duration")
+
+
+def test_unclosed_quote_is_a_csv_error() -> None:
+    d = one(read_mms('maingloss,duration\n"INDEX,1\n'), "csv-syntax")
+    assert d.severity == "error" and "quotes" in d.hint

@@ -6,6 +6,7 @@ import csv
 import difflib
 import io
 import os
+import re
 
 import numpy as np
 import pandas as pd
@@ -99,6 +100,9 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
         out.add(error("empty", "the MMS is empty", hint="the first line names the columns "
                       "(at least maingloss), then one line per sign"))
         return MmsTable((), (), out.result(), source=name)
+    lead = re.match(r"(?:[ \t]*\n)*", text)
+    skipped = lead.group().count("\n") if lead else 0  # blank lines above the header still count
+    text = text[lead.end():] if lead else text
     sep = detect_delimiter(text)
     try:
         frame = _parse_frame(text, sep)
@@ -119,17 +123,18 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
     data_at = records[1:]
     header = [str(h) for h in grid[header_at]]
     data = grid[data_at]
-    col_of = _map_header(header, data, out)
+    header_line = header_at + 1 + skipped
+    col_of = _map_header(header, data, out, header_line)
     if "maingloss" not in col_of:
         return MmsTable((), tuple(col_of), out.result(), delimiter=sep, source=name)
 
-    lines = (data_at + 1).tolist()  # spreadsheet lines: record index + 1 (header line included)
+    lines = (data_at + 1 + skipped).tolist()  # spreadsheet lines (the header's included)
     n = len(data_at)
     if n == 0:
-        out.add(error("no-rows", "the MMS has a header but no rows", line=header_at + 1,
+        out.add(error("no-rows", "the MMS has a header but no rows", line=header_line,
                       hint="add one line per sign under the header"))
     col = {c: data[:, j] for c, j in col_of.items()}
-    ctx = _Context(lines, out)
+    ctx = _Context(lines, out, header_line)
     _check_extra_cells(header, data, ctx)
     gloss = col["maingloss"]
     for i in np.flatnonzero(gloss == ""):
@@ -169,9 +174,10 @@ def _read_text(text: str, name: str, out: _Collector, inflections: bool) -> MmsT
 class _Context:
     """Row-addressed diagnostics (index i -> row i + 1 and its spreadsheet line)."""
 
-    def __init__(self, lines: list[int], out: _Collector) -> None:
+    def __init__(self, lines: list[int], out: _Collector, header_line: int = 1) -> None:
         self.lines = lines
         self.out = out
+        self.header_line = header_line
 
     def err(self, i: int, column: str | None, code: str, message: str, value: str | None, hint: str) -> None:
         self.out.add(error(code, message, row=int(i) + 1, line=self.lines[i], column=column,
@@ -191,7 +197,7 @@ def _needs_strip(text: str, sep: str) -> bool:
     return any(w + d in text or d + w in text for w in spaces for d in (sep, "\n"))
 
 
-def _map_header(header: list[str], data: np.ndarray, out: _Collector) -> dict[str, int]:
+def _map_header(header: list[str], data: np.ndarray, out: _Collector, hl: int) -> dict[str, int]:
     """canonical column name -> position; unknown names warned, duplicates are errors."""
     col_of: dict[str, int] = {}
     unknown: list[int] = []
@@ -200,13 +206,13 @@ def _map_header(header: list[str], data: np.ndarray, out: _Collector) -> dict[st
         if not key:
             if (data[:, j] != "").any():
                 out.add(warning("unnamed-column", f"column {j + 1} has no name; its cells are ignored",
-                                line=1, hint="give the column a name from the MMS column list"))
+                                line=hl, hint="give the column a name from the MMS column list"))
             continue
         if key in cols.ALL_COLUMNS:
             if key in col_of:
                 first = header[col_of[key]]
                 out.add(error("duplicate-column", f"column {key} appears twice ({first!r} and {raw!r})",
-                              line=1, column=key, value=raw, hint="keep one of them"))
+                              line=hl, column=key, value=raw, hint="keep one of them"))
                 continue
             col_of[key] = j
         else:
@@ -217,15 +223,15 @@ def _map_header(header: list[str], data: np.ndarray, out: _Collector) -> dict[st
         col_of["maingloss"] = 0
         unknown = unknown[1:]
         out.add(warning("maingloss-guessed", f"no maingloss column: the first column {header[0]!r} is "
-                        "read as maingloss", line=1, column="maingloss", value=header[0],
+                        "read as maingloss", line=hl, column="maingloss", value=header[0],
                         hint=f"rename the first column {header[0]!r} to maingloss"))
     for j in unknown:
         near = difflib.get_close_matches(cols.canonical(header[j]), cols.ALL_COLUMNS, n=1, cutoff=0.75)
-        out.add(warning("unknown-column", f"unknown column {header[j]!r} is ignored", line=1,
+        out.add(warning("unknown-column", f"unknown column {header[j]!r} is ignored", line=hl,
                         column=None, value=header[j],
                         hint=f"did you mean {near[0]}?" if near else "see docs/mms-format.md"))
     if "maingloss" not in col_of:
-        out.add(error("missing-maingloss", "the header has no maingloss column", line=1,
+        out.add(error("missing-maingloss", "the header has no maingloss column", line=hl,
                       column="maingloss", value=",".join(header)[:200],
                       hint="the first line must name the columns, one of them maingloss"))
     return col_of
@@ -338,9 +344,11 @@ def _inflections(col: dict[str, np.ndarray], n: int,
             msg = f"group {group} needs all of its columns; the header lacks {', '.join(missing)}"
             hint = f"add the columns {', '.join(missing)} (or remove {', '.join(present)})"
             if filled_any:
-                ctx.out.add(error("incomplete-group", msg, line=1, column=missing[0], hint=hint))
+                ctx.out.add(error("incomplete-group", msg, line=ctx.header_line, column=missing[0],
+                                  hint=hint))
             else:
-                ctx.out.add(warning("incomplete-group", msg + " (its cells are empty: ignored)", line=1,
+                ctx.out.add(warning("incomplete-group", msg + " (its cells are empty: ignored)",
+                                    line=ctx.header_line,
                                     column=missing[0], hint=hint))
             continue
         vals = np.empty((n, len(names)))
