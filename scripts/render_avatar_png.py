@@ -5,8 +5,8 @@
 
 Three panels side by side: the rest pose (A-pose, full body), a demonstration pose (upper body:
 right forearm raised, fingers curled, jaw a little open, smiling, brows up) and its face close up,
-so skinning and face morphs can be checked by eye. Pixels come from the viewer's `pixels()` and are written with
-converter.avatar.png (no imaging library needed).
+so skinning and face morphs can be checked by eye. Pixels come from the viewer's `pixels()` and
+are written with converter.avatar.png (no imaging library needed).
 """
 
 from __future__ import annotations

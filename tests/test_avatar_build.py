@@ -33,10 +33,67 @@ def wheel():
         yield z
 
 
-def test_builder_reproduces_the_committed_glb_byte_for_byte(wheel):
+def _float_views(gltf) -> set[int]:
+    views = set()
+    for acc in gltf.accessors:
+        if acc.componentType == 5126:  # FLOAT
+            if acc.bufferView is not None:
+                views.add(acc.bufferView)
+            if acc.sparse is not None:
+                views.add(acc.sparse.values.bufferView)
+    return views
+
+
+def _same_up_to_float_rounding(built: bytes, committed: bytes) -> bool:
+    """Equal JSON (numbers to 1e-6) and equal binary data (float views to 1e-6, the rest exactly).
+
+    numpy's reductions may round differently on another CPU; that must not fail the test, but a
+    different structure, count or value would.
+    """
+    import json
+
+    import pygltflib as gl
+
+    a, b = (gl.GLTF2.load_from_bytes(x) for x in (built, committed))
+
+    def close(x, y) -> bool:
+        if isinstance(x, dict) and isinstance(y, dict):
+            return x.keys() == y.keys() and all(close(x[k], y[k]) for k in x)
+        if isinstance(x, list) and isinstance(y, list):
+            return len(x) == len(y) and all(close(u, v) for u, v in zip(x, y, strict=True))
+        if isinstance(x, float) or isinstance(y, float):
+            return abs(x - y) <= 1e-6
+        return x == y
+
+    if not close(json.loads(a.to_json()), json.loads(b.to_json())):
+        return False
+    blob_a, blob_b = a.binary_blob(), b.binary_blob()
+    floats = _float_views(a)
+    for i, view in enumerate(a.bufferViews):
+        lo, hi = view.byteOffset, view.byteOffset + view.byteLength
+        if i in floats:
+            fa, fb = (np.frombuffer(x[lo:hi], np.float32) for x in (blob_a, blob_b))
+            if not np.allclose(fa, fb, rtol=0, atol=1e-6):
+                return False
+        elif blob_a[lo:hi] != blob_b[lo:hi]:
+            return False
+    return True
+
+
+def test_builder_reproduces_the_committed_glb(wheel):
     from converter.avatar.build import build_avatar
 
-    assert build_avatar(wheel) == avatar_path().read_bytes()
+    built, committed = build_avatar(wheel), avatar_path().read_bytes()
+    # Byte-for-byte on the machine that built it; up to float rounding anywhere else.
+    assert built == committed or _same_up_to_float_rounding(built, committed)
+
+
+def test_reproduction_check_notices_a_changed_value():
+    committed = avatar_path().read_bytes()
+    assert _same_up_to_float_rounding(committed, committed)
+    tweaked = bytearray(committed)
+    tweaked[-8:-4] = np.float32(123.0).tobytes()  # the last float of the blob: a sparse value
+    assert not _same_up_to_float_rounding(bytes(tweaked), committed)
 
 
 def test_cli_build_writes_the_same_file(wheel, tmp_path, capsys):
