@@ -1,0 +1,95 @@
+"""`mms-player realize FILE -o OUT`: an MMS as avatar animation (.glb/.gltf), BVH or upstream JSON."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TextIO
+
+EXIT_OK = 0
+EXIT_INVALID = 2
+FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json"}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("realize", help="realise an MMS as animation (GLB, glTF, BVH or upstream JSON)",
+                       description="Read, plan and realise an MMS; write the animation. Exit 2 on bad input.")
+    p.add_argument("file", metavar="FILE", help="the MMS (.mms.csv)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="output file: .glb / .gltf (avatar animation), .bvh, .json (upstream animation JSON)")
+    p.add_argument("--dictionary", metavar="DIR", default=None,
+                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
+                      help="timing from duration/transition (default: inferred)")
+    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute",
+                      help="timing from framestart/frameend, in seconds (default: inferred)")
+    p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
+    p.add_argument("--ignore-gloss-duration", action="store_true",
+                   help="play every sign at its recorded length (as 100%%)")
+    p.add_argument("--mirror", action="store_true", help="left-handed signer: mirror the sides")
+    p.add_argument("--fps", type=float, default=60.0, metavar="N", help="output frame rate (default 60)")
+    p.add_argument("--embed-avatar", action="store_true",
+                   help="include the avatar in the .glb/.gltf: one file any glTF viewer plays")
+    p.set_defaults(func=run, mode="auto")
+
+
+def _fail(message: str, err: TextIO) -> int:
+    print(f"mms-player realize: error: {message}", file=err)
+    return EXIT_INVALID
+
+
+def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
+    out, err = out or sys.stdout, err or sys.stderr
+    from converter.dictionary import load_dictionary
+    from converter.mms import check
+    from converter.realize import RealizeOptions, realize
+    from converter.timeline.planner import PlanOptions
+    from converter.writers import write_motion
+
+    target = Path(args.output)
+    fmt = FORMATS.get(target.suffix.lower())
+    if fmt is None:
+        return _fail(f"{target}: unknown output type {target.suffix or '(none)'!r}; use "
+                     + ", ".join(FORMATS), err)
+    if not (args.fps > 0 and args.fps <= 240):
+        return _fail(f"--fps {args.fps:g}: give a frame rate between 1 and 240", err)
+    if not Path(args.file).is_file():
+        return _fail(f"{args.file}: no such file", err)
+    try:
+        dictionary = load_dictionary(args.dictionary)
+    except ValueError as exc:
+        return _fail(str(exc), err)
+    options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
+                          without_inflection=args.without_inflection)
+    result = check(args.file, dictionary, options)
+    for d in result.warnings + result.errors:
+        print(str(d), file=err)
+    if not result.ok or result.plan is None:
+        print(f"INVALID: {len(result.errors)} error(s)", file=err)
+        return EXIT_INVALID
+    try:
+        realised = realize(result.plan, dictionary, RealizeOptions(fps=args.fps, mirror=args.mirror))
+    except ValueError as exc:
+        return _fail(str(exc), err)
+    for w in realised.warnings:
+        where = ", ".join(x for x in (f"line {w['line']}" if w.get("line") else "",
+                                      f"row {w['row']}" if w.get("row") else "",
+                                      f"column {w['column']}" if w.get("column") else "") if x)
+        print(f"warning: {where}: {w['message']}", file=err)
+    opts: dict = {}
+    if fmt in ("glb", "gltf") and args.embed_avatar:
+        from converter.avatar import avatar_path
+
+        opts["embed_avatar"] = avatar_path()
+    if fmt == "bvh":
+        opts["bvh_format"] = dictionary.meta.get("bvh_format")
+    data = write_motion(realised.motion, fmt, **opts)
+    try:
+        target.write_bytes(data)
+    except OSError as exc:
+        return _fail(f"{target}: cannot write ({exc.strerror})", err)
+    m = realised.motion
+    print(f"{target}: {m.frames} frames, {m.duration:.2f} s at {m.fps:g} fps, {len(data)} bytes", file=out)
+    return EXIT_OK
