@@ -121,6 +121,14 @@ def test_read_matches_plain_bvh_kinematics(order: str, up: str) -> None:
     assert clip.format.channels[0][3:] == tuple(f"{a}rotation" for a in order)
 
 
+def test_tabs_crlf_and_odd_names() -> None:
+    text, ref = synthetic_bvh("ZXY", "y")
+    text = text.replace("JOINT Spine", "JOINT MOTION_Spine").replace(" ", "\t").replace("\n", "\r\n")
+    clip = read_bvh(text)
+    assert clip.skeleton.names[1] == "MOTION_Spine"
+    np.testing.assert_allclose(clip.motion.world()[1], ref, atol=1e-7)
+
+
 def test_metres_detected_and_given_units() -> None:
     text, ref = synthetic_bvh("ZXY", "y", scale=0.01)
     clip = read_bvh(text)

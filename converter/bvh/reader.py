@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +21,8 @@ from ..motion import Motion
 from ..rigs import NO_PROFILE, RigProfile, detect_profile
 from ..skeleton import Skeleton
 from .format import AXIS_VECTORS, UNITS, BvhFormat, rotation_order
+
+_MOTION_LINE = re.compile(r"^[ \t]*MOTION[ \t]*\r?$", re.MULTILINE)
 
 
 class BvhError(ValueError):
@@ -148,9 +151,10 @@ def _source_text(source: str | Path) -> tuple[str, str]:
 
 
 def _split(text: str, where: str) -> tuple[str, str]:
-    head, sep, tail = text.partition("MOTION")
-    if not sep:
+    m = _MOTION_LINE.search(text)  # the line, not the word (a joint may be called MOTION_ROOT)
+    if m is None:
         raise BvhError(f"{where}: no MOTION section (is this a BVH file?)")
+    head, tail = text[: m.start()], text[m.start() + m.group(0).index("MOTION") + len("MOTION") :]
     if "HIERARCHY" not in head:
         raise BvhError(f"{where}: no HIERARCHY section (is this a BVH file?)")
     return head, tail
@@ -249,7 +253,7 @@ def _parse_motion_header(text: str, where: str, header_lines: int) -> tuple[int,
     lines = text.split("\n", 3)
     if len(lines) < 3:
         raise BvhError(f"{where}: the MOTION section needs 'Frames:' and 'Frame Time:' lines")
-    frames_line, time_line = lines[1].strip(), lines[2].strip()
+    frames_line, time_line = (" ".join(x.split()) for x in lines[1:3])  # any spacing, tabs, CR
     ln = header_lines + 2
     if not frames_line.lower().startswith("frames:"):
         raise BvhError(f"{where}, line {ln}: expected 'Frames: <count>', found {frames_line!r}")
