@@ -28,6 +28,7 @@ ENDS = {"Head": (0.0, 20.0, 0.0), "LeftHand": (8.0, 0.0, 0.0), "RightHand": (-8.
 _MATRIX = {  # glTF -> file axes for the two layouts
     "y": np.eye(3),
     "z": np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]]),  # Blender: (x, y, z)_gltf -> (x, -z, y)
+    "y-back": np.diag([-1.0, 1.0, -1.0]),  # Y up, the signer facing -Z (left -X)
 }
 
 
@@ -108,11 +109,12 @@ def synthetic_bvh(
 
 
 @pytest.mark.parametrize("order", ["ZXY", "XYZ", "YZX", "ZYX", "XZY", "YXZ"])
-@pytest.mark.parametrize("up", ["y", "z"])
+@pytest.mark.parametrize("up", ["y", "z", "y-back"])
 def test_read_matches_plain_bvh_kinematics(order: str, up: str) -> None:
     text, ref = synthetic_bvh(order, up)
     clip = read_bvh(text)
-    assert clip.format.up == ("+Y" if up == "y" else "+Z") and clip.format.left == "+X"
+    axes = {"y": ("+Y", "+X"), "z": ("+Z", "+X"), "y-back": ("+Y", "-X")}[up]
+    assert (clip.format.up, clip.format.left) == axes
     assert clip.format.unit == 0.01  # detected from the height (cm)
     assert clip.skeleton.roles["leftHand"] == "LeftHand"  # mixamo-like names without prefix
     _, pos = clip.motion.world()
