@@ -13,7 +13,7 @@ EXAMPLES = ROOT / "examples"
 
 # Frame counts at 60 fps (the upstream reference dictionary's for the glosses it shares).
 EXAMPLE_FRAMES: dict[str, int] = {
-    "INDEX": 49, "NICHT": 61, "HAUS": 73, "gest:PAUSENPOSITION": 31, "fa:A": 35, "fa:B": 44,
+    "INDEX": 49, "NICHT": 61, "HAUS": 73, "gest:PAUSENPOSITION": 31, "fa:A": 35, "fa:B": 44, "fa:C": 42,
     "num:1": 39, "num:5": 38, "num:7": 37, "num:9": 46, "num-ord:3": 52,
 }
 

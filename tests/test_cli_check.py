@@ -104,3 +104,8 @@ def test_with_the_reference_dictionary(shared_dir: Path, capsys) -> None:
     assert main(["check", str(example), "--dictionary", str(folder), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert len(data["rows"]) == 8 and data["rows"][1]["hold"] and data["duration"] == pytest.approx(3.2)
+
+
+def test_default_dictionary_is_the_demo(capsys) -> None:
+    assert main(["check", str(EXAMPLES / "relative-timing.mms.csv")]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].startswith("OK: 9 rows")

@@ -51,7 +51,7 @@ def test_german_spreadsheet_export() -> None:
     table = read_mms(EXAMPLES / "german-spreadsheet.mms.csv")
     assert table.delimiter == ";" and table.decimal_comma
     r = table.rows
-    assert [x.maingloss for x in r] == ["gest:PAUSENPOSITION", "INDEX", "NICHT", "<HOLD>", "HAUS"]
+    assert [x.maingloss for x in r] == ["gest:PAUSENPOSITION", "INDEX", "NICHT", "<HOLD>", "fa:C"]
     assert r[1].transition == 0.4 and r[1].duration == 0.8 and not r[1].duration_pct
     assert r[2].duration == pytest.approx(0.75) and r[2].duration_pct
     assert r[2].inflections["headrot"] == (-0.3, 0.0, 0.1)

@@ -75,6 +75,15 @@ def test_project_examples_plan_clean_with_their_lexicon() -> None:
         assert result.ok and result.warnings == [], (f.name, found)
 
 
+def test_project_examples_plan_with_the_demo_dictionary() -> None:
+    from converter.dictionary import load_dictionary
+
+    demo = load_dictionary(None)
+    for f in sorted(EXAMPLES.glob("*.mms.csv")):
+        result = check(f, demo)
+        assert result.ok, (f.name, [str(d) for d in result.errors])
+
+
 def test_project_examples_plan_with_the_reference_dictionary(shared_dir: Path) -> None:
     lex = reference_lexicon(shared_dir)
     for f in sorted(EXAMPLES.glob("*.mms.csv")):
