@@ -96,7 +96,8 @@ def test_any_column_order_and_subset() -> None:
 def test_unknown_column_is_a_warning_with_a_suggestion() -> None:
     table = read_mms("maingloss,domhandrelx,colour\nINDEX,1,red\n")
     hits = [d for d in table.diagnostics if d.code == "unknown-column"]
-    assert [(d.severity, d.value) for d in hits] == [("warning", "domhandrelx"), ("warning", "colour")]
+    assert [(d.severity, d.value, d.column) for d in hits] == [("warning", "domhandrelx", "domhandrelx"),
+                                                                ("warning", "colour", "colour")]
     assert "domhandrelocx" in hits[0].hint
     assert table.ok and table.rows[0].maingloss == "INDEX"
 

@@ -152,6 +152,8 @@ def test_absolute_rows_play_in_time_order_with_a_warning() -> None:
     assert one(r, "order").row == 2
     d = one(plan_text("maingloss,framestart,frameend\nINDEX,2,3\n<HOLD>,0,1\n"), "hold-first")
     assert (d.row, d.column) == (2, "maingloss")
+    d = one(plan_text("maingloss,framestart,frameend,ndomarm\nINDEX,2,3,\nNICHT,0,1,<HOLD>\n"), "hold-first")
+    assert (d.row, d.column) == (2, "ndomarm")
 
 
 def test_absolute_with_ignore_gloss_duration_uses_recorded_lengths() -> None:

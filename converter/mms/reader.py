@@ -228,7 +228,7 @@ def _map_header(header: list[str], data: np.ndarray, out: _Collector, hl: int) -
     for j in unknown:
         near = difflib.get_close_matches(cols.canonical(header[j]), cols.ALL_COLUMNS, n=1, cutoff=0.75)
         out.add(warning("unknown-column", f"unknown column {header[j]!r} is ignored", line=hl,
-                        column=None, value=header[j],
+                        column=header[j], value=header[j],
                         hint=f"did you mean {near[0]}?" if near else "see docs/mms-format.md"))
     if "maingloss" not in col_of:
         out.add(error("missing-maingloss", "the header has no maingloss column", line=hl,

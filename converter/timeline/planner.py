@@ -346,6 +346,11 @@ class _Planner:
             self.err(first, "maingloss", "hold-first", "<HOLD> is the first row in time: there is no "
                      "previous pose to hold", first.maingloss, "start with a sign")
             ok = False
+        for side in ("domarm", "ndomarm"):
+            if first is not self.rows[0] and is_hold(getattr(first, side)):
+                self.err(first, side, "hold-first", f"<HOLD> in {side} on the first row in time: the arm "
+                         "has no previous pose", getattr(first, side), f"leave {side} empty in that row")
+                ok = False
         for a, b in zip(order[:-1].tolist(), order[1:].tolist(), strict=True):
             if starts[b] < ends[a] - 1e-9:
                 rb, ra = self.rows[b], self.rows[a]
