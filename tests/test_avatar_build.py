@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import struct
 import subprocess
 import zipfile
@@ -33,15 +34,24 @@ def wheel():
         yield z
 
 
-def _float_views(gltf) -> set[int]:
-    views = set()
-    for acc in gltf.accessors:
-        if acc.componentType == 5126:  # FLOAT
-            if acc.bufferView is not None:
-                views.add(acc.bufferView)
-            if acc.sparse is not None:
-                views.add(acc.sparse.values.bufferView)
-    return views
+def _glb_chunks(data: bytes) -> tuple[dict, bytes]:
+    """The JSON and BIN chunks of a GLB."""
+    length, kind = struct.unpack_from("<I4s", data, 12)
+    assert kind == b"JSON"
+    doc = json.loads(data[20:20 + length])
+    bin_length, bin_kind = struct.unpack_from("<I4s", data, 20 + length)
+    assert bin_kind == b"BIN\0"
+    return doc, data[28 + length: 28 + length + bin_length]
+
+
+def _close(x, y) -> bool:
+    if isinstance(x, dict) and isinstance(y, dict):
+        return x.keys() == y.keys() and all(_close(x[k], y[k]) for k in x)
+    if isinstance(x, list) and isinstance(y, list):
+        return len(x) == len(y) and all(_close(u, v) for u, v in zip(x, y, strict=True))
+    if isinstance(x, float) or isinstance(y, float):
+        return abs(x - y) <= 1e-6
+    return x == y
 
 
 def _same_up_to_float_rounding(built: bytes, committed: bytes) -> bool:
@@ -50,27 +60,17 @@ def _same_up_to_float_rounding(built: bytes, committed: bytes) -> bool:
     numpy's reductions may round differently on another CPU; that must not fail the test, but a
     different structure, count or value would.
     """
-    import json
-
-    import pygltflib as gl
-
-    a, b = (gl.GLTF2.load_from_bytes(x) for x in (built, committed))
-
-    def close(x, y) -> bool:
-        if isinstance(x, dict) and isinstance(y, dict):
-            return x.keys() == y.keys() and all(close(x[k], y[k]) for k in x)
-        if isinstance(x, list) and isinstance(y, list):
-            return len(x) == len(y) and all(close(u, v) for u, v in zip(x, y, strict=True))
-        if isinstance(x, float) or isinstance(y, float):
-            return abs(x - y) <= 1e-6
-        return x == y
-
-    if not close(json.loads(a.to_json()), json.loads(b.to_json())):
+    (doc_a, blob_a), (doc_b, blob_b) = _glb_chunks(built), _glb_chunks(committed)
+    if not _close(doc_a, doc_b) or len(blob_a) != len(blob_b):
         return False
-    blob_a, blob_b = a.binary_blob(), b.binary_blob()
-    floats = _float_views(a)
-    for i, view in enumerate(a.bufferViews):
-        lo, hi = view.byteOffset, view.byteOffset + view.byteLength
+    floats = set()
+    for acc in doc_a["accessors"]:
+        if acc["componentType"] == 5126:  # FLOAT
+            floats.add(acc.get("bufferView"))
+            floats.add(acc.get("sparse", {}).get("values", {}).get("bufferView"))
+    for i, view in enumerate(doc_a["bufferViews"]):
+        lo = view.get("byteOffset", 0)
+        hi = lo + view["byteLength"]
         if i in floats:
             fa, fb = (np.frombuffer(x[lo:hi], np.float32) for x in (blob_a, blob_b))
             if not np.allclose(fa, fb, rtol=0, atol=1e-6):
@@ -80,10 +80,13 @@ def _same_up_to_float_rounding(built: bytes, committed: bytes) -> bool:
     return True
 
 
-def test_builder_reproduces_the_committed_glb(wheel):
-    from converter.avatar.build import build_avatar
+def test_cli_build_reproduces_the_committed_glb(wheel, tmp_path, capsys):
+    from mms_player.cli import main
 
-    built, committed = build_avatar(wheel), avatar_path().read_bytes()
+    out = tmp_path / "a.glb"
+    assert main(["avatar", "build", "-o", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    built, committed = out.read_bytes(), avatar_path().read_bytes()
     # Byte-for-byte on the machine that built it; up to float rounding anywhere else.
     assert built == committed or _same_up_to_float_rounding(built, committed)
 
@@ -94,15 +97,6 @@ def test_reproduction_check_notices_a_changed_value():
     tweaked = bytearray(committed)
     tweaked[-8:-4] = np.float32(123.0).tobytes()  # the last float of the blob: a sparse value
     assert not _same_up_to_float_rounding(bytes(tweaked), committed)
-
-
-def test_cli_build_writes_the_same_file(wheel, tmp_path, capsys):
-    from mms_player.cli import main
-
-    out = tmp_path / "a.glb"
-    assert main(["avatar", "build", "-o", str(out)]) == 0
-    assert out.read_bytes() == avatar_path().read_bytes()
-    assert "wrote" in capsys.readouterr().out
 
 
 def _inside(points: np.ndarray, tris: np.ndarray) -> np.ndarray:
@@ -130,8 +124,6 @@ def _inside(points: np.ndarray, tris: np.ndarray) -> np.ndarray:
 
 
 def test_joints_sit_inside_the_body_mesh(wheel):
-    import json
-
     mesh = read_obj(wheel.read(f"{DATA}/3dobjs/base.obj").decode())
     rig = json.loads(wheel.read(f"{DATA}/rigs/standard/rig.game_engine.json"))
     _, shift = skeleton_from_mpfb_rig(rig)
