@@ -7,6 +7,7 @@ from pathlib import Path
 from ...skeleton import Skeleton
 from ..load import DEMO_DICTIONARY
 from ..store import ClipRecord, write_dictionary
+from .checks import clip_problems
 from .compile import FPS, Rig, compile_sign
 from .handshapes import SW_REF
 from .signs import all_signs
@@ -31,16 +32,22 @@ META = {
 
 
 def build_clips(skeleton: Skeleton) -> list[ClipRecord]:
+    """Every demo sign compiled on `skeleton`; ValueError naming the signs that fail the checks."""
     rig = Rig(skeleton)
-    out = []
-    for sign in all_signs():
+    signs = all_signs()
+    rest = compile_sign(next(s for s in signs if s.gloss.cls == "gest"), rig, FPS)
+    out, problems = [], []
+    for sign in signs:
         motion = compile_sign(sign, rig, FPS)
+        problems += [f"{sign.gloss}: {p}" for p in clip_problems(motion, rest)]
         keyed = [k.t for k in sign.keys] + [k.t + k.hold for k in sign.keys]
         stroke = [round(min(keyed), 4), round(max(keyed), 4)] if keyed else [0.0, 0.0]
         out.append(ClipRecord(
             gloss=sign.gloss, motion=motion, source=sign.source, licence=META["licence"],
             description=sign.description, extra={"stroke": stroke, **dict(sign.extra)},
         ))
+    if problems:
+        raise ValueError("demo signs fail the clip checks:\n  " + "\n  ".join(problems))
     return out
 
 

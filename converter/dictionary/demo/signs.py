@@ -156,13 +156,13 @@ def lexical() -> list[Sign]:
                     (Key(0.3, dom=p), Key(0.45, dom=p.moved(dx=-5.0), hold=0.1)),
                     "INDEX: the index finger points forward into signing space"))
     # NICHT: upright index wagged from side to side, head shake, lowered brows.
-    up = Hand((-28.0, 3.0, -9.0), "up", "forward", "index")
+    up = Hand((-28.0, 3.0, -9.0), (-0.3, 1.0, 0.0), "forward+in", "index")
     brows = {"browDownLeft": 0.7, "browDownRight": 0.7, "mouthFrownLeft": 0.25, "mouthFrownRight": 0.25}
     out.append(Sign(GlossRef("signs", "NICHT"), 1.0, (
         Key(0.25, dom=up, face=brows, head=(0.0, 0.0, 0.0)),
-        Key(0.38, dom=up.moved(dz=5.0, fingers="up+in"), head=(14.0, 0.0, 0.0)),
-        Key(0.52, dom=up.moved(dz=-5.0, fingers="up+out"), head=(-14.0, 0.0, 0.0)),
-        Key(0.66, dom=up.moved(dz=4.0, fingers="up+in"), head=(12.0, 0.0, 0.0)),
+        Key(0.38, dom=up.moved(dz=5.0, fingers=(-0.3, 1.0, 0.3)), head=(14.0, 0.0, 0.0)),
+        Key(0.52, dom=up.moved(dz=-5.0, fingers=(-0.3, 1.0, -0.3)), head=(-14.0, 0.0, 0.0)),
+        Key(0.66, dom=up.moved(dz=4.0, fingers=(-0.3, 1.0, 0.25)), head=(12.0, 0.0, 0.0)),
         Key(0.78, dom=up, head=(0.0, 0.0, 0.0)),
     ), "NICHT: upright index wagged side to side, with a head shake and lowered brows"))
     # ZUG: both fists turn forward circles, half a turn apart, like the wheels of a train.
@@ -187,8 +187,8 @@ def lexical() -> list[Sign]:
         Key(0.3, dom=lo, ndom=lo.mirrored()), Key(0.7, dom=hi, ndom=hi.mirrored(), hold=0.08),
     ), "KOELN: both index fingers rise side by side from the chest to above the head (the spires)"))
     # KOMMEN(-von-hinten): a flat hand beside the shoulder comes forward to the chest.
-    behind = Hand((-4.0, 18.0, -30.0), "up+back", "forward+in", "flat")
-    front = Hand((-30.0, 0.0, -10.0), "forward+up", "back+up", "flat",
+    behind = Hand((-4.0, 18.0, -30.0), "up", "in+forward", "flat")
+    front = Hand((-30.0, 0.0, -10.0), "forward+up", "in+up", "flat",
                  via=((-16.0, 14.0, -24.0),))
     out.append(Sign(GlossRef("signs", "KOMMEN(-von-hinten)"), 1.1, (
         Key(0.3, dom=behind), Key(0.72, dom=front, hold=0.08),
