@@ -49,7 +49,8 @@ def hidden_triangles(
     """Mask over `inner` triangles that lie under the `outer` surface (e.g. skin under a suit).
 
     A vertex is hidden when the nearest outer vertex is within `max_gap`, the vertex is behind it
-    (against the outer normal), and the outer surface's open edges are farther than `margin`, so skin
+    (against the outer normal; up to a quarter gap in front still counts, as such skin would poke
+    through), and the outer surface's open edges are farther than `margin`, so skin
     stays where the suit ends (wrists, neck, ankles) and no gap opens there. A triangle is hidden when
     all three of its vertices are; drawing hidden skin would only poke through the suit when skinned.
     """
