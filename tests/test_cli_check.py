@@ -109,3 +109,12 @@ def test_with_the_reference_dictionary(shared_dir: Path, capsys) -> None:
 def test_default_dictionary_is_the_demo(capsys) -> None:
     assert main(["check", str(EXAMPLES / "relative-timing.mms.csv")]) == 0
     assert capsys.readouterr().out.splitlines()[-1].startswith("OK: 9 rows")
+
+
+def test_fingerspell_unknown_flag(lexicon, tmp_path, capsys) -> None:
+    path = write(tmp_path, "maingloss\nABBA\n")
+    assert main(["check", path]) == 2
+    capsys.readouterr()
+    assert main(["check", path, "--fingerspell-unknown"]) == 0
+    out = capsys.readouterr().out
+    assert "fingerspelled (fa:A fa:B fa:B fa:A)" in out and out.splitlines()[-1].startswith("OK: 1 rows")

@@ -298,3 +298,17 @@ def test_json_shape() -> None:
     assert [(e["gloss"], e["class"], e["hold"]) for e in ok["rows"]] == [("INDEX", "signs", False),
                                                                           ("<HOLD>", None, True)]
     json.dumps(ok)
+
+
+def test_fingerspelling_fallback_for_unknown_glosses() -> None:
+    r = plan_text("maingloss,duration\nABBA,100%\nINDEX,0.8\n", unknown="fingerspell")
+    assert r.ok
+    spelled = [p for p in r.plan.rows if p.row == 1]
+    assert [str(p.gloss) for p in spelled] == ["fa:A", "fa:B", "fa:B", "fa:A"]
+    assert [p.speed for p in spelled] == pytest.approx([1.0] * 4)
+    d = one(r, "fingerspelled")
+    assert (d.severity, d.row, d.column, d.value) == ("warning", 1, "maingloss", "ABBA")
+    # a letter the dictionary lacks: still the unknown-gloss error, with its nearest glosses
+    bad = plan_text("maingloss\nXYZ\n", unknown="fingerspell")
+    assert one(bad, "unknown-gloss").value == "XYZ"
+    assert one(plan_text("maingloss\nINDEX\n", unknown="guess"), "bad-option").value == "guess"

@@ -17,6 +17,7 @@ from ..mms.diagnostics import Diagnostic, error, errors_of, warning, warnings_of
 from ..mms.table import MmsRow, MmsTable, is_hold
 from .lexicon import nearest_glosses
 from .plan import INFLECTION_GROUPS, ArmOverride, Plan, PlannedRow
+from .spelling import spell
 
 MODES = ("auto", "relative", "absolute")
 DEFAULT_TRANSITION = 0.2  # seconds, for an empty `transition` cell
@@ -31,6 +32,7 @@ class PlanOptions:
     without_inflection: bool = False  # drop every inflection
     fps: float = 60.0  # the grid tolerances are expressed in (one frame)
     max_speed: float = MAX_SPEED
+    unknown: str = "error"  # unknown glosses: "error", or "fingerspell" (spelled with fa:/num:, warned)
 
 
 @dataclass(frozen=True)
@@ -93,6 +95,7 @@ def plan_rows_dict(plan: Plan) -> list[dict[str, object]]:
 class _Resolved:
     parts: list[GlossRef]  # one for a plain gloss, several for a compound, none for a hold
     nominals: list[float | None]  # seconds per part
+    spelled: bool = False  # the fingerspelling fallback for an unknown gloss
 
     @property
     def nominal(self) -> float | None:
@@ -132,12 +135,26 @@ class _Planner:
             res = self._cache[key]
             if res is None:
                 self._unknown(r, text, column)
+            elif res.spelled:
+                self._spelled(r, text, column, res)
             return res
         res = self._resolve(text, compounds)
+        if res is None and compounds and self.opt.unknown == "fingerspell" and self.lexicon is not None:
+            letters = spell(GlossRef.parse(text).name, self.lexicon)
+            if letters:
+                noms = [self.lexicon.nominal(x) for x in letters]
+                res = _Resolved(letters, [n.duration for n in noms if n is not None], spelled=True)
         self._cache[key] = res
         if res is None:
             self._unknown(r, text, column)
+        elif res.spelled:
+            self._spelled(r, text, column, res)
         return res
+
+    def _spelled(self, r: MmsRow, text: str, column: str, res: _Resolved) -> None:
+        self.warn(r, column, "fingerspelled", f"the dictionary has no gloss {text!r}: it is fingerspelled "
+                  f"({' '.join(str(x) for x in res.parts)})", text,
+                  "add the sign to the dictionary, or write the letters as a compound (fa:A-B)")
 
     def _resolve(self, text: str, compounds: bool) -> _Resolved | None:
         g = GlossRef.parse(text)
@@ -170,6 +187,10 @@ class _Planner:
 
     # -- timing ------------------------------------------------------------------------------
     def mode(self) -> str | None:
+        if self.opt.unknown not in ("error", "fingerspell"):
+            self.err(None, None, "bad-option", f"unknown fallback {self.opt.unknown!r} for unknown glosses",
+                     self.opt.unknown, "use error or fingerspell")
+            return None
         if self.opt.mode not in MODES:
             self.err(None, None, "bad-option", f"unknown timing mode {self.opt.mode!r}", self.opt.mode,
                      "use auto, relative or absolute")

@@ -32,6 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--ignore-gloss-duration", action="store_true",
                    help="play every sign at its recorded length (as 100%%)")
     p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
+    p.add_argument("--fingerspell-unknown", action="store_true",
+                   help="spell glosses the dictionary lacks with the finger alphabet (a warning)")
     p.add_argument("--json", action="store_true", help="print the plan and diagnostics as JSON")
     p.set_defaults(func=run, mode="auto")
 
@@ -64,7 +66,8 @@ def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
         result = PlanResult(None, [problem], [], None)
     else:
         options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
-                              without_inflection=args.without_inflection)
+                              without_inflection=args.without_inflection,
+                              unknown="fingerspell" if args.fingerspell_unknown else "error")
         result = check(args.file, lexicon, options)
     if args.json:
         json.dump(result.to_dict(), out, indent=1, ensure_ascii=False)
