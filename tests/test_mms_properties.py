@@ -106,3 +106,24 @@ def test_valid_relative_tables_always_plan_in_order(rows) -> None:
     assert all(b.start >= a.end - 1e-9 for a, b in zip(planned[:-1], planned[1:], strict=True))
     assert result.plan.duration == max(p.span[1] if p.span else p.end for p in planned)
     assert sorted({p.row for p in planned}) == list(range(1, len(rows) + 1))
+
+
+@SETTINGS
+@given(rows=st.lists(st.tuples(st.sampled_from(["INDEX", "NICHT", "fa:A", "num:1-5"]), st.floats(0, 5),
+                               st.floats(0.05, 5)), min_size=1, max_size=15),
+       sep=st.sampled_from([",", ";"]))
+def test_valid_absolute_tables_keep_their_times(rows, sep) -> None:
+    t, lines, expected = 0.0, [], []
+    for gloss, gap, length in rows:
+        start, end = t + gap, t + gap + length
+        cells = [gloss, repr(start), repr(end)]
+        lines.append(sep.join(c.replace(".", ",") if sep == ";" else c for c in cells))
+        expected.append((start, end))
+        t = end
+    result = check(sep.join(["maingloss", "framestart", "frameend"]) + "\n" + "\n".join(lines), LEXICON)
+    assert_well_formed(result)
+    assert result.ok and result.mode == "absolute", [str(d) for d in result.errors]
+    got = {}
+    for p in result.plan.rows:
+        got[p.row] = p.span or (p.start, p.end)
+    assert [got[k] for k in sorted(got)] == expected
