@@ -12,6 +12,7 @@ Routes: "webcodecs" encodes inside the page (VideoEncoder + mediabunny MP4 muxer
 from __future__ import annotations
 
 import base64
+import queue
 import shutil
 import subprocess
 import threading
@@ -157,22 +158,43 @@ def ffmpeg_command(request: RenderRequest, out: Path) -> list[str]:
 
 
 def _encode_with_ffmpeg(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
+    """PNG batches from the page; a writer thread feeds ffmpeg while the page draws the next batch."""
     proc = subprocess.Popen(ffmpeg_command(request, out), stdin=subprocess.PIPE,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    batches: queue.Queue[list[str] | None] = queue.Queue(maxsize=2)
+    failure: list[BaseException] = []
+
+    def feed() -> None:
+        try:
+            while (batch := batches.get()) is not None:
+                for png in batch:
+                    proc.stdin.write(base64.b64decode(png))
+            proc.stdin.close()
+        except BaseException as exc:  # noqa: BLE001 - reported on the job's thread
+            failure.append(exc)
+            while batches.get() is not None:  # drain so the producer never blocks
+                pass
+
+    writer = threading.Thread(target=feed, name="mms-ffmpeg-feed", daemon=True)
+    writer.start()
     try:
         for start in range(0, frames, PNG_BATCH):
             count = min(PNG_BATCH, frames - start)
-            pngs = page.evaluate("([s, n, f]) => window.mmsExport.pngFrames(s, n, f)",
-                                 [start, count, request.fps])
-            for png in pngs:
-                proc.stdin.write(base64.b64decode(png))
+            batches.put(page.evaluate("([s, n, f]) => window.mmsExport.pngFrames(s, n, f)",
+                                      [start, count, request.fps]))
+            if failure:
+                break
             if not progress(start + count, frames):
                 raise CancelledError("cancelled")
-        proc.stdin.close()
+        batches.put(None)
+        writer.join()
         err = proc.stderr.read().decode("utf-8", "replace")
-        if proc.wait() != 0:
-            raise RenderError(f"ffmpeg failed: {err.strip()[:300]}")
+        if failure or proc.wait() != 0:
+            raise RenderError(f"ffmpeg failed: {err.strip()[:300] or failure[0]}")
     finally:
+        if writer.is_alive():
+            batches.put(None)
+            writer.join(timeout=5)
         if proc.poll() is None:
             proc.kill()
             proc.wait()

@@ -1,6 +1,6 @@
 // Installs window.mmsExport on a render page: `import { install } from '/export/install.js'`
 // after the page has set window.mmsRender. The driver (server/video/) calls these functions.
-import { base64Slice, exportMp4, pngFrame } from './mms-export.js';
+import { base64Slice, exportMp4, pngFrames } from './mms-export.js';
 
 export function install(Mb, render = window.mmsRender) {
   let last = null;
@@ -13,11 +13,7 @@ export function install(Mb, render = window.mmsRender) {
     },
     chunk(start, length) { return base64Slice(last, start, length); },
     release() { last = null; },
-    async pngFrames(start, count, fps) {
-      const out = [];
-      for (let k = start; k < start + count; k++) out.push(await pngFrame(render, k / fps));
-      return out;
-    },
+    pngFrames(start, count, fps) { return pngFrames(render, start, count, fps); },
   };
   return window.mmsExport;
 }

@@ -63,11 +63,26 @@ export function base64Slice(bytes, start, length) {
   return btoa(s);
 }
 
-/** PNG of the render canvas at time t, as base64 (the ffmpeg route's frame grab). */
-export async function pngFrame(render, t) {
-  await render.seek(t);
-  const blob = await new Promise((resolve, reject) => render.canvas.toBlob(
+/** A PNG of the canvas as it is now: toBlob copies the pixels at once and encodes off the main thread. */
+function snapshotPng(canvas) {
+  return new Promise((resolve, reject) => canvas.toBlob(
     (b) => (b ? resolve(b) : reject(new Error('canvas.toBlob failed'))), 'image/png'));
-  const bytes = new Uint8Array(await blob.arrayBuffer());
-  return base64Slice(bytes, 0, bytes.length);
+}
+
+/**
+ * PNGs (base64) of frames start..start+count-1 (the ffmpeg route's frame grab). Encoding frame k
+ * overlaps with drawing frame k+1.
+ */
+export async function pngFrames(render, start, count, fps) {
+  const pending = [];
+  for (let k = start; k < start + count; k++) {
+    await render.seek(k / fps);
+    pending.push(snapshotPng(render.canvas));
+  }
+  const out = [];
+  for (const blob of await Promise.all(pending)) {
+    const bytes = new Uint8Array(await blob.arrayBuffer());
+    out.push(base64Slice(bytes, 0, bytes.length));
+  }
+  return out;
 }
