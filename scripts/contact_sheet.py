@@ -1,7 +1,7 @@
 """Render a contact sheet of dictionary handshapes on the avatar, through the viewer page (web/viewer/).
 
     .venv/bin/python scripts/contact_sheet.py [-o docs/img/finger-alphabet.png] [--dictionary DIR]
-        [--glosses fa:A,fa:B,...] [--columns 8] [--cell 200] [--azimuth 0] [--elevation 8] [--full]
+        [--glosses fa:A,fa:B,...] [--columns 8] [--cell 200] [--azimuth -30] [--elevation 10] [--full]
 
 Each cell poses the avatar in the gloss's mid-stroke frame (the middle of its key poses, index.json
 `extra.stroke`) and frames the right hand (or, with --full, the upper body). Default: the DGS finger
@@ -84,7 +84,8 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
                 "<style>body{margin:0;background:#fff;font:600 15px system-ui,sans-serif}"
                 f"main{{display:grid;grid-template-columns:repeat({columns},{cell}px);gap:4px;padding:6px}}"
                 "figure{margin:0;position:relative}img{display:block;width:100%}"
-                "figcaption{position:absolute;left:6px;top:4px;color:#222}"
+                "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
+                "padding:1px 5px;border-radius:3px}"
                 "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
                 f"<main>{cells}</main><p>Demo dictionary (synthetic, not validated by signers): "
                 "mid-stroke frame of each gloss on the default avatar.</p>"
@@ -107,8 +108,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--glosses", default=None, help="comma-separated glosses (default: the finger alphabet)")
     ap.add_argument("--columns", type=int, default=8)
     ap.add_argument("--cell", type=int, default=200, help="cell size in pixels")
-    ap.add_argument("--azimuth", type=float, default=0.0, help="degrees; 0 = from the front")
-    ap.add_argument("--elevation", type=float, default=8.0)
+    ap.add_argument("--azimuth", type=float, default=-30.0,
+                    help="degrees; 0 = from the front, negative = from the signer's right")
+    ap.add_argument("--elevation", type=float, default=10.0)
     ap.add_argument("--full", action="store_true", help="frame the upper body instead of the hand")
     args = ap.parse_args(argv)
     d = load_dictionary(args.dictionary)

@@ -28,7 +28,7 @@ FIST: Curl = (88.0, 100.0, 55.0)
 HOOK: Curl = (15.0, 95.0, 65.0)  # X: knuckle up, finger hooked
 BENT: Curl = (80.0, 8.0, 5.0)  # flat finger bent at the knuckle
 CLAW: Curl = (25.0, 100.0, 70.0)  # E: tips curled down onto the thumb
-CUP: Curl = (35.0, 45.0, 25.0)  # C
+CUP: Curl = (30.0, 35.0, 30.0)  # C
 ROUND: Curl = (55.0, 60.0, 35.0)  # O: tips meet the thumb
 DRAPE: Curl = (70.0, 45.0, 20.0)  # M, N: fingers draped over the thumb
 
