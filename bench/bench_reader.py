@@ -5,6 +5,7 @@ Goal: < 0.5 s. Prints the figures; run with `.venv/bin/python bench/bench_reader
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -49,12 +50,15 @@ def main() -> None:
     rows = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000
     text = make_mms(rows)
     runs = []
+    cpu = []
     for _ in range(5):
+        c0 = time.process_time()
         t0 = time.perf_counter()
         table = read_mms(text)
         t1 = time.perf_counter()
         result = plan_mms(table, LEXICON, PlanOptions())
         t2 = time.perf_counter()
+        cpu.append(time.process_time() - c0)
         runs.append((t1 - t0, t2 - t1, t2 - t0))
     assert result.ok, [str(d) for d in result.errors[:5]]
     t0 = time.perf_counter()
@@ -62,11 +66,13 @@ def main() -> None:
     one_call = time.perf_counter() - t0
     read_s, plan_s, total = (min(r[k] for r in runs) for k in range(3))
     median = float(np.median([r[2] for r in runs]))
+    if os.getloadavg()[0] > (os.cpu_count() or 1):
+        print(f"note: load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores: wall times inflated")
     print(f"MMS of {rows} rows x {len(ALL_COLUMNS)} columns ({len(text) / 1e6:.1f} MB), "
           f"{len(result.plan.rows)} planned rows, {result.plan.duration:.0f} s of signing")
     print(f"read {read_s * 1000:.0f} ms + plan {plan_s * 1000:.0f} ms = {total * 1000:.0f} ms (best of 5); "
           f"median {median * 1000:.0f} ms; first run {runs[0][2] * 1000:.0f} ms; "
-          f"check(bytes) {one_call * 1000:.0f} ms; goal < 500 ms: "
+          f"check(bytes) {one_call * 1000:.0f} ms; CPU {min(cpu) * 1000:.0f} ms; goal < 500 ms: "
           f"{'OK' if total < 0.5 else 'MISSED'}")
 
 
