@@ -18,10 +18,21 @@ _TRUE = {"1", "true", "yes", "on", ""}
 _FALSE = {"0", "false", "no", "off"}
 
 
+def _is_form(request: Request) -> bool:
+    """A real form: multipart, or url-encoded carrying a `file`/`mms` field. (Clients such as urllib and
+    `curl -d` label a raw CSV body as url-encoded; that body is the MMS itself.)"""
+    ctype = (request.mimetype or "").lower()
+    if ctype == "multipart/form-data":
+        return True
+    if ctype == "application/x-www-form-urlencoded":
+        request.get_data(cache=True)  # keep the raw body: the form is parsed from the cached copy
+        return MMS_FIELD in request.form or "mms" in request.form
+    return False
+
+
 def mms_bytes(request: Request) -> bytes:
     """The MMS of the request: multipart/form field `file` (or `mms`), else the raw body."""
-    ctype = (request.mimetype or "").lower()
-    if ctype in ("multipart/form-data", "application/x-www-form-urlencoded"):
+    if _is_form(request):
         upload = request.files.get(MMS_FIELD)
         if upload is not None:
             data = upload.read()
@@ -32,7 +43,7 @@ def mms_bytes(request: Request) -> bytes:
                                code="missing-file", field=MMS_FIELD,
                                hint="multipart/form-data with a part named 'file', or the CSV as the body")
     else:
-        data = request.get_data(cache=False)
+        data = request.get_data(cache=True)
     if not data.strip():
         raise ApiError.one(400, "the MMS is empty", code="empty", field=MMS_FIELD,
                            hint="send the CSV text (header line, then one line per sign)")
@@ -116,7 +127,7 @@ class Options:
 def options_of(request: Request) -> Options:
     """Query parameters, with form fields (multipart uploads) filling in what the query lacks."""
     values: dict[str, str] = {}
-    if (request.mimetype or "").lower() in ("multipart/form-data", "application/x-www-form-urlencoded"):
+    if _is_form(request):
         values.update({k: v for k, v in request.form.items() if k not in (MMS_FIELD, "mms")})
     values.update(request.args.items())
     return Options(values)

@@ -304,3 +304,11 @@ def test_config_from_environment_and_unknown_keys():
     assert (cfg.max_rows, cfg.max_fps, cfg.video_workers) == (7, 30.0, 3)
     with pytest.raises(ValueError, match="unknown server config"):
         ServerConfig.from_sources({"max_rowz": 7}, environ={})
+
+
+def test_raw_csv_labelled_as_urlencoded_is_the_mms(client):
+    """curl -d and urllib label a raw body as a form; it is still the MMS."""
+    resp = client.post("/api/check", data=SMALL_MMS, content_type="application/x-www-form-urlencoded")
+    assert resp.status_code == 200 and len(resp.get_json()["rows"]) == 2
+    form = client.post("/api/check?mode=relative", data={"file": SMALL_MMS.decode()})
+    assert form.status_code == 200 and len(form.get_json()["rows"]) == 2

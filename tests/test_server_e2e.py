@@ -1,0 +1,100 @@
+"""The real server (werkzeug on a free port, in a thread): pages and assets, concurrent realisations,
+and an MP4 of an upstream example rendered by the real render page (web/dist), followed over SSE."""
+
+from __future__ import annotations
+
+import json
+import threading
+import urllib.error
+import urllib.request
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+from pages.video_media import ffprobe, frame_hashes
+from test_web_support import build_web
+
+from server import close_app, create_app
+
+pytestmark = pytest.mark.e2e
+
+
+@pytest.fixture(scope="module")
+def base_url(tmp_path_factory):
+    from werkzeug.serving import make_server
+
+    build_web()
+    app = create_app({"work_dir": str(tmp_path_factory.mktemp("video"))})
+    httpd = make_server("127.0.0.1", 0, app, threaded=True)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_port}"
+    httpd.shutdown()
+    close_app(app)
+
+
+def fetch(url: str, data: bytes | None = None, method: str | None = None, headers: dict | None = None):
+    req = urllib.request.Request(url, data=data, method=method, headers=headers or {})
+    try:
+        with urllib.request.urlopen(req, timeout=120) as resp:
+            return resp.status, dict(resp.headers), resp.read()
+    except urllib.error.HTTPError as err:
+        return err.code, dict(err.headers), err.read()
+
+
+def test_pages_and_assets_with_cors(base_url):
+    for path, marker in [("/", b"<html"), ("/render.html", b"<canvas"), ("/mms-player.js", b""),
+                         ("/assets/avatar.glb", b"glTF")]:
+        status, headers, body = fetch(base_url + path, headers={"Origin": "https://elsewhere.example"})
+        assert status == 200, path
+        assert marker.lower() in body[:4000].lower(), path
+        assert headers.get("Access-Control-Allow-Origin") == "*", path
+
+
+def test_eight_parallel_realisations_all_succeed(base_url, shared_dir):
+    data = (shared_dir / "mms-examples" / "TorsoRot-INDEX-X7.mms.csv").read_bytes()
+    url = f"{base_url}/api/realize?format=glb"
+    with ThreadPoolExecutor(8) as pool:
+        answers = list(pool.map(lambda _: fetch(url, data, "POST", {"Content-Type": "text/csv"}), range(8)))
+    assert [a[0] for a in answers] == [200] * 8
+    assert len({a[2] for a in answers}) == 1 and answers[0][2][:4] == b"glTF"
+
+
+def test_bad_request_over_http(base_url):
+    status, headers, body = fetch(f"{base_url}/api/realize", b"maingloss,duration\nINDEX,-3\n", "POST")
+    assert status == 400 and headers["Content-Type"].startswith("application/json")
+    error = json.loads(body)["errors"][0]
+    assert (error["row"], error["column"]) == (1, "duration")
+
+
+def test_mp4_of_an_upstream_example_on_the_real_page(base_url, shared_dir, tmp_path):
+    data = (shared_dir / "mms-examples" / "HandRot-INDEX-X5.mms.csv").read_bytes()
+    _, _, plan = fetch(f"{base_url}/api/check", data, "POST")
+    duration = json.loads(plan)["duration"]
+    query = "res-x=320&res-y=568&render-size-pct=50&fps=10&subtitles=1"
+    status, headers, body = fetch(f"{base_url}/api/video?{query}", data, "POST", {"Content-Type": "text/csv"})
+    assert status == 202, body
+    job = json.loads(body)
+    events = []
+    with urllib.request.urlopen(f"{base_url}/api/video/{job['id']}/events", timeout=300) as stream:
+        kind = None
+        for raw in stream:
+            line = raw.decode().rstrip("\n")
+            if line.startswith("event: "):
+                kind = line[7:]
+            elif line.startswith("data: "):
+                events.append((kind, json.loads(line[6:])))
+                if kind in ("done", "failed", "cancelled"):
+                    break
+    assert events[-1][0] == "done", events[-1]
+    status, headers, mp4 = fetch(f"{base_url}/api/video/{job['id']}/file")
+    assert status == 200 and headers["Content-Type"] == "video/mp4"
+    path = tmp_path / "example.mp4"
+    path.write_bytes(mp4)
+    info = ffprobe(path)
+    assert info["codec"] == "h264" and (info["width"], info["height"]) == (160, 284)
+    assert info["fps"] == pytest.approx(10.0)
+    assert abs(info["duration"] - duration) <= 1 / 10 + 1e-6
+    hashes = frame_hashes(path, 160, 284)
+    assert len(set(hashes)) > len(hashes) // 3, "the avatar does not move"
+    status, _, vtt = fetch(f"{base_url}/api/video/{job['id']}/vtt")
+    assert status == 200 and vtt.decode().startswith("WEBVTT") and vtt.decode().count("INDEX") == 5
