@@ -4,8 +4,8 @@
         [--glosses fa:A,fa:B,...] [--columns 8] [--cell 200] [--azimuth -30] [--elevation 10] [--full]
 
 Each cell poses the avatar in the gloss's mid-stroke frame (the middle of its key poses, index.json
-`extra.stroke`) and frames the right hand (or, with --full, the upper body). Default: the DGS finger
-alphabet of the built-in demo dictionary.
+`extra.stroke`), or with --strip N in N frames spread over the clip, and frames the right hand (or,
+with --full, the upper body). Default: the DGS finger alphabet of the built-in demo dictionary.
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ import http.server
 import sys
 import threading
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -37,21 +39,27 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
         pass
 
 
-def mid_stroke_pose(d: Dictionary, gloss: GlossRef) -> tuple[dict[str, list[float]], dict[str, float]]:
-    """Local rotations by joint name and face weights at the middle of the gloss's stroke."""
+def frames_to_show(d: Dictionary, gloss: GlossRef, strip: int) -> list[int]:
+    """The mid-stroke frame (strip 0), or `strip` frames evenly over the whole clip."""
     entry = d.entry(gloss)
     if entry is None:
         raise ValueError(f"gloss {gloss} is not in the dictionary")
+    if strip > 0:
+        return [int(round(x)) for x in np.linspace(0, entry.frames - 1, strip)]
+    start, end = entry.extra.get("stroke", (0.0, entry.duration))
+    return [min(entry.frames - 1, int(round((start + end) / 2 * entry.fps)))]
+
+
+def pose_at(d: Dictionary, gloss: GlossRef, k: int) -> tuple[dict[str, list[float]], dict[str, float]]:
+    """Local rotations by joint name and face weights of frame k of the gloss's clip."""
     clip = d.clip(gloss)
-    start, end = entry.extra.get("stroke", (0.0, clip.duration))
-    k = min(clip.frames - 1, int(round((start + end) / 2 * clip.fps)))
     pose = {n: [float(v) for v in clip.rotations[k, j]] for j, n in enumerate(d.skeleton.names)}
     face = {n: float(w) for n, w in zip(ARKIT_BLENDSHAPES, clip.face[k], strict=True) if w > 0}
     return pose, face
 
 
 def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int, cell: int,
-                 azimuth: float, elevation: float, full: bool) -> Path:
+                 azimuth: float, elevation: float, full: bool, strip: int = 0) -> Path:
     from playwright.sync_api import sync_playwright
 
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(ROOT)))
@@ -65,8 +73,8 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
             page.evaluate("() => viewer.ready")
             page.evaluate("() => { document.getElementById('status').style.display = 'none'; }")
             hand = d.skeleton.roles.get("rightMiddleProximal", "middle_01_r")
-            for g in glosses:
-                pose, face = mid_stroke_pose(d, g)
+            for g, k in [(gl, k) for gl in glosses for k in frames_to_show(d, gl, strip)]:
+                pose, face = pose_at(d, g, k)
                 url = page.evaluate(
                     """([p, f, full, hand, az, el]) => {
                         viewer.reset(); viewer.setPose(p); if (Object.keys(f).length) viewer.setMorphs(f);
@@ -75,7 +83,7 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
                     }""",
                     [pose, face, full, hand, azimuth, elevation],
                 )
-                images.append((str(g), url))
+                images.append((f"{g} @{k}" if strip else str(g), url))
             cells = "".join(
                 f'<figure><img src="{u}"><figcaption>{html.escape(n)}</figcaption></figure>'
                 for n, u in images
@@ -87,8 +95,10 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
                 "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
                 "padding:1px 5px;border-radius:3px}"
                 "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
-                f"<main>{cells}</main><p>Demo dictionary (synthetic, not validated by signers): "
-                "mid-stroke frame of each gloss on the default avatar.</p>"
+                f"<main>{cells}</main><p>{html.escape(d.name)}"
+                f"{' (synthetic, not validated by signers)' if d.meta.get('synthetic') else ''}: "
+                f"{'frames over each clip' if strip else 'mid-stroke frame of each gloss'} "
+                "on the default avatar.</p>"
             )
             rows = -(-len(images) // columns)
             page.set_viewport_size({"width": columns * (cell + 4) + 12, "height": rows * (cell + 4) + 40})
@@ -112,12 +122,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="degrees; 0 = from the front, negative = from the signer's right")
     ap.add_argument("--elevation", type=float, default=10.0)
     ap.add_argument("--full", action="store_true", help="frame the upper body instead of the hand")
+    ap.add_argument("--strip", type=int, default=0, help="show N frames over each clip, not mid-stroke")
     args = ap.parse_args(argv)
     d = load_dictionary(args.dictionary)
     names = args.glosses.split(",") if args.glosses else [f"fa:{x}" for x in LETTERS]
     glosses = [GlossRef.parse(n) for n in names]
     out = render_sheet(args.output, d, glosses, args.columns, args.cell, args.azimuth, args.elevation,
-                       args.full)
+                       args.full, args.strip)
     print(out)
     return 0
 

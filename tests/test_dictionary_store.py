@@ -155,3 +155,15 @@ def test_bvh_folder_goes_to_the_bvh_loader(tmp_path: Path, skeleton: Skeleton) -
     d = load_dictionary(tmp_path)
     assert d.glosses() == [GlossRef("fa", "A")]
     assert d.clip(GlossRef("fa", "A")).frames == 8
+
+
+def test_round_trip_on_a_rig_with_non_identity_rests(tmp_path: Path, skeleton: Skeleton) -> None:
+    rng = np.random.default_rng(3)
+    rests = Rotation.from_rotvec(rng.normal(0, 0.5, (skeleton.joint_count, 3))).as_quat()
+    tilted = Skeleton(skeleton.names, skeleton.parents, skeleton.offsets, rests, skeleton.roles, "tilted")
+    m = _motion(tilted, 9)
+    write_dictionary(tmp_path, tilted, [ClipRecord(GlossRef("fa", "A"), m)], {"name": "t"})
+    back = load_dictionary(tmp_path).clip(GlossRef("fa", "A"))
+    _, p0 = m.world()
+    _, p1 = back.world()
+    assert np.abs(p0 - p1).max() < 1e-4

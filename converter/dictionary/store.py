@@ -230,9 +230,12 @@ def decode_clip(arrays: Mapping[str, np.ndarray], skeleton: Skeleton, fps: float
     known = [(k, skeleton.role_index(r)) for k, r in enumerate(roles) if skeleton.has_role(r)]
     if known:
         src, dst = (np.array(v) for v in zip(*known, strict=True))
-        rest = Rotation.from_quat(np.tile(skeleton.rest_rotations[dst], (T, 1)))
-        rel = Rotation.from_quat((rel_q[:, src] / norms[:, src]).reshape(-1, 4))
-        rot[:, dst] = (rest * rel).as_quat().reshape(T, len(dst), 4)
+        rel = rel_q[:, src] / norms[:, src]
+        if np.allclose(skeleton.rest_rotations[dst], [0.0, 0.0, 0.0, 1.0]):
+            rot[:, dst] = rel  # world-aligned identity rests (the convention): nothing to compose
+        else:
+            rest = Rotation.from_quat(np.tile(skeleton.rest_rotations[dst], (T, 1)))
+            rot[:, dst] = (rest * Rotation.from_quat(rel.reshape(-1, 4))).as_quat().reshape(T, len(dst), 4)
     assert face.shape[1] == len(ARKIT_BLENDSHAPES)
     return Motion(
         skeleton=skeleton,

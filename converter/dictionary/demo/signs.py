@@ -167,8 +167,8 @@ def lexical() -> list[Sign]:
     ), "NICHT: upright index wagged side to side, with a head shake and lowered brows"))
     # ZUG: both fists turn forward circles, half a turn apart, like the wheels of a train.
     keys = []
-    centre = (-26.0, -12.0, -16.0)
-    circle = [(0.0, 5.0), (-5.0, 0.0), (0.0, -5.0), (5.0, 0.0)]  # (dx, dy) around the centre
+    centre = (-30.0, -8.0, -15.0)
+    circle = [(0.0, 7.0), (-7.0, 0.0), (0.0, -7.0), (7.0, 0.0)]  # (dx, dy) around the centre
     for n, t in enumerate((0.3, 0.75, 1.2)):
         def at(k: int, side: int) -> tuple[float, float, float]:
             dx, dy = circle[k % 4]
