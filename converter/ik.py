@@ -78,8 +78,10 @@ def swing(from_dirs: np.ndarray, to_dirs: np.ndarray) -> Rotation:
     s = np.linalg.norm(axis, axis=-1)
     c = np.sum(a * b, axis=-1)
     angle = np.arctan2(s, c)
-    # Antiparallel: any axis perpendicular to a is minimal.
-    axis = np.where((s < 1e-12)[:, None], _any_perp(a), axis / np.maximum(s, 1e-300)[:, None])
+    axis = axis / np.maximum(s, 1e-300)[:, None]
+    flat = s < 1e-12
+    if flat.any():  # (anti)parallel: any axis perpendicular to a is minimal
+        axis[flat] = _any_perp(a[flat])
     return Rotation.from_rotvec(axis * angle[:, None])
 
 
@@ -178,7 +180,10 @@ def solve_two_bone(
     w = np.clip(size / scale, 0.0, 1.0)[:, None]
     w = w * w * (3 - 2 * w)  # smoothstep
     fb = _perp(fallback, axis)
-    fb = np.where((np.linalg.norm(fb, axis=-1) < 1e-6)[:, None], _any_perp(axis), _unit(fb))
+    lost = np.linalg.norm(fb, axis=-1) < 1e-6
+    fb = _unit(fb)
+    if lost.any():  # the fallback itself lies along the arm
+        fb[lost] = _any_perp(axis[lost])
     bend = _unit(w * _unit(across) + (1 - w) * fb)
 
     a = (l1**2 - l2**2 + d**2) / (2 * d)  # along the axis, from the root

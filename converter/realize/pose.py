@@ -6,13 +6,34 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..skeleton import Skeleton
+from .frames import quat_mul, quat_rotate
+
+
+def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
+            levels: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Skeleton.fk in plain numpy quaternion arithmetic (no Rotation objects): realisation runs FK
+    on every inflected row, where the object overhead would dominate. `levels` restricts it to some
+    joints (each level's parents included in the previous ones); the others are left NaN."""
+    T, J = rotations.shape[:2]
+    wq = np.full((T, J, 4), np.nan)
+    wp = np.full((T, J, 3), np.nan)
+    wq[:, 0] = rotations[:, 0]
+    wp[:, 0] = root
+    for idx in (skeleton.levels if levels is None else levels)[1:]:
+        par = skeleton.parents[idx]
+        pq = wq[:, par]
+        wq[:, idx] = quat_mul(pq, rotations[:, idx])
+        wp[:, idx] = wp[:, par] + quat_rotate(pq, np.broadcast_to(skeleton.offsets[idx], pq.shape[:2] + (3,)))
+    return wq, wp
 
 
 class Pose:
     """Frames (n) x joints of one row. Edits set local rotations; world is recomputed lazily."""
 
-    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> None:
+    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
+                 levels: tuple[np.ndarray, ...] | None = None) -> None:
         self.skeleton = skeleton
+        self.levels = levels  # FK only over these joints (by depth); None = all
         self.rotations = np.array(rotations, dtype=float)
         self.root = np.array(root, dtype=float)
         self._world: tuple[np.ndarray, np.ndarray] | None = None
@@ -23,7 +44,7 @@ class Pose:
 
     def world(self) -> tuple[np.ndarray, np.ndarray]:
         if self._world is None:
-            self._world = self.skeleton.fk(self.rotations, self.root)
+            self._world = fast_fk(self.skeleton, self.rotations, self.root, self.levels)
         return self._world
 
     def world_rot(self, j: int) -> Rotation:
@@ -51,6 +72,6 @@ class Pose:
         self._world = None
 
     def copy(self) -> Pose:
-        p = Pose(self.skeleton, self.rotations, self.root)
+        p = Pose(self.skeleton, self.rotations, self.root, self.levels)
         p._world = self._world
         return p

@@ -140,7 +140,7 @@ def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary,
             arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, first, last, fps)
             rot[:, joints] = arm_rot[:, joints]
     if row.inflections:
-        baseline = Pose(dictionary.skeleton, rot, root)
+        baseline = Pose(dictionary.skeleton, rot, root, rig.edit_levels)
         pose = baseline.copy()
         done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
         if done:
@@ -158,8 +158,9 @@ def _record_paths(row, first, fps, baseline, pose, rig, done, paths) -> None:
         hand = rig.arm(side)["Hand"]
         if hand is None:
             continue
-        paths.append(HandPath(row.row, side, times, baseline.position(hand).copy(),
-                              pose.position(hand).copy()))  # after: replaced by the composed motion's
+        before = baseline.position(hand).copy()
+        # "after" comes from the composed (and possibly mirrored) motion in RealizeResult.hand_paths
+        paths.append(HandPath(row.row, side, times, before, before))
 
 
 def _compose(segments: list[_Segment], total: int, J: int, fps: float):

@@ -25,8 +25,13 @@ def resample(clip: Motion, positions: np.ndarray) -> tuple[np.ndarray, np.ndarra
     w = pos - i0
     if F == 1:
         w = np.zeros_like(w)
-    q0, q1 = clip.rotations[i0], clip.rotations[i1]
-    rot = slerp(q0, q1, np.broadcast_to(w[:, None], q0.shape[:2]))
+    # Joints the clip never moves need no interpolation (most of a body, in most signs).
+    moving = np.flatnonzero(np.any(clip.rotations != clip.rotations[:1], axis=(0, 2)))
+    rot = np.empty((len(pos),) + clip.rotations.shape[1:])
+    rot[:] = clip.rotations[0]
+    if len(moving):
+        q0, q1 = clip.rotations[i0][:, moving], clip.rotations[i1][:, moving]
+        rot[:, moving] = slerp(q0, q1, np.broadcast_to(w[:, None], q0.shape[:2]))
     lin = w[:, None]
     root = clip.root_translation[i0] * (1 - lin) + clip.root_translation[i1] * lin
     face = clip.face[i0] * (1 - lin) + clip.face[i1] * lin

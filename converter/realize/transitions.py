@@ -54,10 +54,18 @@ def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> 
     """Rotations (frames, J, 4) strictly between the clip `before` (n, J, 4), ending at frame e, and
     the clip `after`, starting at frame e + frames + 1."""
     t, h, tau = _grid(frames, fps)
+    out = np.empty((frames,) + before.shape[1:])
+    out[:] = before[-1]
     wa, wb = end_velocity(before, fps, False), end_velocity(after, fps, True)
-    a = quat_mul(before[-1][None], quat_exp(wa[None] * carry(t, tau)[:, None, None]))
-    b = quat_mul(after[0][None], quat_exp(-wb[None] * carry(h - t, tau)[:, None, None]))
-    return slerp(a, b, np.broadcast_to(minimum_jerk(t / h)[:, None], a.shape[:2]))
+    # Only joints that move at either end or differ between the ends need a curve.
+    live = np.flatnonzero(np.any(wa != 0, axis=-1) | np.any(wb != 0, axis=-1)
+                          | np.any(before[-1] != after[0], axis=-1))
+    if len(live):
+        qa, qb, wa, wb = before[-1][live], after[0][live], wa[live], wb[live]
+        a = quat_mul(qa[None], quat_exp(wa[None] * carry(t, tau)[:, None, None]))
+        b = quat_mul(qb[None], quat_exp(-wb[None] * carry(h - t, tau)[:, None, None]))
+        out[:, live] = slerp(a, b, np.broadcast_to(minimum_jerk(t / h)[:, None], a.shape[:2]))
+    return out
 
 
 def fill_gap_linear(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> np.ndarray:

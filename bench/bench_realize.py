@@ -1,0 +1,104 @@
+"""Realisation time: the shared reference cases, a 42-row and a 1000-row MMS, in-process and as a whole
+CLI process (`mms-player realize`), with the ratio to upstream's times (reference README).
+
+    .venv/bin/python bench/bench_realize.py [SHARED_DIR]
+
+In-process figures are the best of several runs after one warm-up (clips loaded and cached);
+"plan+realize" includes reading and planning the MMS. Whole-process figures are wall-clock of one
+`mms-player realize FILE -o OUT.glb` (Python start, imports, dictionary, writing the GLB).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from converter.dictionary import load_dictionary  # noqa: E402
+from converter.mms import check  # noqa: E402
+from converter.realize import realize  # noqa: E402
+from converter.timeline.planner import PlanOptions  # noqa: E402
+
+# Upstream's whole-process seconds (reference/upstream/README.md, 2-core VM, no render).
+UPSTREAM_S = {"HandReloc-INDEX-X9": 3.6, "Duration-INDEX-X6": 7.1, "HandRot-INDEX-X14": 7.9,
+              "Numbers-0-19": 48.9, "FingerAlphabet": 119.0}
+
+
+def synthetic_mms(rows: int, glosses: list[str], seed: int = 0) -> str:
+    """An MMS of `rows` rows cycling through `glosses`, some with inflections (relative timing)."""
+    rng = np.random.default_rng(seed)
+    head = ("maingloss,duration,transition,domhandrelocx,domhandrelocy,domhandrelocz,domhandrelocax,"
+            "domhandrelocay,domhandrelocaz,domhandrelocsx,domhandrelocsy,domhandrelocsz,headrotx,headroty,"
+            "headrotz")
+    lines = [head]
+    for k in range(rows):
+        g = glosses[k % len(glosses)]
+        dur = f"{rng.uniform(0.5, 1.0):.3f}"
+        tr = f"{rng.uniform(0.15, 0.4):.3f}"
+        hand = ",".join(["0", f"{rng.uniform(-5, 5):.1f}", "0", "0", "0", "0", "1", "1", "1"]) \
+            if k % 4 == 0 else ",,,,,,,,"
+        head_rot = f"0,{rng.uniform(-0.3, 0.3):.2f},0" if k % 5 == 0 else ",,"
+        lines.append(f"{g},{dur},{tr},{hand},{head_rot}")
+    return "\n".join(lines) + "\n"
+
+
+def best_of(fn, repeats: int = 5) -> float:
+    fn()
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def whole_process(mms: Path, dictionary: Path | None) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [str(ROOT / ".venv" / "bin" / "mms-player"), "realize", str(mms), "-o", f"{tmp}/out.glb"]
+        if dictionary is not None:
+            cmd += ["--dictionary", str(dictionary)]
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        return time.perf_counter() - t
+
+
+def main() -> None:
+    shared = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/work/shared")
+    ref = shared / "reference" / "upstream"
+    examples = shared / "mms-examples"
+    demo = load_dictionary()
+    refd = load_dictionary(ref / "dictionary")
+    work = Path(tempfile.mkdtemp())
+    signs = [str(g) for g in demo.glosses() if g.cls == "signs"][:12]
+    (work / "rows-42.mms.csv").write_text(synthetic_mms(42, signs))
+    (work / "rows-1000.mms.csv").write_text(synthetic_mms(1000, signs))
+    cases = [(name, examples / f"{name}.mms.csv", refd, ref / "dictionary") for name in UPSTREAM_S]
+    cases += [("rows-42 (demo)", work / "rows-42.mms.csv", demo, None),
+              ("rows-1000 (demo)", work / "rows-1000.mms.csv", demo, None)]
+    print(f"{'case':22} {'rows':>5} {'frames':>6} {'realize ms':>10} {'plan+realize ms':>15} "
+          f"{'process s':>9} {'upstream s':>10} {'speed-up':>8}")
+    for name, path, dictionary, folder in cases:
+        result = check(path, dictionary, PlanOptions())
+        plan = result.plan
+        frames = realize(plan, dictionary).motion.frames
+        t_real = best_of(lambda plan=plan, d=dictionary: realize(plan, d))
+        t_all = best_of(lambda p=path, d=dictionary: realize(check(p, d, PlanOptions()).plan, d))
+        t_proc = whole_process(path, folder)
+        up = UPSTREAM_S.get(name)
+        ratio = f"{up / t_proc:8.0f}x" if up else f"{'-':>9}"
+        rows = len({r.row for r in plan.rows})
+        print(f"{name:22} {rows:5d} {frames:6d} {t_real * 1e3:10.1f} {t_all * 1e3:15.1f} {t_proc:9.2f} "
+              f"{up if up else '-':>10} {ratio}")
+    print(json.dumps({"note": "upstream = whole process incl. Blender start, 2-core VM"}))
+
+
+if __name__ == "__main__":
+    main()
