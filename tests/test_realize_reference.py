@@ -189,3 +189,13 @@ def test_every_upstream_example_realises(shared_dir, dictionary):
         assert motion.frames >= 1 and np.isfinite(motion.rotations).all(), f.name
         done += 1
     assert done >= 20
+
+
+def test_every_upstream_example_realises_on_the_demo_dictionary(shared_dir):
+    demo = load_dictionary()
+    for f in sorted((shared_dir / "mms-examples").glob("*.mms.csv")):
+        result = check(f, demo, PlanOptions())
+        assert result.ok, (f.name, [str(e) for e in result.errors])
+        res = realize(result.plan, demo)
+        assert np.isfinite(res.motion.rotations).all(), f.name
+        assert len(res.motion.annotations) == len(result.plan.rows)

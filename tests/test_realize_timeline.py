@@ -134,3 +134,43 @@ def test_mirror_swaps_sides_and_reflects():
     assert _angle(back.rotations, res.motion.rotations).magnitude().max() < 1e-9
     # face columns swapped: mouthSmileLeft -> mouthSmileRight
     np.testing.assert_allclose(mir.face[:, 24], res.motion.face[:, 23])
+
+
+def test_compound_parts_play_in_their_slots_and_name_their_row():
+    parts = (row(5, "WAVE", 0.0, 0.5, part=0), row(5, "NOD", 0.7, 1.2, part=1))
+    m = realize(plan(*parts), D).motion
+    assert [(a.row, a.part_of) for a in m.annotations] == [(5, 5), (5, 5)]
+    nod = D.clip(GlossRef("signs", "NOD"))
+    assert _angle(m.rotations[42], nod.rotations[0]).magnitude().max() < 1e-9
+    assert _angle(m.rotations[72], nod.rotations[-1]).magnitude().max() < 1e-9
+
+
+def test_root_translation_and_face_are_carried_through_and_smooth():
+    m = realize(two_rows(), D).motion
+    wave = D.clip(GlossRef("signs", "WAVE"))
+    np.testing.assert_allclose(m.root_translation[12], wave.root_translation[0], atol=1e-12)
+    assert np.all((m.face >= 0) & (m.face <= 1))
+    v = np.diff(m.root_translation, axis=0) * 60
+    assert np.abs(np.diff(v, axis=0)).max() < 0.2  # m/s per frame: no jumps at the joins
+
+
+def test_empty_plan_gives_one_rest_frame():
+    from converter.timeline.plan import Plan
+
+    m = realize(Plan(rows=(), duration=0.0), D).motion
+    assert m.frames == 1
+
+
+def test_bad_fps_is_a_clear_error():
+    with pytest.raises(ValueError, match="fps"):
+        realize(two_rows(), D, RealizeOptions(fps=0))
+
+
+def test_hand_paths_cover_every_row_and_follow_the_mirror():
+    res = realize(two_rows(), D)
+    mir = realize(two_rows(), D, RealizeOptions(mirror=True))
+    rows = {(h.row, h.side) for h in res.hand_paths}
+    assert rows == {(1, "dom"), (1, "ndom"), (2, "dom"), (2, "ndom")}
+    a = {(h.row, h.side): h for h in res.hand_paths}
+    b = {(h.row, h.side): h for h in mir.hand_paths}
+    np.testing.assert_allclose(b[(1, "dom")].after, a[(1, "dom")].after * [-1, 1, 1], atol=2e-3)

@@ -97,3 +97,16 @@ def test_unknown_format_is_a_clear_error():
 
     with pytest.raises(ValueError, match="unknown output format"):
         write_motion(MOTION, "fbx")
+
+
+def test_bvh_output_reads_back_with_the_same_frames():
+    from converter.bvh import read_bvh
+
+    text = write_motion(MOTION, "bvh", avatar_skeleton=D.skeleton).decode()
+    clip = read_bvh(text)
+    assert clip.motion.frames == MOTION.frames and abs(clip.motion.fps - 60) < 1e-6
+    _, p0 = MOTION.world()
+    _, p1 = clip.motion.world()
+    j = D.skeleton.index("hand_r")
+    k = clip.skeleton.index("hand_r")
+    assert np.abs(p0[:, j] - p1[:, k]).max() < 1e-3
