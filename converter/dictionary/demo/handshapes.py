@@ -45,7 +45,7 @@ class Thumb:
 
 THUMB_OUT = Thumb((0.45, 0.85, 0.25), (0.65, 0.75, 0.10))  # L, 5, Y: spread away from the hand
 THUMB_SIDE = Thumb((0.70, 0.50, 0.50), (0.95, 0.20, 0.25), ip=5.0)  # A: along the index's side, up
-THUMB_UP = Thumb((0.60, 0.65, 0.45), (0.80, 0.60, 0.05))  # number 1: sticks up out of the fist
+THUMB_UP = Thumb((0.75, 0.55, 0.35), (0.97, 0.25, 0.0))  # number 1: sticks up out of the fist
 THUMB_ACROSS = Thumb((0.40, 0.20, 0.90), (0.35, -0.75, 0.55), ip=20.0)  # B, 4: folded over the palm
 THUMB_OVER = Thumb((0.35, 0.15, 0.93), (0.45, -0.80, 0.45), ip=25.0)  # S: across the curled fingers
 THUMB_OPPOSE = Thumb((0.55, 0.30, 0.78), (0.75, -0.20, 0.60), ip=15.0, roll=30.0)  # O, D, F: tip to tips
