@@ -149,3 +149,12 @@ def test_build_demo_reproduces_the_committed_dictionary(tmp_path: Path) -> None:
             for key in ("rotations", "face"):  # quantised: allow one step for float noise across machines
                 assert np.abs(a[key].astype(int) - b[key].astype(int)).max() <= 1, (entry["gloss"], key)
             assert np.abs(a["hips"] - b["hips"]).max() < 1e-6
+
+
+def test_every_shared_example_plans_on_the_demo(shared_dir: Path, demo) -> None:
+    from converter.mms import PlanOptions, check
+
+    for f in sorted((shared_dir / "mms-examples").glob("*.csv")):
+        result = check(f, demo, PlanOptions())
+        unknown = [e.to_dict() for e in result.errors if e.code == "unknown-gloss"]
+        assert unknown == [], f.name
