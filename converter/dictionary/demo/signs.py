@@ -26,14 +26,14 @@ def _spell(shape: str, fingers: str = "up", palm: str = "forward", dx: float = 0
     return Hand((x + dx, y + dy, z + dz), fingers, palm, shape)
 
 
-def _letter(name: str, keys: list[Key], description: str, duration: float = 0.7) -> Sign:
+def _letter(name: str, keys: list[Key], description: str, duration: float = 0.9) -> Sign:
     return Sign(GlossRef("fa", name), duration, tuple(keys), description, LETTER_SOURCE)
 
 
 def _static_letter(name: str, shape: str | None = None, fingers: str = "up", palm: str = "forward",
                    note: str = "") -> Sign:
     h = _spell(shape or name, fingers, palm)
-    keys = [Key(0.26, dom=h), Key(0.46, dom=h.moved(dx=-1.0))]
+    keys = [Key(0.35, dom=h), Key(0.55, dom=h.moved(dx=-1.0))]
     what = f"letter {name}: handshape {shape or name}, fingers {fingers}, palm {palm}"
     return _letter(name, keys, what + (f"; {note}" if note else ""))
 
@@ -56,22 +56,22 @@ def finger_alphabet() -> list[Sign]:
     # J: I traces a hook downwards, turning the palm towards the signer.
     i0 = _spell("I")
     j1 = _spell("I", fingers="up+in", palm="back+in", dy=-6.0, dz=3.0)
-    out.append(_letter("J", [Key(0.25, dom=i0), Key(0.6, dom=j1.moved(via=(i0.moved(dy=-5.0).pos,)))],
-                       "letter J: handshape I, the little finger traces a J down and inwards", 0.9))
+    out.append(_letter("J", [Key(0.34, dom=i0), Key(0.69, dom=j1.moved(via=(i0.moved(dy=-5.0).pos,)))],
+                       "letter J: handshape I, the little finger traces a J down and inwards", 1.02))
     # Z: the index draws a Z (signer's view: left to right, down to the left, left to right).
     z0 = _spell("Z", dy=4.0, dz=4.0)
     zpath = (z0.moved(dz=-8.0).pos, z0.moved(dy=-8.0).pos)
-    out.append(_letter("Z", [Key(0.25, dom=z0), Key(0.75, dom=z0.moved(dy=-8.0, dz=-8.0, via=zpath))],
-                       "letter Z: index handshape drawing a Z in the air", 1.05))
+    out.append(_letter("Z", [Key(0.34, dom=z0), Key(0.84, dom=z0.moved(dy=-8.0, dz=-8.0, via=zpath))],
+                       "letter Z: index handshape drawing a Z in the air", 1.16))
     # Umlauts: the base letter with a short downward movement (SignWriting adds a movement arrow).
     for name, base, palm in (("AUM", "A", "forward"), ("OUM", "O", "in+forward"), ("UUM", "U", "forward")):
         h = _spell(base, palm=palm)
-        out.append(_letter(name, [Key(0.25, dom=h), Key(0.5, dom=h.moved(dy=-4.0, dx=-1.0))],
-                           f"letter {base} with umlaut: handshape {base}, a short movement down", 0.75))
+        out.append(_letter(name, [Key(0.34, dom=h), Key(0.59, dom=h.moved(dy=-4.0, dx=-1.0))],
+                           f"letter {base} with umlaut: handshape {base}, a short movement down", 0.92))
     # SS (sz): S handshape with a short sideways movement outwards.
     h = _spell("S")
-    out.append(_letter("SS", [Key(0.25, dom=h), Key(0.5, dom=h.moved(dz=-5.0))],
-                       "letter SS: handshape S, a short movement outwards", 0.75))
+    out.append(_letter("SS", [Key(0.34, dom=h), Key(0.59, dom=h.moved(dz=-5.0))],
+                       "letter SS: handshape S, a short movement outwards", 0.92))
     return out
 
 
@@ -91,11 +91,14 @@ def _digit_hands(d: int, base: tuple[float, float, float] = COUNT) -> tuple[Hand
 
 def _number(name: str, dom: Hand, ndom: Hand | None, keys_after: list[tuple[float, dict]],
             description: str, duration: float, cls: str = "num") -> Sign:
-    """A number sign: both hands reach their digits by 0.25 s, then the dominant hand moves."""
-    keys = [Key(0.25, dom=dom, ndom=ndom)]
+    """A number sign: both hands reach their digits by 0.3 s, then the dominant hand moves.
+
+    `keys_after` times are written as if the digits were reached at 0.25 s (they shift by 0.07 s).
+    """
+    keys = [Key(0.32, dom=dom, ndom=ndom)]
     for t, change in keys_after:
-        keys.append(Key(t, dom=dom.moved(**change)))
-    return Sign(GlossRef(cls, name), duration, tuple(keys), description, NUMBER_SOURCE)
+        keys.append(Key(t + 0.07, dom=dom.moved(**change)))
+    return Sign(GlossRef(cls, name), duration + 0.14, tuple(keys), description, NUMBER_SOURCE)
 
 
 def numbers() -> list[Sign]:
@@ -152,18 +155,18 @@ def lexical() -> list[Sign]:
                     "rest pose: arms hanging relaxed beside the thighs, held"))
     # INDEX: the index points forward into signing space.
     p = Hand(NEUTRAL, "forward", "in+down", "index")
-    out.append(Sign(GlossRef("signs", "INDEX"), 0.8,
-                    (Key(0.3, dom=p), Key(0.45, dom=p.moved(dx=-5.0), hold=0.1)),
+    out.append(Sign(GlossRef("signs", "INDEX"), 0.86,
+                    (Key(0.36, dom=p), Key(0.51, dom=p.moved(dx=-5.0), hold=0.1)),
                     "INDEX: the index finger points forward into signing space"))
     # NICHT: upright index wagged from side to side, head shake, lowered brows.
     up = Hand((-28.0, 3.0, -9.0), (-0.3, 1.0, 0.0), "forward+in", "index")
     brows = {"browDownLeft": 0.7, "browDownRight": 0.7, "mouthFrownLeft": 0.25, "mouthFrownRight": 0.25}
-    out.append(Sign(GlossRef("signs", "NICHT"), 1.0, (
-        Key(0.25, dom=up, face=brows, head=(0.0, 0.0, 0.0)),
-        Key(0.38, dom=up.moved(dz=5.0, fingers=(-0.3, 1.0, 0.3)), head=(14.0, 0.0, 0.0)),
-        Key(0.52, dom=up.moved(dz=-5.0, fingers=(-0.3, 1.0, -0.3)), head=(-14.0, 0.0, 0.0)),
-        Key(0.66, dom=up.moved(dz=4.0, fingers=(-0.3, 1.0, 0.25)), head=(12.0, 0.0, 0.0)),
-        Key(0.78, dom=up, head=(0.0, 0.0, 0.0)),
+    out.append(Sign(GlossRef("signs", "NICHT"), 1.08, (
+        Key(0.32, dom=up, face=brows, head=(0.0, 0.0, 0.0)),
+        Key(0.45, dom=up.moved(dz=5.0, fingers=(-0.3, 1.0, 0.3)), head=(14.0, 0.0, 0.0)),
+        Key(0.59, dom=up.moved(dz=-5.0, fingers=(-0.3, 1.0, -0.3)), head=(-14.0, 0.0, 0.0)),
+        Key(0.73, dom=up.moved(dz=4.0, fingers=(-0.3, 1.0, 0.25)), head=(12.0, 0.0, 0.0)),
+        Key(0.85, dom=up, head=(0.0, 0.0, 0.0)),
     ), "NICHT: upright index wagged side to side, with a head shake and lowered brows"))
     # ZUG: both fists turn forward circles, half a turn apart, like the wheels of a train.
     keys = []
@@ -183,15 +186,15 @@ def lexical() -> list[Sign]:
     # KOELN: both index fingers rise from the chest to above the head, like the cathedral's spires.
     lo = Hand((-27.0, 4.0, -9.0), "up", "in", "index")
     hi = lo.moved(dy=24.0, dx=1.0, dz=-4.0)
-    out.append(Sign(GlossRef("signs", "KOELN"), 1.1, (
-        Key(0.3, dom=lo, ndom=lo.mirrored()), Key(0.7, dom=hi, ndom=hi.mirrored(), hold=0.08),
+    out.append(Sign(GlossRef("signs", "KOELN"), 1.2, (
+        Key(0.36, dom=lo, ndom=lo.mirrored()), Key(0.76, dom=hi, ndom=hi.mirrored(), hold=0.08),
     ), "KOELN: both index fingers rise side by side from the chest to above the head (the spires)"))
     # KOMMEN(-von-hinten): a flat hand beside the shoulder comes forward to the chest.
     behind = Hand((-4.0, 18.0, -30.0), "up", "in+forward", "flat")
     front = Hand((-30.0, 0.0, -10.0), "forward+up", "in+up", "flat",
                  via=((-16.0, 14.0, -24.0),))
-    out.append(Sign(GlossRef("signs", "KOMMEN(-von-hinten)"), 1.1, (
-        Key(0.3, dom=behind), Key(0.72, dom=front, hold=0.08),
+    out.append(Sign(GlossRef("signs", "KOMMEN(-von-hinten)"), 1.18, (
+        Key(0.36, dom=behind), Key(0.78, dom=front, hold=0.08),
     ), "KOMMEN (from behind): a flat hand moves from beside the shoulder forward to the chest"))
     return out
 
