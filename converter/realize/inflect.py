@@ -32,7 +32,7 @@ def is_identity(values: tuple[float, ...]) -> bool:
 
 
 def _frame(pose: Pose, j: int) -> Rotation:
-    return mms_frame(pose.world()[0][:, j])
+    return mms_frame(pose.world_quat(j))
 
 
 def _limited(group: str, rot: Rotation, row: int, warnings: list[dict]) -> Rotation:

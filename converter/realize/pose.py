@@ -9,17 +9,14 @@ from ..skeleton import Skeleton
 from .frames import quat_mul, quat_rotate
 
 
-def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
-            levels: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Skeleton.fk in plain numpy quaternion arithmetic (no Rotation objects): realisation runs FK
-    on every inflected row, where the object overhead would dominate. `levels` restricts it to some
-    joints (each level's parents included in the previous ones); the others are left NaN."""
+def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Skeleton.fk in plain numpy quaternion arithmetic (no Rotation objects, several times faster)."""
     T, J = rotations.shape[:2]
-    wq = np.full((T, J, 4), np.nan)
-    wp = np.full((T, J, 3), np.nan)
+    wq = np.empty((T, J, 4))
+    wp = np.empty((T, J, 3))
     wq[:, 0] = rotations[:, 0]
     wp[:, 0] = root
-    for idx in (skeleton.levels if levels is None else levels)[1:]:
+    for idx in skeleton.levels[1:]:
         par = skeleton.parents[idx]
         pq = wq[:, par]
         wq[:, idx] = quat_mul(pq, rotations[:, idx])
@@ -28,30 +25,47 @@ def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
 
 
 class Pose:
-    """Frames (n) x joints of one row. Edits set local rotations; world is recomputed lazily."""
+    """Frames (n) x joints of one row. Edits set local rotations; world rotations and positions are
+    computed on demand, per joint from its ancestors, and remembered until the next edit."""
 
-    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
-                 levels: tuple[np.ndarray, ...] | None = None) -> None:
+    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> None:
         self.skeleton = skeleton
-        self.levels = levels  # FK only over these joints (by depth); None = all
         self.rotations = np.array(rotations, dtype=float)
         self.root = np.array(root, dtype=float)
-        self._world: tuple[np.ndarray, np.ndarray] | None = None
+        self._q: dict[int, np.ndarray] = {}
+        self._p: dict[int, np.ndarray] = {}
 
     @property
     def frames(self) -> int:
         return len(self.rotations)
 
     def world(self) -> tuple[np.ndarray, np.ndarray]:
-        if self._world is None:
-            self._world = fast_fk(self.skeleton, self.rotations, self.root, self.levels)
-        return self._world
+        """World rotations and positions of every joint (one batched FK)."""
+        return fast_fk(self.skeleton, self.rotations, self.root)
+
+    def world_quat(self, j: int) -> np.ndarray:
+        q = self._q.get(j)
+        if q is None:
+            p = int(self.skeleton.parents[j])
+            q = self.rotations[:, j] if p < 0 else quat_mul(self.world_quat(p), self.rotations[:, j])
+            self._q[j] = q
+        return q
 
     def world_rot(self, j: int) -> Rotation:
-        return Rotation.from_quat(self.world()[0][:, j])
+        return Rotation.from_quat(self.world_quat(j))
 
     def position(self, j: int) -> np.ndarray:
-        return self.world()[1][:, j]
+        pos = self._p.get(j)
+        if pos is None:
+            p = int(self.skeleton.parents[j])
+            if p < 0:
+                pos = self.root
+            else:
+                pq = self.world_quat(p)
+                off = np.broadcast_to(self.skeleton.offsets[j], pq.shape[:-1] + (3,))
+                pos = self.position(p) + quat_rotate(pq, off)
+            self._p[j] = pos
+        return pos
 
     def parent_world(self, j: int) -> Rotation:
         p = self.skeleton.parents[j]
@@ -59,9 +73,13 @@ class Pose:
             return Rotation.identity(self.frames)
         return self.world_rot(p)
 
+    def _edited(self) -> None:
+        self._q.clear()
+        self._p.clear()
+
     def set_local(self, j: int, local: Rotation) -> None:
         self.rotations[:, j] = local.as_quat()
-        self._world = None
+        self._edited()
 
     def set_world_chain(self, chain: list[int], new_world: list[Rotation]) -> None:
         """Give each joint of a parent-to-child chain a new world rotation (descendants follow)."""
@@ -69,9 +87,9 @@ class Pose:
         for j, w in zip(chain, new_world, strict=True):
             self.rotations[:, j] = (parent.inv() * w).as_quat()
             parent = w
-        self._world = None
+        self._edited()
 
     def copy(self) -> Pose:
-        p = Pose(self.skeleton, self.rotations, self.root, self.levels)
-        p._world = self._world
+        p = Pose(self.skeleton, self.rotations, self.root)
+        p._q, p._p = dict(self._q), dict(self._p)
         return p

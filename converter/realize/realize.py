@@ -61,9 +61,10 @@ class RealizeResult:
         sides = {s: j for s, j in sides.items() if j is not None}
         if not sides or not self.motion.annotations:
             return []
-        _, pos = self.motion.world()
         if self.mirrored:  # after mirroring, the dominant hand is the left one
             sides = {s: int(rig.mirror_map[j]) for s, j in sides.items()}
+        pose = Pose(self.motion.skeleton, self.motion.rotations, self.motion.root_translation)
+        wrist = {s: pose.position(j) for s, j in sides.items()}
         known = {(p.row, p.side, float(p.times[0])): p for p in self.inflected_paths}
         out = []
         fps = self.motion.fps
@@ -71,8 +72,8 @@ class RealizeResult:
             first = math.ceil(a.start * fps - 1e-6)
             last = max(first, math.floor(a.end * fps + 1e-6))
             times = np.arange(first, last + 1) / fps
-            for side, j in sides.items():
-                after = pos[first : last + 1, j]
+            for side in sides:
+                after = wrist[side][first : last + 1]
                 hit = known.get((a.row, side, float(times[0])))
                 before = hit.before if hit is not None else after
                 out.append(HandPath(a.row, side, times, before, after))
@@ -140,7 +141,7 @@ def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary,
             arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, first, last, fps)
             rot[:, joints] = arm_rot[:, joints]
     if row.inflections:
-        baseline = Pose(dictionary.skeleton, rot, root, rig.edit_levels)
+        baseline = Pose(dictionary.skeleton, rot, root)
         pose = baseline.copy()
         done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
         if done:

@@ -69,22 +69,6 @@ class Rig:
         return np.asarray([sk.role_index(r) for r in finger_roles(SIDES[side]) if sk.has_role(r)], int)
 
     @cached_property
-    def edit_levels(self) -> tuple[np.ndarray, ...]:
-        """FK levels over the joints inflections read or move (spine, neck, head, arms to the hands,
-        and their ancestors): fingers and legs follow their parents and need no positions."""
-        sk = self.skeleton
-        keys = ["hips", "spine", "chest", "upperChest", "neck", "head"]
-        keys += [s + k for s in ("right", "left") for k in ("Shoulder", "UpperArm", "LowerArm", "Hand")]
-        need = np.zeros(sk.joint_count, dtype=bool)
-        need[0] = True
-        for role in keys:
-            j = self.joint(role)
-            while j is not None and j >= 0 and not need[j]:
-                need[j] = True
-                j = int(sk.parents[j])
-        return tuple(lv[need[lv]] for lv in sk.levels if need[lv].any())
-
-    @cached_property
     def mirror_map(self) -> np.ndarray:
         """Joint index -> its mirror partner (by role; by _l/_r/Left/Right naming otherwise)."""
         sk = self.skeleton
