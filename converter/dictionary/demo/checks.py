@@ -25,6 +25,7 @@ FOREARM_TWIST = 115.0  # degrees of pronation/supination from the rig's rest, el
 ELBOW_MAX_FLEX = 155.0  # degrees between upper arm and forearm directions: never folded through
 TORSO_RADIUS = 0.10  # metres: a capsule around the spine, hips to neck
 THIGH_RADIUS = 0.075
+MAX_WRIST_SPEED = 2.5  # m/s: fast for a signer, but human
 REST_TOLERANCE_DEG = 2.0
 REST_TOLERANCE_M = 0.003
 
@@ -87,6 +88,11 @@ def clip_problems(motion: Motion, rest: Motion | None = None) -> list[str]:
         if flex > ELBOW_MAX_FLEX:
             out.append(f"{side} elbow folds {flex:.0f} deg (limit {ELBOW_MAX_FLEX:.0f})")
     out += _wrist_problems(motion)
+    for side in ("left", "right"):
+        wrist = pos[:, sk.role_index(side + "Hand")]
+        speed = np.linalg.norm(np.diff(wrist, axis=0), axis=-1).max(initial=0.0) * motion.fps
+        if speed > MAX_WRIST_SPEED:
+            out.append(f"{side} wrist moves at {speed:.2f} m/s (limit {MAX_WRIST_SPEED})")
     hands = pos[:, hand_points(motion)]
     torso = _segment_distance(hands, pos[:, sk.role_index("hips")], pos[:, sk.role_index("neck")])
     if torso.min() < TORSO_RADIUS:

@@ -155,13 +155,13 @@ def lexical() -> list[Sign]:
                     "rest pose: arms hanging relaxed beside the thighs, held"))
     # INDEX: the index points forward into signing space.
     p = Hand(NEUTRAL, "forward", "in+down", "index")
-    out.append(Sign(GlossRef("signs", "INDEX"), 0.86,
+    out.append(Sign(GlossRef("signs", "INDEX"), 0.98,
                     (Key(0.36, dom=p), Key(0.51, dom=p.moved(dx=-5.0), hold=0.1)),
                     "INDEX: the index finger points forward into signing space"))
     # NICHT: upright index wagged from side to side, head shake, lowered brows.
     up = Hand((-28.0, 3.0, -9.0), (-0.3, 1.0, 0.0), "forward+in", "index")
     brows = {"browDownLeft": 0.7, "browDownRight": 0.7, "mouthFrownLeft": 0.25, "mouthFrownRight": 0.25}
-    out.append(Sign(GlossRef("signs", "NICHT"), 1.08, (
+    out.append(Sign(GlossRef("signs", "NICHT"), 1.2, (
         Key(0.32, dom=up, face=brows, head=(0.0, 0.0, 0.0)),
         Key(0.45, dom=up.moved(dz=5.0, fingers=(-0.3, 1.0, 0.3)), head=(14.0, 0.0, 0.0)),
         Key(0.59, dom=up.moved(dz=-5.0, fingers=(-0.3, 1.0, -0.3)), head=(-14.0, 0.0, 0.0)),
@@ -186,14 +186,14 @@ def lexical() -> list[Sign]:
     # KOELN: both index fingers rise from the chest to above the head, like the cathedral's spires.
     lo = Hand((-27.0, 4.0, -9.0), "up", "in", "index")
     hi = lo.moved(dy=24.0, dx=1.0, dz=-4.0)
-    out.append(Sign(GlossRef("signs", "KOELN"), 1.2, (
+    out.append(Sign(GlossRef("signs", "KOELN"), 1.32, (
         Key(0.36, dom=lo, ndom=lo.mirrored()), Key(0.76, dom=hi, ndom=hi.mirrored(), hold=0.08),
     ), "KOELN: both index fingers rise side by side from the chest to above the head (the spires)"))
     # KOMMEN(-von-hinten): a flat hand beside the shoulder comes forward to the chest.
     behind = Hand((-4.0, 18.0, -30.0), "up", "in+forward", "flat")
     front = Hand((-30.0, 0.0, -10.0), "forward+up", "in+up", "flat",
                  via=((-16.0, 14.0, -24.0),))
-    out.append(Sign(GlossRef("signs", "KOMMEN(-von-hinten)"), 1.18, (
+    out.append(Sign(GlossRef("signs", "KOMMEN(-von-hinten)"), 1.24, (
         Key(0.36, dom=behind), Key(0.78, dom=front, hold=0.08),
     ), "KOMMEN (from behind): a flat hand moves from beside the shoulder forward to the chest"))
     return out
