@@ -167,3 +167,14 @@ def test_round_trip_on_a_rig_with_non_identity_rests(tmp_path: Path, skeleton: S
     _, p0 = m.world()
     _, p1 = back.world()
     assert np.abs(p0 - p1).max() < 1e-4
+
+
+def test_writer_never_overwrites_a_foreign_folder(tmp_path: Path, skeleton: Skeleton) -> None:
+    (tmp_path / "photos").mkdir()
+    (tmp_path / "photos" / "me.jpg").write_bytes(b"x")
+    with pytest.raises(DictionaryError, match="not a dictionary folder"):
+        _write(tmp_path / "photos", skeleton, [GlossRef("fa", "A")])
+    assert (tmp_path / "photos" / "me.jpg").exists()
+    _write(tmp_path / "d", skeleton, [GlossRef("fa", "A"), GlossRef("fa", "B")])
+    _write(tmp_path / "d", skeleton, [GlossRef("fa", "C")])  # rewriting a dictionary replaces its clips
+    assert [p.name for p in (tmp_path / "d" / "clips").iterdir()] == [clip_filename(GlossRef("fa", "C"))]

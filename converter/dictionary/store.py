@@ -110,9 +110,12 @@ def write_dictionary(
     """Write a dictionary folder (index.json, skeleton.json, clips/). Returns the index path.
 
     `meta` holds the dictionary-level fields (name, licence, synthetic, notes, description, source).
-    Old clip files in clips/ are removed so the folder holds exactly what the index names.
+    The folder must be new, empty or an existing dictionary (never another folder's files); old clip
+    files in clips/ are removed so the folder holds exactly what the index names.
     """
     root = Path(folder)
+    if root.exists() and (not root.is_dir() or (any(root.iterdir()) and not (root / INDEX_FILE).is_file())):
+        raise DictionaryError(f"{root}: exists and is not a dictionary folder; write to a new or empty one")
     clip_dir = root / CLIP_DIR
     clip_dir.mkdir(parents=True, exist_ok=True)
     for old in clip_dir.glob("*.npz"):
