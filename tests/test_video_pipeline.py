@@ -143,3 +143,8 @@ def test_too_many_frames_is_refused(client):
     resp = client.post("/api/video", query_string={**SMALL, "fps": "120"},
                        data=b"maingloss,duration\n" + b"INDEX,4.5\n" * 70, content_type="text/csv")
     assert resp.status_code == 413 and resp.get_json()["errors"][0]["code"] == "too-many-frames"
+
+
+def test_auto_route_picks_webcodecs_when_the_browser_encodes_h264(client):
+    status = render(client, route="auto")
+    assert status["state"] == "done" and status["route"] == "webcodecs"

@@ -112,7 +112,8 @@ def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progre
         duration = float(info["duration"])
         frames = frame_count(duration, request.fps)
         try:
-            if request.route == "webcodecs":
+            route = choose_route(page, request)
+            if route == "webcodecs":
                 _encode_in_page(page, request, frames, out, progress)
             else:
                 _encode_with_ffmpeg(page, request, frames, out, progress)
@@ -120,13 +121,23 @@ def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progre
             raise
         except Exception as exc:  # noqa: BLE001
             raise _classify(browser, exc, "the export failed") from exc
-        return RenderOutcome(duration, frames, list(info.get("rows") or []), request.route)
+        return RenderOutcome(duration, frames, list(info.get("rows") or []), route)
     finally:
         if page is not None:
             try:
                 page.close()
             except Exception:  # noqa: BLE001 - the browser may be gone
                 pass
+
+
+def choose_route(page, request: RenderRequest) -> str:
+    """"auto" = WebCodecs (the faster here, docs/performance.md) when the browser can encode H.264 at
+    this size, else ffmpeg (e.g. a Chromium built without an H.264 encoder)."""
+    if request.route != "auto":
+        return request.route
+    ok = page.evaluate("([w, h, f]) => window.mmsExport.canEncode(w, h, f)",
+                       [request.width, request.height, request.fps])
+    return "webcodecs" if ok else "ffmpeg"
 
 
 def _classify(browser, exc: Exception, what: str) -> Exception:

@@ -61,6 +61,7 @@ class Job:
     duration: float | None = None
     cancel_requested: bool = False
     files: dict[str, Path] = field(default_factory=dict)
+    route: str | None = None  # the route the export took ("auto" resolved)
 
     def to_dict(self) -> dict:
         progress = self.frames_done / self.frames_total if self.frames_total else 0.0
@@ -69,7 +70,8 @@ class Job:
             "frames_done": self.frames_done, "frames_total": self.frames_total, "attempts": self.attempts,
             "error": self.error, "created": self.created, "started": self.started, "finished": self.finished,
             "duration": self.duration, "width": self.request.width, "height": self.request.height,
-            "fps": self.request.fps, "route": self.request.route, "subtitles": self.request.subtitles,
+            "fps": self.request.fps, "route": self.route or self.request.route,
+            "subtitles": self.request.subtitles,
         }
 
 
@@ -112,7 +114,7 @@ def run_render_job(browser_session: BrowserSession, app, job: Job, work_dir: Pat
             raise RenderError("the encoder produced no file")
         write_atomically(final["vtt"], webvtt(outcome.rows).encode("utf-8"))
         os.replace(tmp, final["mp4"])
-        job.duration = outcome.duration
+        job.duration, job.route = outcome.duration, outcome.route
         job.files = final
     finally:
         watchdog.cancel()

@@ -17,7 +17,6 @@ from .jobs import FINISHED, InProcessRunner, QueueFullError
 from .spec import CAMERAS, ROUTES, RenderRequest, frame_count, output_size
 
 bp = Blueprint("video", __name__, url_prefix="/api/video")
-DEFAULT_ROUTE = "webcodecs"  # the faster route measured here (docs/performance.md)
 JOB_ID = re.compile(r"^[0-9a-f]{32}$")
 HEARTBEAT = 15.0  # seconds between SSE comments while nothing changes
 _start_lock = threading.Lock()
@@ -61,7 +60,7 @@ def render_request(opts: Options, mms: str, duration: float) -> RenderRequest:
                                 "this server renders", code="too-many-frames", field="fps", value=str(frames),
                            hint="lower fps, or a shorter MMS")
     return RenderRequest(mms=mms, width=width, height=height, fps=fps, subtitles=subtitles, camera=camera,
-                         route=DEFAULT_ROUTE if route == "auto" else route, options=realize_opts)
+                         route=route, options=realize_opts)
 
 
 @bp.post("")

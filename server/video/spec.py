@@ -17,7 +17,7 @@ class RenderRequest:
     fps: int = 60
     subtitles: bool = False
     camera: str = "front"
-    route: str = "webcodecs"
+    route: str = "auto"  # "webcodecs", "ffmpeg", or "auto" (decided in the page: capture.choose_route)
     options: dict = field(default_factory=dict)  # realisation options the render page passes to /api/realize
 
     def to_dict(self) -> dict:

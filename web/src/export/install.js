@@ -1,6 +1,6 @@
 // Installs window.mmsExport on a render page: `import { install } from '/export/install.js'`
 // after the page has set window.mmsRender. The driver (server/video/) calls these functions.
-import { base64Slice, exportMp4, pngFrames } from './mms-export.js';
+import { base64Slice, defaultBitrate, exportMp4, pickAvcCodec, pngFrames } from './mms-export.js';
 
 export function install(Mb, render = window.mmsRender) {
   let last = null;
@@ -10,6 +10,13 @@ export function install(Mb, render = window.mmsRender) {
       const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel
       last = await exportMp4(render, Mb, { ...opts, onProgress: progress ? (d, n) => progress(d, n) : undefined });
       return last.length;
+    },
+    async canEncode(width, height, fps) {
+      try {
+        return !!(await pickAvcCodec(width, height, fps, defaultBitrate(width, height, fps)));
+      } catch {
+        return false;
+      }
     },
     chunk(start, length) { return base64Slice(last, start, length); },
     release() { last = null; },
