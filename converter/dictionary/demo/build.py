@@ -31,6 +31,20 @@ META = {
 }
 
 
+def _handshapes(sign) -> dict[str, list[str]]:
+    """Handshape names per hand in key order (repeats folded), for the index."""
+    out: dict[str, list[str]] = {}
+    for role in ("dom", "ndom"):
+        names: list[str] = []
+        for k in sign.keys:
+            hand = getattr(k, role)
+            if hand is not None and (not names or names[-1] != hand.shape):
+                names.append(hand.shape)
+        if names:
+            out[role] = names
+    return out
+
+
 def build_clips(skeleton: Skeleton) -> list[ClipRecord]:
     """Every demo sign compiled on `skeleton`; ValueError naming the signs that fail the checks."""
     rig = Rig(skeleton)
@@ -44,7 +58,8 @@ def build_clips(skeleton: Skeleton) -> list[ClipRecord]:
         stroke = [round(min(keyed), 4), round(max(keyed), 4)] if keyed else [0.0, 0.0]
         out.append(ClipRecord(
             gloss=sign.gloss, motion=motion, source=sign.source, licence=META["licence"],
-            description=sign.description, extra={"stroke": stroke, **dict(sign.extra)},
+            description=sign.description,
+            extra={"stroke": stroke, "handshapes": _handshapes(sign), **dict(sign.extra)},
         ))
     if problems:
         raise ValueError("demo signs fail the clip checks:\n  " + "\n  ".join(problems))
