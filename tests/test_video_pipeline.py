@@ -148,3 +148,9 @@ def test_too_many_frames_is_refused(client):
 def test_auto_route_picks_webcodecs_when_the_browser_encodes_h264(client):
     status = render(client, route="auto")
     assert status["state"] == "done" and status["route"] == "webcodecs"
+
+
+def test_mms_in_utf16_reaches_the_page_as_text(client):
+    status = render(client, mms=MMS.decode().encode("utf-16"), route="ffmpeg")
+    assert status["state"] == "done", status
+    assert status["frames_total"] == 20

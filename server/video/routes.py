@@ -9,6 +9,8 @@ import time
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
+from converter.mms.decode import decode_bytes
+
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
 from ..inputs import Options, options_of
@@ -70,7 +72,8 @@ def start():
     data = read_mms()
     s = state()
     planned = s.compute.run(lambda: s.engine.plan(data, settings))
-    req = render_request(opts, data.decode("utf-8-sig", "replace"), planned.plan.duration)
+    text, _ = decode_bytes(data)  # as the reader decoded it (UTF-8, UTF-16 or Windows-1252)
+    req = render_request(opts, text or "", planned.plan.duration)
     try:
         job_id = runner(s).submit(req)
     except QueueFullError as exc:
