@@ -8,7 +8,7 @@ export const PLAYER_CSS = `
   font: 500 15px/1.3 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; max-width: 92%; }
 .mmsp-caption[hidden] { display: none; }
 .mmsp-caption-line { display: flex; flex-wrap: wrap; align-items: center; justify-content: center; gap: 6px;
-  background: rgba(24, 30, 40, 0.78); color: #fff; padding: 5px 12px; border-radius: 999px;
+  background: rgba(24, 30, 40, 0.78); color: #fff; padding: 5px 12px; border-radius: 15px;
   backdrop-filter: blur(4px); }
 .mmsp-gloss { font-weight: 650; letter-spacing: 0.02em; }
 .mmsp-chip { font-size: 11px; font-weight: 500; padding: 1px 7px; border-radius: 999px;
