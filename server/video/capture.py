@@ -23,7 +23,6 @@ from pathlib import Path
 from .spec import RenderRequest, frame_count
 
 ORIGIN = "http://localhost:47913"  # never listened on: requests are answered by the app in-process
-CHUNK = 4 * 1024 * 1024  # bytes of MP4 per transfer out of the page
 PNG_BATCH = 6  # frames grabbed per round trip on the ffmpeg route
 LOAD_TIMEOUT_MS = 120_000
 _FORWARDED_HEADERS = ("content-type", "accept")
@@ -152,13 +151,16 @@ def _classify(browser, exc: Exception, what: str) -> Exception:
 
 
 def _encode_in_page(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
-    page.expose_function("mmsExportProgress", lambda done, total: bool(progress(int(done), int(total))))
-    size = int(page.evaluate("(o) => window.mmsExport.encode(o)", {"fps": request.fps, "frames": frames}))
+    """The page encodes; the MP4 streams out in 4 MB pieces written at their offsets (bounded memory)."""
     with open(out, "wb") as f:
-        for start in range(0, size, CHUNK):
-            piece = page.evaluate("([s, n]) => window.mmsExport.chunk(s, n)", [start, CHUNK])
-            f.write(base64.b64decode(piece))
-    page.evaluate("() => window.mmsExport.release()")
+        def write(b64: str, position: int) -> None:
+            f.seek(int(position))
+            f.write(base64.b64decode(b64))
+
+        page.expose_function("mmsExportProgress", lambda done, total: bool(progress(int(done), int(total))))
+        page.expose_function("mmsExportWrite", write)
+        size = int(page.evaluate("(o) => window.mmsExport.encode(o)", {"fps": request.fps, "frames": frames}))
+        f.truncate(size)
 
 
 def ffmpeg_command(request: RenderRequest, out: Path) -> list[str]:

@@ -5,10 +5,18 @@ import { base64Slice, defaultBitrate, exportMp4, pickAvcCodec, pngFrames } from 
 export function install(Mb, render = window.mmsRender) {
   let last = null;
   window.mmsExport = {
+    /** Encodes; the file streams to the driver through window.mmsExportWrite(base64, position). */
     async encode(opts) {
       last = null;
       const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel
-      last = await exportMp4(render, Mb, { ...opts, onProgress: progress ? (d, n) => progress(d, n) : undefined });
+      const write = window.mmsExportWrite;
+      const result = await exportMp4(render, Mb, {
+        ...opts,
+        onProgress: progress ? (d, n) => progress(d, n) : undefined,
+        onWrite: write ? (bytes, position) => write(base64Slice(bytes, 0, bytes.length), position) : undefined,
+      });
+      if (typeof result === 'number') return result;
+      last = result;
       return last.length;
     },
     async canEncode(width, height, fps) {

@@ -24,20 +24,34 @@ export async function pickAvcCodec(width, height, fps, bitrate) {
 /** A bitrate for an avatar video: about 0.1 bits per pixel per frame, at least 1 Mbit/s. */
 export const defaultBitrate = (width, height, fps) => Math.max(1e6, Math.round(width * height * fps * 0.1));
 
+const WRITE_CHUNK = 4 * 1024 * 1024; // bytes per write handed to `onWrite`
+
 /**
  * Encodes `frames` frames of `render` at `fps` into an MP4. `onProgress(done, total)` may return
- * false to cancel (the export then throws 'cancelled'). Resolves to the MP4 as a Uint8Array.
+ * false to cancel (the export then throws 'cancelled'). With `onWrite(bytes, position)` the file
+ * streams out while it is encoded (Fast Start by reserving the index: the frame count is known), and
+ * the promise resolves to its size; without it, to the whole MP4 as a Uint8Array.
  */
-export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeconds = 2, onProgress } = {}) {
+export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeconds = 2, onProgress, onWrite } = {}) {
   const canvas = render.canvas;
   const { width, height } = canvas;
   const rate = bitrate || defaultBitrate(width, height, fps);
   const codec = await pickAvcCodec(width, height, fps, rate);
-  const output = new Mb.Output({ format: new Mb.Mp4OutputFormat({ fastStart: 'in-memory' }), target: new Mb.BufferTarget() });
+  let size = 0;
+  const target = onWrite
+    ? new Mb.StreamTarget(new WritableStream({
+      async write(chunk) {
+        size = Math.max(size, chunk.position + chunk.data.length);
+        await onWrite(chunk.data, chunk.position);
+      },
+    }), { chunked: true, chunkSize: WRITE_CHUNK })
+    : new Mb.BufferTarget();
+  const format = new Mb.Mp4OutputFormat({ fastStart: onWrite ? 'reserve' : 'in-memory' });
+  const output = new Mb.Output({ format, target });
   const source = new Mb.CanvasSource(canvas, {
     codec: 'avc', bitrate: rate, fullCodecString: codec, keyFrameInterval: keyFrameSeconds, latencyMode: 'quality',
   });
-  output.addVideoTrack(source, { frameRate: fps });
+  output.addVideoTrack(source, { frameRate: fps, maximumPacketCount: frames });
   await output.start();
   try {
     for (let k = 0; k < frames; k++) {
@@ -52,7 +66,7 @@ export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeco
     await output.cancel().catch(() => {});
     throw err;
   }
-  return new Uint8Array(output.target.buffer);
+  return onWrite ? size : new Uint8Array(output.target.buffer);
 }
 
 /** Base64 of bytes[start, start + length) (for handing the file to the driver in pieces). */
