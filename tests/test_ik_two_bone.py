@@ -150,3 +150,14 @@ def test_aim_chain_reaches_directions_and_keeps_twist():
     delta = Rotation.from_quat(new_world.reshape(-1, 4)) * ref.inv()
     d = got.reshape(-1, 3)
     assert np.max(np.abs(np.sum(delta.as_rotvec() * d, 1))) < 1e-9
+
+
+def test_numpy_swing_matches_the_rotation_one():
+    from converter.realize.frames import swing_q
+
+    a = RNG.normal(size=(50, 3))
+    b = RNG.normal(size=(50, 3))
+    b[0] = a[0] * 2  # parallel: identity
+    q = swing_q(a, b)
+    r = swing(a, b)
+    assert (Rotation.from_quat(q).inv() * r).magnitude().max() < 1e-9

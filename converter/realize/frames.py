@@ -14,6 +14,7 @@ from scipy.spatial.transform import Rotation
 # Columns: where the MMS x (back), y (up), z (left) axes point in the world at rest.
 AXES_MATRIX = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 AXES = Rotation.from_matrix(AXES_MATRIX)
+AXES_Q = AXES.as_quat()
 CM = 0.01
 
 
@@ -37,6 +38,26 @@ def power(rot: Rotation, fraction: float | np.ndarray) -> Rotation:
     f = np.asarray(fraction, float)
     rv = rot.as_rotvec()
     return Rotation.from_rotvec(rv * (f[..., None] if f.ndim else f))
+
+
+def mms_frame_q(world_q: np.ndarray) -> np.ndarray:
+    """`mms_frame` as xyzw arrays (the hot paths avoid building Rotation objects)."""
+    return quat_mul(world_q, AXES_Q)
+
+
+def swing_q(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Minimal rotations (..., 4) carrying directions a onto b (..., 3) (cf. converter.ik.swing)."""
+    a = a / _norm(a)
+    b = b / _norm(b)
+    axis = cross(a, b)
+    s = _norm(axis)
+    c = np.einsum("...i,...i->...", a, b)[..., None]
+    half = 0.5 * np.arctan2(s, c)
+    if np.any((s < 1e-12) & (c < 0)):  # antiparallel: the general routine picks an axis
+        from ..ik import swing
+
+        return swing(a, b).as_quat().reshape(a.shape[:-1] + (4,))
+    return np.concatenate([axis / np.maximum(s, 1e-300) * np.sin(half), np.cos(half)], axis=-1)
 
 
 def _norm(v: np.ndarray) -> np.ndarray:
@@ -95,12 +116,27 @@ def quat_log(q: np.ndarray) -> np.ndarray:
     return q[..., :3] * k
 
 
+CHUNK = 16384  # quaternions per block: big batches stay in cache instead of streaming through memory
+
+
 def slerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Elementwise slerp of unit xyzw arrays (..., 4) by weights w (broadcast to (...,)), the short way:
     (sin((1 - w) t) a + sin(w t) b) / sin t, with t the angle between a and b (lerp when tiny)."""
-    w = np.asarray(w, float)
-    d = np.einsum("...i,...i->...", a, b)
-    b = np.where(d[..., None] < 0, -b, b)
+    a, b = np.broadcast_arrays(a, b)
+    shape = a.shape
+    w = np.broadcast_to(np.asarray(w, float), shape[:-1]).reshape(-1)
+    a, b = a.reshape(-1, 4), b.reshape(-1, 4)
+    if len(a) <= CHUNK:
+        return _slerp(a, b, w).reshape(shape)
+    out = np.empty((len(a), 4))
+    for s in range(0, len(a), CHUNK):
+        out[s : s + CHUNK] = _slerp(a[s : s + CHUNK], b[s : s + CHUNK], w[s : s + CHUNK])
+    return out.reshape(shape)
+
+
+def _slerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    d = np.einsum("ij,ij->i", a, b)
+    b = np.where(d[:, None] < 0, -b, b)
     d = np.minimum(np.abs(d), 1.0)
     t = np.arccos(d)
     s = np.sin(t)
@@ -109,4 +145,4 @@ def slerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
     ka = np.where(small, 1 - w, np.sin((1 - w) * t) / safe)
     kb = np.where(small, w, np.sin(w * t) / safe)
     # (the lerp branch, for angles below 1e-6 rad, is unit to within 1e-12)
-    return ka[..., None] * a + kb[..., None] * b
+    return ka[:, None] * a + kb[:, None] * b

@@ -14,8 +14,19 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..ik import solve_two_bone, swing
-from .frames import CM, mms_euler, mms_frame, power, world_delta
-from .guard import MAX_DELTA, Capsule, clamp_rotation, clamp_wrist
+from .frames import (
+    CM,
+    mms_euler,
+    mms_frame,
+    mms_frame_q,
+    power,
+    quat_inv,
+    quat_mul,
+    quat_rotate,
+    swing_q,
+    world_delta,
+)
+from .guard import MAX_DELTA, WRIST_BEND, WRIST_TWIST, Capsule, clamp_rotation, clamp_wrist
 from .pose import Pose
 from .report import warning
 from .rig import Rig
@@ -117,19 +128,19 @@ def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[flo
         return
     up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
     sk = rig.skeleton
-    rec_frame, cur_frame = _frame(baseline, top), _frame(pose, top)
-    p = rec_frame.inv().apply(baseline.position(hand) - baseline.position(top))
+    rec_frame, cur_frame = mms_frame_q(baseline.world_quat(top)), mms_frame_q(pose.world_quat(top))
+    p = quat_rotate(quat_inv(rec_frame), baseline.position(hand) - baseline.position(top))
     p0 = p[0]
     t = np.asarray(values[:3], float) * CM
     R = mms_euler(*values[3:6])
     S = np.asarray(values[6:9], float)
     local_target = t + p0 + R.apply((p - p0) * S)
-    target = pose.position(top) + cur_frame.apply(local_target)
+    target = pose.position(top) + quat_rotate(cur_frame, local_target)
 
     hips, neck = rig.joint("hips"), rig.joint("neck")
     if hips is not None and neck is not None:
         capsule = Capsule(pose.position(hips), pose.position(neck), rig.body_radius)
-        recorded_world = pose.position(top) + cur_frame.apply(p)
+        recorded_world = pose.position(top) + quat_rotate(cur_frame, p)
         target, pushed = capsule.push_out(target, recorded_world)
         if pushed > 0.005:
             warnings.append(warning(
@@ -148,11 +159,17 @@ def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[flo
             warnings.append(warning(
                 "reach", row, f"{group}: the hand path leaves the arm's reach by up to {miss * 100:.1f} cm; "
                 "the arm stops just short of full extension", column=group))
-    hand_world = cur_frame * rec_frame.inv() * baseline.world_rot(hand)
-    upper_world = swing(pose.world_rot(up).apply(sk.offsets[lo]), sol.upper_dir) * pose.world_rot(up)
-    lower_world = swing(pose.world_rot(lo).apply(sk.offsets[hand]), sol.lower_dir) * pose.world_rot(lo)
-    pose.set_world_chain([up, lo, hand], [upper_world, lower_world, hand_world])
+    # the hand keeps its recorded orientation relative to the torso
+    hand_world = quat_mul(quat_mul(cur_frame, quat_inv(rec_frame)), baseline.world_quat(hand))
+    up_q, lo_q = pose.world_quat(up), pose.world_quat(lo)
+    upper_world = quat_mul(swing_q(quat_rotate(up_q, _tile(sk.offsets[lo], up_q)), sol.upper_dir), up_q)
+    lower_world = quat_mul(swing_q(quat_rotate(lo_q, _tile(sk.offsets[hand], lo_q)), sol.lower_dir), lo_q)
+    pose.set_world_chain_q([up, lo, hand], [upper_world, lower_world, hand_world])
     _check_wrist(pose, baseline, hand, row, group, warnings)
+
+
+def _tile(v: np.ndarray, like: np.ndarray) -> np.ndarray:
+    return np.broadcast_to(v, like.shape[:-1] + (3,))
 
 
 def hand_rotation(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
@@ -171,6 +188,9 @@ def hand_rotation(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple
 
 
 def _check_wrist(pose: Pose, baseline: Pose, hand: int, row: int, group: str, warnings: list[dict]) -> None:
+    angle = 2 * np.arccos(np.minimum(np.abs(pose.rotations[:, hand, 3]), 1.0))
+    if angle.max() <= min(WRIST_BEND, WRIST_TWIST):  # within both limits whatever the split
+        return
     local = Rotation.from_quat(pose.rotations[:, hand])
     rec = Rotation.from_quat(baseline.rotations[:, hand])
     fixed, clamped = clamp_wrist(local, rec, pose.skeleton.offsets[hand])

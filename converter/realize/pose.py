@@ -6,7 +6,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..skeleton import Skeleton
-from .frames import quat_mul, quat_rotate
+from .frames import quat_inv, quat_mul, quat_rotate
 
 
 def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -86,6 +86,15 @@ class Pose:
         parent = self.parent_world(chain[0])
         for j, w in zip(chain, new_world, strict=True):
             self.rotations[:, j] = (parent.inv() * w).as_quat()
+            parent = w
+        self._edited()
+
+    def set_world_chain_q(self, chain: list[int], new_world: list[np.ndarray]) -> None:
+        """`set_world_chain` with xyzw arrays."""
+        p = int(self.skeleton.parents[chain[0]])
+        parent = self.world_quat(p) if p >= 0 else np.array([0.0, 0.0, 0.0, 1.0])
+        for j, w in zip(chain, new_world, strict=True):
+            self.rotations[:, j] = quat_mul(quat_inv(parent), w)
             parent = w
         self._edited()
 

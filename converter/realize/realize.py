@@ -16,9 +16,9 @@ from ..timeline.plan import Plan, PlannedRow
 from .inflect import apply_inflections
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
-from .resample import clip_times, resample
+from .resample import clip_times, resample, sample_many
 from .rig import Rig
-from .transitions import fill_gap, fill_gap_linear
+from .transitions import fill_gaps
 
 
 @dataclass(frozen=True)
@@ -80,19 +80,6 @@ class RealizeResult:
         return out
 
 
-@dataclass
-class _Segment:
-    row: PlannedRow
-    first: int  # output frame index of the row's first frame
-    rotations: np.ndarray  # (n, J, 4)
-    root: np.ndarray  # (n, 3)
-    face: np.ndarray  # (n, 52)
-
-    @property
-    def last(self) -> int:
-        return self.first + len(self.rotations) - 1
-
-
 def row_frames(row: PlannedRow, fps: float) -> tuple[int, int]:
     """First and last output frame of a row (frame k at k / fps); at least one frame."""
     first = math.ceil(row.start * fps - 1e-6)
@@ -115,43 +102,76 @@ def _retimed(clip: Motion, start: float, end: float, first: int, last: int, fps:
     return resample(clip, clip_times(times, start, end, clip))
 
 
-def _segment(row: PlannedRow, previous: _Segment | None, dictionary: Dictionary, rig: Rig, fps: float,
-             warnings: list[dict], paths: list[HandPath]) -> _Segment:
-    first, last = row_frames(row, fps)
+def _spans(rows: list[PlannedRow], fps: float) -> np.ndarray:
+    """(R, 2) first/last output frame per row; a frame two rows share belongs to the earlier one."""
+    out = np.empty((len(rows), 2), dtype=np.int64)
+    prev_last = -1
+    for k, row in enumerate(rows):
+        f0, f1 = row_frames(row, fps)
+        f0 = max(f0, prev_last + 1)
+        f1 = max(f1, f0)
+        out[k] = f0, f1
+        prev_last = f1
+    return out
+
+
+def _sample_rows(rows, spans, dictionary, fps, rot, root, face) -> None:
+    """Every row that plays a clip, retimed onto its frames in one batch (holds are filled later)."""
+    playing = [k for k, r in enumerate(rows) if not (r.hold or r.gloss is None)]
+    if not playing:
+        return
+    clips: list[Motion] = []
+    index: dict[GlossRef, int] = {}
+    for k in playing:
+        g = rows[k].gloss
+        if g not in index:
+            index[g] = len(clips)
+            clips.append(_clip(dictionary, g, rows[k].row))
+    sel = np.asarray(playing)
+    first, last = spans[sel, 0], spans[sel, 1]
     n = last - first + 1
-    J = dictionary.skeleton.joint_count
+    rk = np.repeat(np.arange(len(sel)), n)
+    frames = np.repeat(first, n) + (np.arange(len(rk)) - np.repeat(np.cumsum(n) - n, n))
+    start = np.array([rows[k].start for k in playing])[rk]
+    span = np.array([rows[k].end - rows[k].start for k in playing])[rk]
+    which = np.array([index[rows[k].gloss] for k in playing])[rk]
+    F = np.array([c.frames for c in clips])[which]
+    u = np.where(span > 0, np.clip((frames / fps - start) / np.where(span > 0, span, 1.0), 0.0, 1.0), 0.0)
+    rot[frames], root[frames], face[frames] = sample_many(clips, which, u * (F - 1))
+
+
+def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths) -> None:
+    """Holds, arm overrides and inflections of one row, on the timeline in place (rows in order)."""
+    row = rows[k]
+    f0, f1 = spans[k]
+    sl = slice(f0, f1 + 1)
+    prev = spans[k - 1][1] if k > 0 else None
     if row.hold or row.gloss is None:
-        if previous is None:
+        if prev is None:
             raise ValueError(f"row {row.row}: <HOLD> needs a previous row to hold")
-        rot = np.broadcast_to(previous.rotations[-1], (n, J, 4)).copy()
-        root = np.broadcast_to(previous.root[-1], (n, 3)).copy()
-        face = np.broadcast_to(previous.face[-1], (n, len(ARKIT_BLENDSHAPES))).copy()
-    else:
-        clip = _clip(dictionary, row.gloss, row.row)
-        rot, root, face = _retimed(clip, row.start, row.end, first, last, fps)
+        rot[sl], root[sl], face[sl] = rot[prev], root[prev], face[prev]
     for arm in row.arms:
         joints = rig.arm_joints(arm.side)
         if arm.hold or arm.gloss is None:
-            if previous is None:
+            if prev is None:
                 raise ValueError(f"row {row.row}: {arm.side}arm <HOLD> needs a previous row to hold")
-            rot[:, joints] = previous.rotations[-1, joints]
+            rot[sl, joints] = rot[prev, joints]
         else:
             # The arm plays over its own span (a compound's whole row), sampled at this part's frames.
             start, end = (arm.start, arm.end) if arm.end > arm.start else (row.start, row.end)
-            arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, first, last, fps)
-            rot[:, joints] = arm_rot[:, joints]
+            arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, f0, f1, fps)
+            rot[sl, joints] = arm_rot[:, joints]
     if row.inflections:
-        baseline = Pose(dictionary.skeleton, rot, root)
+        baseline = Pose(dictionary.skeleton, rot[sl], root[sl])
         pose = baseline.copy()
         done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
         if done:
-            rot = pose.rotations
-            _record_paths(row, first, fps, baseline, pose, rig, done, paths)
-    return _Segment(row, first, rot, root, face)
+            rot[sl] = pose.rotations
+            _record_paths(row, f0, fps, baseline, rig, done, paths)
 
 
-def _record_paths(row, first, fps, baseline, pose, rig, done, paths) -> None:
-    times = (first + np.arange(pose.frames)) / fps
+def _record_paths(row, first, fps, baseline, rig, done, paths) -> None:
+    times = (first + np.arange(baseline.frames)) / fps
     for side in ("dom", "ndom"):
         if not any(g.startswith(side + "hand") or g == "torsoreloc" or g.startswith(side + "shoulder")
                    for g in done):
@@ -162,35 +182,6 @@ def _record_paths(row, first, fps, baseline, pose, rig, done, paths) -> None:
         before = baseline.position(hand).copy()
         # "after" comes from the composed (and possibly mirrored) motion in RealizeResult.hand_paths
         paths.append(HandPath(row.row, side, times, before, before))
-
-
-def _compose(segments: list[_Segment], total: int, J: int, fps: float):
-    rot = np.empty((total, J, 4))
-    root = np.empty((total, 3))
-    face = np.empty((total, len(ARKIT_BLENDSHAPES)))
-    first = segments[0]
-    # Before the first row: its first pose.
-    rot[: first.first] = first.rotations[0]
-    root[: first.first] = first.root[0]
-    face[: first.first] = first.face[0]
-    for k, seg in enumerate(segments):
-        rot[seg.first : seg.last + 1] = seg.rotations
-        root[seg.first : seg.last + 1] = seg.root
-        face[seg.first : seg.last + 1] = seg.face
-        if k + 1 == len(segments):
-            rot[seg.last + 1 :] = seg.rotations[-1]
-            root[seg.last + 1 :] = seg.root[-1]
-            face[seg.last + 1 :] = seg.face[-1]
-            continue
-        nxt = segments[k + 1]
-        gap = nxt.first - seg.last - 1
-        if gap <= 0:
-            continue
-        sl = slice(seg.last + 1, nxt.first)
-        rot[sl] = fill_gap(seg.rotations, nxt.rotations, gap, fps)
-        root[sl] = fill_gap_linear(seg.root, nxt.root, gap, fps)
-        face[sl] = np.clip(fill_gap_linear(seg.face, nxt.face, gap, fps), 0.0, 1.0)
-    return rot, root, face
 
 
 def _annotation(row: PlannedRow) -> Annotation:
@@ -214,14 +205,23 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     if not plan.rows:
         motion = Motion.rest(skeleton, 1, fps)
         return RealizeResult(motion, warnings)
-    segments: list[_Segment] = []
-    for row in sorted(plan.rows, key=lambda r: (r.start, r.part or 0)):
-        segments.append(_segment(row, segments[-1] if segments else None, dictionary, rig, fps,
-                                 warnings, paths))
-    total = max(segments[-1].last + 1, math.floor(plan.duration * fps + 1e-6) + 1)
-    rot, root, face = _compose(segments, total, skeleton.joint_count, fps)
-    motion = Motion(skeleton, fps, rot, root, face,
-                    annotations=tuple(_annotation(s.row) for s in segments))
+    rows = sorted(plan.rows, key=lambda r: (r.start, r.part or 0))
+    spans = _spans(rows, fps)
+    total = int(max(spans[-1, 1] + 1, math.floor(plan.duration * fps + 1e-6) + 1))
+    J = skeleton.joint_count
+    rot = np.empty((total, J, 4))
+    root = np.empty((total, 3))
+    face = np.empty((total, len(ARKIT_BLENDSHAPES)))
+    _sample_rows(rows, spans, dictionary, fps, rot, root, face)
+    for k in range(len(rows)):
+        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths)
+    first, last = spans[0, 0], spans[-1, 1]
+    for values in (rot, root, face):  # before the first row its first pose, after the last its last
+        values[:first] = values[first]
+        values[last + 1 :] = values[last]
+    lengths = spans[:, 1] - spans[:, 0]
+    fill_gaps(rot, root, face, spans[:-1, 1], spans[1:, 0], lengths[:-1] > 0, lengths[1:] > 0, fps)
+    motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
         w["line"] = lines.get(w["row"], w["line"])

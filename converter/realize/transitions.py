@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import quat_exp, quat_inv, quat_log, quat_mul, slerp
+from .frames import CHUNK, quat_exp, quat_inv, quat_log, quat_mul, slerp
 
 TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
 MAX_TAU = 0.15  # s ... and at most this long
@@ -77,3 +77,52 @@ def fill_gap_linear(before: np.ndarray, after: np.ndarray, frames: int, fps: flo
     b = after[0][None] - vb[None] * carry(h - t, tau).reshape(shape)
     w = minimum_jerk(t / h).reshape(shape)
     return a * (1 - w) + b * w
+
+
+def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndarray, starts: np.ndarray,
+              moving_before: np.ndarray, moving_after: np.ndarray, fps: float) -> None:
+    """Every gap of a timeline at once, in place: gap g lies strictly between frame ends[g] (the last
+    frame of a row) and starts[g] (the first of the next). `moving_before[g]` says whether the row
+    before has a frame ends[g] - 1 to take its end velocity from, `moving_after[g]` whether the row
+    after has a frame starts[g] + 1. The same curves as `fill_gap`, batched over all gaps."""
+    n = starts - ends - 1
+    keep = n > 0
+    ends, starts, n = ends[keep], starts[keep], n[keep]
+    ma, mb = moving_before[keep], moving_after[keep]
+    if not len(n):
+        return
+    gi = np.repeat(np.arange(len(n)), n)
+    step = np.arange(len(gi)) - np.repeat(np.cumsum(n) - n, n) + 1  # 1..n inside each gap
+    frames = ends[gi] + step
+    h = (n + 1) / fps
+    t = step / fps
+    tau = np.minimum(TAU_FRACTION * h, MAX_TAU)[gi]
+    fa, fb = carry(t, tau), carry(h[gi] - t, tau)
+    w = minimum_jerk(t / h[gi])
+
+    qa, qb = rot[ends], rot[starts]
+    prev = rot[np.where(ma, ends - 1, ends)]
+    nxt = rot[np.where(mb, starts + 1, starts)]
+    wa = quat_log(quat_mul(quat_inv(prev), qa)) * fps  # zero where there is no earlier frame
+    wb = quat_log(quat_mul(quat_inv(qb), nxt)) * fps
+    live = np.flatnonzero(np.any(wa != 0, axis=(0, 2)) | np.any(wb != 0, axis=(0, 2))
+                          | np.any(qa != qb, axis=(0, 2)))
+    still = np.setdiff1d(np.arange(rot.shape[1]), live)
+    if len(still):
+        rot[frames[:, None], still[None, :]] = qa[gi][:, still]
+    block = max(1, CHUNK // max(len(live), 1))  # frames per block: the arrays stay in cache
+    qa, qb, wa, wb = qa[:, live], qb[:, live], wa[:, live], wb[:, live]
+    for s in range(0, len(frames) if len(live) else 0, block):
+        g, sl = gi[s : s + block], slice(s, s + block)
+        a = quat_mul(qa[g], quat_exp(wa[g] * fa[sl, None, None]))
+        b = quat_mul(qb[g], quat_exp(-wb[g] * fb[sl, None, None]))
+        rot[frames[sl, None], live[None, :]] = slerp(a, b, np.broadcast_to(w[sl, None], a.shape[:2]))
+
+    for values, clip01 in ((root, False), (face, True)):
+        va, vb = values[ends], values[starts]
+        da = (va - values[np.where(ma, ends - 1, ends)]) * fps
+        db = (values[np.where(mb, starts + 1, starts)] - vb) * fps
+        a = va[gi] + da[gi] * fa[:, None]
+        b = vb[gi] - db[gi] * fb[:, None]
+        out = a * (1 - w[:, None]) + b * w[:, None]
+        values[frames] = np.clip(out, 0.0, 1.0) if clip01 else out
