@@ -98,3 +98,29 @@ def test_mp4_of_an_upstream_example_on_the_real_page(base_url, shared_dir, tmp_p
     assert len(set(hashes)) > len(hashes) // 3, "the avatar does not move"
     status, _, vtt = fetch(f"{base_url}/api/video/{job['id']}/vtt")
     assert status == 200 and vtt.decode().startswith("WEBVTT") and vtt.decode().count("INDEX") == 5
+
+
+def _render_over_http(base_url: str, data: bytes, query: str, tmp_path, name: str):
+    import time
+
+    status, _, body = fetch(f"{base_url}/api/video?{query}", data, "POST", {"Content-Type": "text/csv"})
+    assert status == 202, body
+    job_id = json.loads(body)["id"]
+    end = time.time() + 300
+    while time.time() < end:
+        job = json.loads(fetch(f"{base_url}/api/video/{job_id}")[2])
+        if job["state"] in ("done", "failed", "cancelled"):
+            break
+        time.sleep(0.2)
+    assert job["state"] == "done", job
+    path = tmp_path / name
+    path.write_bytes(fetch(f"{base_url}/api/video/{job_id}/file")[2])
+    return path
+
+
+def test_real_page_renders_are_reproducible(base_url, shared_dir, tmp_path):
+    data = (shared_dir / "mms-examples" / "HandRot-INDEX-X5.mms.csv").read_bytes()
+    query = "res-x=160&res-y=284&fps=10&camera=three-quarter"
+    first, second = (frame_hashes(_render_over_http(base_url, data, query, tmp_path, f"{k}.mp4"), 160, 284)
+                     for k in (1, 2))
+    assert first == second and len(first) == 35
