@@ -64,7 +64,8 @@ function waitForJob(api, id, onProgress) {
       source = new EventSource(api.videoEventsUrl(id));
       const handle = (type) => (e) => { try { settle(JSON.parse(e.data), type); } catch { /* not JSON: keep-alive */ } };
       source.onmessage = handle('');
-      for (const type of ['progress', 'status', 'done', 'error']) source.addEventListener(type, handle(type === 'progress' || type === 'status' ? '' : type));
+      // The server names each event after the job's state: progress, then done / failed / cancelled.
+      for (const type of ['progress', 'done', 'failed', 'cancelled']) source.addEventListener(type, handle(type === 'progress' ? '' : type));
       source.onerror = () => { source.close(); poll(); };
     } else poll();
   });

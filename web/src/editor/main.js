@@ -264,7 +264,7 @@ $('download-mp4').addEventListener('click', async () => {
   if (!state.valid) { toast('Fix the errors first'); return; }
   b.disabled = true;
   try {
-    const url = await renderVideo(api, doc.text, { ...realizeParams(), camera: player.cameraName },
+    const url = await renderVideo(api, doc.text, { ...realizeParams(), camera: player.cameraName, subtitles: true },
       (p) => { b.textContent = `MP4 ${Math.round(p * 100)}%`; });
     const res = await fetch(url);
     saveBlob(await res.blob(), `${baseName}.mp4`);

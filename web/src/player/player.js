@@ -35,6 +35,7 @@ export class MmsPlayer extends EventTarget {
     this._time = 0;
     this._playing = false;
     this._disposed = false;
+    this.suspended = false; // true: pose and events go on, drawing waits (e.g. scrolled out of view)
     this._dirty = true;
     this._lastTick = null;
     this._seekedSinceTick = true;
@@ -175,7 +176,7 @@ export class MmsPlayer extends EventTarget {
       const dt = this._lastTick === null ? 0 : Math.min((now - this._lastTick) / 1000, 0.25);
       this._lastTick = now;
       this._advance(dt * this._rate * this.direction);
-    } else if (this._dirty) {
+    } else if (this._dirty && !this.suspended) {
       this._render();
     }
   }
@@ -214,14 +215,9 @@ export class MmsPlayer extends EventTarget {
 
   _render() {
     if (this._disposed) return;
+    if (this.suspended) { this._dirty = true; this._pose(); return; }
     const t0 = performance.now();
-    if (this.action) {
-      // clampWhenFinished pauses the action at the end; a seek must start from a clean state.
-      this.action.paused = false;
-      this.action.enabled = true;
-      this.mixer.setTime(this._time);
-    }
-    if (this.avatar) this.avatar.updateMatrixWorld(true);
+    this._pose();
     if (this.caption) this.caption.show(this.activeRows());
     this.handPaths.update(this.activeRows());
     const t1 = performance.now();
@@ -230,6 +226,17 @@ export class MmsPlayer extends EventTarget {
     this.lastFrame = { updateMs: t1 - t0, renderMs: t2 - t1, totalMs: t2 - t0 };
     this._dirty = false;
     this.dispatchEvent(new CustomEvent('frame', { detail: { time: this._time, ms: t2 - t0 } }));
+  }
+
+  /** The avatar posed at the current time (mixer from a clean state, world matrices). */
+  _pose() {
+    if (this.action) {
+      // clampWhenFinished pauses the action at the end; a seek must start from a clean state.
+      this.action.paused = false;
+      this.action.enabled = true;
+      this.mixer.setTime(this._time);
+    }
+    if (this.avatar) this.avatar.updateMatrixWorld(true);
   }
 
   /** Re-renders now (e.g. after a camera change) without touching the time. */

@@ -44,6 +44,7 @@ export class MmsPlayerElement extends HTMLElement {
     if (!this._player) return;
     this._time = this._player.currentTime;
     this._wantPlay = !this._player.paused;
+    this._visibility?.disconnect();
     this._player.dispose();
     this._player = null;
   }
@@ -73,6 +74,13 @@ export class MmsPlayerElement extends HTMLElement {
     this._player.ready.catch((err) => this._fail([{ message: err.message }]));
     this._controls.hidden = !this.hasAttribute('controls');
     this._applyAttributes();
+    // Off-screen players skip drawing (many per page share the GPU); they draw again when visible.
+    this._visibility = new IntersectionObserver(([entry]) => {
+      if (!this._player) return;
+      this._player.suspended = !entry.isIntersecting;
+      if (entry.isIntersecting) this._player.render();
+    });
+    this._visibility.observe(this);
   }
 
   _api() { return new MmsApi(this.getAttribute('server') || DEFAULT_SERVER); }
