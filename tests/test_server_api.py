@@ -172,6 +172,8 @@ HOSTILE = {
     "huge numbers": (b"maingloss,duration,transition\nINDEX,1e308,1e308\n", "text/csv"),
     "negative": (b"maingloss,duration,transition\nINDEX,-1,-5\n", "text/csv"),
     "hold first": (b"maingloss\n<HOLD>\n", "text/csv"),
+    "many parts": (b"".join(b"--b\r\nContent-Disposition: form-data; name=\"f%d\"\r\n\r\nx\r\n" % k
+                            for k in range(50)) + b"--b--\r\n", "multipart/form-data; boundary=b"),
 }
 
 
@@ -312,3 +314,12 @@ def test_raw_csv_labelled_as_urlencoded_is_the_mms(client):
     assert resp.status_code == 200 and len(resp.get_json()["rows"]) == 2
     form = client.post("/api/check?mode=relative", data={"file": SMALL_MMS.decode()})
     assert form.status_code == 200 and len(form.get_json()["rows"]) == 2
+
+
+def test_video_without_the_web_build_is_503(tmp_path, no_500):
+    app = create_app({"work_dir": str(tmp_path), "render_page": str(tmp_path / "missing.html")})
+    try:
+        resp = app.test_client().post("/api/video", data=SMALL_MMS)
+    finally:
+        close_app(app)
+    assert resp.status_code == 503 and _errors(resp)[0]["code"] == "not-built"

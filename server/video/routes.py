@@ -74,6 +74,9 @@ def start():
     planned = s.compute.run(lambda: s.engine.plan(data, settings))
     text, _ = decode_bytes(data)  # as the reader decoded it (UTF-8, UTF-16 or Windows-1252)
     req = render_request(opts, text or "", planned.plan.duration)
+    if not s.config.render_page_path.is_file():
+        raise ApiError.one(503, "video export needs the web build: the render page is missing",
+                           code="not-built", hint="run `npm run build` (it writes web/dist/render.html)")
     try:
         job_id = runner(s).submit(req)
     except QueueFullError as exc:
