@@ -154,3 +154,13 @@ def test_mms_in_utf16_reaches_the_page_as_text(client):
     status = render(client, mms=MMS.decode().encode("utf-16"), route="ffmpeg")
     assert status["state"] == "done", status
     assert status["frames_total"] == 20
+
+
+def test_without_the_muxer_auto_falls_back_to_ffmpeg(client, monkeypatch, tmp_path):
+    import server.web
+
+    monkeypatch.setitem(server.web.EXPORT_FILES, "mediabunny.mjs", tmp_path / "absent.mjs")
+    auto = render(client, route="auto")
+    assert auto["state"] == "done" and auto["route"] == "ffmpeg"
+    forced = render(client, route="webcodecs")
+    assert forced["state"] == "failed" and "mediabunny" in forced["error"]

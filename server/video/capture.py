@@ -92,9 +92,10 @@ def open_render_page(browser, app, request: RenderRequest):
         "mms": request.mms, "options": request.options, "width": request.width, "height": request.height,
         "camera": request.camera, "subtitles": request.subtitles,
     })
+    # Without the muxer (no node_modules) only the ffmpeg route is possible: "auto" then picks it.
     page.add_script_tag(type="module", content=(
-        "import * as Mb from '/export/mediabunny.mjs';"
         "import { install } from '/export/install.js';"
+        "let Mb = null; try { Mb = await import('/export/mediabunny.mjs'); } catch (e) { Mb = null; }"
         "install(Mb); window.__mmsExportReady = true;"))
     page.wait_for_function("() => window.__mmsExportReady === true")
     return page, info

@@ -8,6 +8,7 @@ export function install(Mb, render = window.mmsRender) {
     /** Encodes; the file streams to the driver through window.mmsExportWrite(base64, position). */
     async encode(opts) {
       last = null;
+      if (!Mb) throw new Error('the MP4 muxer (npm mediabunny) is not installed: run npm ci, or use route=ffmpeg');
       const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel
       const write = window.mmsExportWrite;
       const result = await exportMp4(render, Mb, {
@@ -20,6 +21,7 @@ export function install(Mb, render = window.mmsRender) {
       return last.length;
     },
     async canEncode(width, height, fps) {
+      if (!Mb) return false;
       try {
         return !!(await pickAvcCodec(width, height, fps, defaultBitrate(width, height, fps)));
       } catch {
