@@ -10,7 +10,7 @@ In-process figures are the best of several runs after one warm-up (clips loaded 
 
 from __future__ import annotations
 
-import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -50,14 +50,16 @@ def synthetic_mms(rows: int, glosses: list[str], seed: int = 0) -> str:
     return "\n".join(lines) + "\n"
 
 
-def best_of(fn, repeats: int = 5) -> float:
+def best_of(fn, repeats: int = 5) -> tuple[float, float]:
+    """Best wall-clock and best CPU time (process_time: unaffected by other processes on a busy box)."""
     fn()
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return min(wall), min(cpu)
 
 
 def whole_process(mms: Path, dictionary: Path | None) -> float:
@@ -79,25 +81,30 @@ def main() -> None:
     work = Path(tempfile.mkdtemp())
     signs = [str(g) for g in demo.glosses() if g.cls == "signs"][:12]
     (work / "rows-42.mms.csv").write_text(synthetic_mms(42, signs))
+    (work / "rows-250.mms.csv").write_text(synthetic_mms(250, signs))
     (work / "rows-1000.mms.csv").write_text(synthetic_mms(1000, signs))
     cases = [(name, examples / f"{name}.mms.csv", refd, ref / "dictionary") for name in UPSTREAM_S]
     cases += [("rows-42 (demo)", work / "rows-42.mms.csv", demo, None),
+              ("rows-250 (demo)", work / "rows-250.mms.csv", demo, None),
               ("rows-1000 (demo)", work / "rows-1000.mms.csv", demo, None)]
-    print(f"{'case':22} {'rows':>5} {'frames':>6} {'realize ms':>10} {'plan+realize ms':>15} "
-          f"{'process s':>9} {'upstream s':>10} {'speed-up':>8}")
+    print(f"{'case':22} {'rows':>5} {'frames':>6} {'realize ms':>10} {'(cpu ms)':>8} {'ms/row':>6} "
+          f"{'plan+realize ms':>15} {'process s':>9} {'upstream s':>10} {'speed-up':>8}")
     for name, path, dictionary, folder in cases:
         result = check(path, dictionary, PlanOptions())
         plan = result.plan
         frames = realize(plan, dictionary).motion.frames
-        t_real = best_of(lambda plan=plan, d=dictionary: realize(plan, d))
-        t_all = best_of(lambda p=path, d=dictionary: realize(check(p, d, PlanOptions()).plan, d))
+        rows = len({r.row for r in plan.rows})
+        t_real, c_real = best_of(lambda plan=plan, d=dictionary: realize(plan, d))
+        t_all, _ = best_of(lambda p=path, d=dictionary: realize(check(p, d, PlanOptions()).plan, d))
         t_proc = whole_process(path, folder)
         up = UPSTREAM_S.get(name)
         ratio = f"{up / t_proc:8.0f}x" if up else f"{'-':>9}"
-        rows = len({r.row for r in plan.rows})
-        print(f"{name:22} {rows:5d} {frames:6d} {t_real * 1e3:10.1f} {t_all * 1e3:15.1f} {t_proc:9.2f} "
+        print(f"{name:22} {rows:5d} {frames:6d} {t_real * 1e3:10.1f} {c_real * 1e3:8.1f} "
+              f"{t_real * 1e3 / rows:6.2f} {t_all * 1e3:15.1f} "
+              f"{t_proc:9.2f} "
               f"{up if up else '-':>10} {ratio}")
-    print(json.dumps({"note": "upstream = whole process incl. Blender start, 2-core VM"}))
+    print("upstream = its whole process incl. Blender start (2-core VM); speed-up = upstream / our process")
+    print(f"load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":
