@@ -95,3 +95,16 @@ def test_start_cleans_the_work_dir(tmp_path):
     close_app(app)
     assert not any(p.exists() for p in stale) and keep.exists()
     assert os.access(work, os.W_OK)
+
+
+def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1)
+    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg")
+    ids = [runner.submit(request) for _ in range(3)]
+    _wait(runner, ids[0], lambda s: s["frames_done"] > 0)
+    markers = [s.marker for s in runner.sessions]
+    runner.close()
+    states = [runner.status(i)["state"] for i in ids]
+    assert states == ["cancelled"] * 3
+    assert not list((tmp_path / "jobs").glob("*.mp4"))
+    assert not _survivors([pid for m in markers for pid in browser_processes(m)])

@@ -193,6 +193,8 @@ class InProcessRunner:
         with self._lock:
             for job in self._jobs.values():
                 job.cancel_requested = True
+                if job.state == QUEUED:
+                    self._finish(job, CANCELLED, "the server stopped")
         for t in self._threads:
             t.join(timeout=60)
 
