@@ -110,3 +110,22 @@ def test_bvh_output_reads_back_with_the_same_frames():
     j = D.skeleton.index("hand_r")
     k = clip.skeleton.index("hand_r")
     assert np.abs(p0[:, j] - p1[:, k]).max() < 1e-3
+
+
+def test_motion_on_a_bvh_rig_reaches_the_avatar_and_validates(shared_dir, tmp_path):
+    from converter.avatar import load_avatar_skeleton
+    from converter.dictionary import load_dictionary
+    from converter.mms import check
+
+    ref = shared_dir / "reference" / "upstream"
+    d = load_dictionary(ref / "dictionary")
+    result = check(ref / "cases" / "HandReloc-INDEX-X9.mms.csv", d)
+    motion = realize(result.plan, d).motion
+    avatar = load_avatar_skeleton()
+    path = tmp_path / "ref.glb"
+    path.write_bytes(write_motion(motion, "glb", avatar_skeleton=avatar))
+    doc, _ = read_glb(path.read_bytes())
+    names = {doc["nodes"][c["target"]["node"]]["name"] for c in doc["animations"][0]["channels"]}
+    assert {"hand_r", "upperarm_r", "spine_03"} <= names
+    assert doc["animations"][0]["extras"]["rows"][0]["gloss"] == "INDEX"
+    assert problems(validate(path)) == []
