@@ -17,7 +17,7 @@ from .state import state
 
 bp = Blueprint("web", __name__)
 EXPORT_DIR = ROOT / "web" / "src" / "export"
-MEDIABUNNY = ROOT / "node_modules" / "mediabunny" / "dist" / "bundles" / "mediabunny.mjs"
+MEDIABUNNY = ROOT / "node_modules" / "mediabunny" / "dist" / "bundles" / "mediabunny.min.mjs"
 EXPORT_FILES = {"install.js": EXPORT_DIR / "install.js", "mms-export.js": EXPORT_DIR / "mms-export.js",
                 "mediabunny.mjs": MEDIABUNNY}
 
