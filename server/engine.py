@@ -12,7 +12,11 @@ from pathlib import Path
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
+from converter.mms import check
+from converter.realize import RealizeOptions, RealizeResult, realize
 from converter.timeline.plan import Plan, PlannedRow
+from converter.timeline.planner import PlanOptions, PlanResult
+from converter.writers import write_motion, write_upstream_json
 
 from .config import ServerConfig
 from .errors import ApiError, problem
@@ -33,6 +37,10 @@ class PlanSettings:
     without_inflection: bool = False
     ignore_gloss_duration: bool = False
 
+    def options(self) -> PlanOptions:
+        return PlanOptions(mode=self.mode, ignore_gloss_duration=self.ignore_gloss_duration,
+                           without_inflection=self.without_inflection)
+
 
 @dataclass(frozen=True)
 class RealizeSettings:
@@ -52,14 +60,9 @@ class Engine:
         self.avatar_skeleton = load_avatar_skeleton()
 
     # -- planning ---------------------------------------------------------------------------------
-    def plan(self, data: bytes, settings: PlanSettings):
+    def plan(self, data: bytes, settings: PlanSettings) -> PlanResult:
         """-> PlanResult with a plan; ApiError(400) with the diagnostics when the MMS has errors."""
-        from converter.mms import check
-        from converter.timeline.planner import PlanOptions
-
-        options = PlanOptions(mode=settings.mode, ignore_gloss_duration=settings.ignore_gloss_duration,
-                              without_inflection=settings.without_inflection)
-        result = check(bytes(data), self.dictionary, options)
+        result = check(bytes(data), self.dictionary, settings.options())
         if result.errors or result.plan is None:
             raise ApiError(400, _dicts(result.errors) or [problem("the MMS could not be planned",
                                                                   code="no-plan")],
@@ -69,12 +72,7 @@ class Engine:
 
     def check_json(self, data: bytes, settings: PlanSettings) -> tuple[int, dict]:
         """The `mms-player check --json` answer: (200, plan) or (400, the same shape with errors)."""
-        from converter.mms import check
-        from converter.timeline.planner import PlanOptions
-
-        options = PlanOptions(mode=settings.mode, ignore_gloss_duration=settings.ignore_gloss_duration,
-                              without_inflection=settings.without_inflection)
-        result = check(bytes(data), self.dictionary, options)
+        result = check(bytes(data), self.dictionary, settings.options())
         if result.ok:
             self._check_limits(result.plan)
         return (200 if result.ok else 400), result.to_dict()
@@ -92,28 +90,22 @@ class Engine:
                                hint="split it, or shorten durations and transitions")
 
     # -- realisation ------------------------------------------------------------------------------
-    def realize_plan(self, plan: Plan, settings: RealizeSettings):
-        from converter.realize import RealizeOptions, realize
-
+    def realize_plan(self, plan: Plan, settings: RealizeSettings) -> RealizeResult:
         frames = plan.duration * settings.fps
         if frames > self.config.max_duration * self.config.max_fps:
             raise ApiError.one(413, "the animation would have too many frames", code="too-many-frames",
                                value=f"{frames:.0f}", field="fps", hint="lower fps")
         return realize(plan, self.dictionary, RealizeOptions(fps=settings.fps, mirror=settings.mirror))
 
-    def write(self, result, fmt: str, embed_avatar: bool = False) -> bytes:
+    def write(self, result: RealizeResult, fmt: str, embed_avatar: bool = False) -> bytes:
         """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON)."""
-        from converter.writers import write_motion
-
         opts: dict[str, object] = {}
         if fmt in ("glb", "gltf"):
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "embed_avatar": self.avatar_path if embed_avatar else None}
         return write_motion(result.motion, fmt, **opts)
 
-    def upstream_json(self, result) -> dict:
-        from converter.writers import write_upstream_json
-
+    def upstream_json(self, result: RealizeResult) -> dict:
         return write_upstream_json(result.motion)
 
     # -- the dictionary ---------------------------------------------------------------------------
