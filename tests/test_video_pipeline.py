@@ -164,3 +164,15 @@ def test_without_the_muxer_auto_falls_back_to_ffmpeg(client, monkeypatch, tmp_pa
     assert auto["state"] == "done" and auto["route"] == "ffmpeg"
     forced = render(client, route="webcodecs")
     assert forced["state"] == "failed" and "mediabunny" in forced["error"]
+
+
+def test_subtitles_are_burned_in_at_the_bottom(client, tmp_path):
+    import numpy as np
+
+    def frames(**params):
+        path = download(client, render(client, route="ffmpeg", **params), tmp_path, f"{params}.mp4")
+        return np.frombuffer(decoded_frames(path), np.uint8).reshape(-1, 284, 160, 3).astype(float)
+
+    plain, titled = frames(subtitles="0"), frames(subtitles="1")
+    diff = np.abs(plain - titled).mean(axis=(0, 2, 3))  # per image row
+    assert diff[:200].max() < 2.0 and diff[240:].max() > 10.0
