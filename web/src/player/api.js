@@ -22,7 +22,7 @@ export class MmsApi {
   async _fetch(path, init = {}) {
     let res;
     try {
-      res = await fetch(init.absolute || this.url(path), init);
+      res = await fetch(this.url(path), init);
     } catch (err) {
       throw new ApiError(`cannot reach the server at ${this.base || location.origin}: ${err.message}`);
     }
@@ -79,12 +79,6 @@ export class MmsApi {
   async signGlb(gloss) {
     const res = await this._fetch(`/api/dictionary/${encodeURIComponent(gloss)}?format=glb`);
     return res.arrayBuffer();
-  }
-
-  /** A text file (e.g. an .mms.csv) by absolute URL or server path. */
-  async text(url) {
-    const res = await this._fetch(/^[a-z]+:/i.test(url) ? '' : url, /^[a-z]+:/i.test(url) ? { absolute: url } : {});
-    return res.text();
   }
 
   /** POST /api/video: the job's description ({id, ...}). */

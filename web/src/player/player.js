@@ -6,7 +6,7 @@ import {
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { bindAnimation, nodesByName, readAnimationGlb } from './animation.js';
 import { instantiateAvatar, measureAvatar } from './avatar.js';
-import { CAMERA_PRESETS, presetView } from './cameras.js';
+import { CAMERA_PRESETS, presetView, restJoints } from './cameras.js';
 import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
 import { installStyles } from './styles.js';
@@ -76,6 +76,7 @@ export class MmsPlayer extends EventTarget {
     this.avatar.updateMatrixWorld(true);
     this.nodes = nodesByName(this.avatar);
     this.avatarSize = measureAvatar(this.avatar);
+    this.restJoints = restJoints(this.nodes);
     this.mixer = new AnimationMixer(this.avatar);
     this.skeletonHelper = new SkeletonHelper(this.avatar);
     this.skeletonHelper.visible = false;
@@ -264,7 +265,7 @@ export class MmsPlayer extends EventTarget {
     if (!CAMERA_PRESETS.includes(name)) name = 'front';
     this.cameraName = name;
     if (!this.nodes) return;
-    const view = presetView(name, this.nodes, this.avatarSize.height, this.camera.fov, this.camera.aspect);
+    const view = presetView(name, this.restJoints, this.avatarSize.height, this.camera.fov, this.camera.aspect);
     this.camera.position.copy(view.position);
     this.camera.lookAt(view.target);
     if (this.controls) { this.controls.target.copy(view.target); this.controls.update(); }

@@ -3,9 +3,9 @@
 export const PLAYER_CSS = `
 .mmsp-host { overflow: hidden; }
 .mmsp-canvas { display: block; width: 100%; height: 100%; outline: none; touch-action: none; }
-.mmsp-caption { position: absolute; left: 50%; bottom: 14px; transform: translateX(-50%);
+.mmsp-caption { position: absolute; left: 4%; right: 4%; bottom: 14px;
   display: flex; flex-direction: column; align-items: center; gap: 4px; pointer-events: none;
-  font: 500 15px/1.3 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; max-width: 92%; }
+  font: 500 15px/1.3 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; }
 .mmsp-caption[hidden] { display: none; }
 .mmsp-caption-line { display: flex; flex-wrap: wrap; align-items: center; justify-content: center; gap: 6px;
   background: rgba(24, 30, 40, 0.78); color: #fff; padding: 5px 12px; border-radius: 15px;
