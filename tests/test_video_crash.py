@@ -108,3 +108,21 @@ def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
     assert states == ["cancelled"] * 3
     assert not list((tmp_path / "jobs").glob("*.mp4"))
     assert not _survivors([pid for m in markers for pid in browser_processes(m)])
+
+
+def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
+    import server.video.jobs as jobs
+
+    monkeypatch.setattr(jobs, "KILL_GRACE", 0.5)
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1, timeout=3.0, retries=1)
+    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs",
+                            options={"testDuration": 6, "testHangAfter": 0.5})
+    try:
+        job_id = runner.submit(request)
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"), timeout=30)
+        assert status["state"] == "failed" and "longer than 3 s" in status["error"], status
+        assert status["attempts"] == 1 and runner.file(job_id) is None
+    finally:
+        markers = [s.marker for s in runner.sessions]
+        runner.close()
+    assert not _survivors([pid for m in markers for pid in browser_processes(m)])

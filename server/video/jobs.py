@@ -236,10 +236,13 @@ class InProcessRunner:
                 state = DONE
             except BrowserCrashError as exc:
                 session.discard()
-                if job.attempts <= self.retries and time.time() < deadline and not job.cancel_requested:
+                if time.time() >= deadline:  # the watchdog killed a hung page
+                    error = f"the export took longer than {self.timeout:g} s (the page stopped responding)"
+                elif job.attempts <= self.retries and not job.cancel_requested:
                     log.warning("video job %s: %s; retrying on a fresh browser", job.id, exc)
                     continue
-                error = str(exc)
+                else:
+                    error = str(exc)
             except CancelledError:
                 if job.cancel_requested:
                     state, error = CANCELLED, "cancelled"
