@@ -85,10 +85,15 @@ def _render(app, data: bytes, args: argparse.Namespace, out: Path) -> int:
         run = runner()
     status, t0 = body, time.time()
     tty = sys.stderr.isatty()
+    shown = -1
     while status["state"] not in ("done", "failed", "cancelled"):
         status = run.wait(job_id, timeout=1.0, since=status)
         line = _bar(status["frames_done"], status["frames_total"])
-        print(("\r" if tty else "") + line, end="" if tty else "\n", file=sys.stderr, flush=True)
+        if tty:
+            print("\r" + line, end="", file=sys.stderr, flush=True)
+        elif int(status["progress"] * 10) > shown:  # a log, not a terminal: every 10 %
+            shown = int(status["progress"] * 10)
+            print(line, file=sys.stderr, flush=True)
     if tty:
         print(file=sys.stderr)
     if status["state"] != "done":
