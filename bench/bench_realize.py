@@ -10,6 +10,7 @@ In-process figures are the best of several runs after one warm-up (clips loaded 
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -62,9 +63,11 @@ def best_of(fn, repeats: int = 5) -> tuple[float, float]:
     return min(wall), min(cpu)
 
 
-def whole_process(mms: Path, dictionary: Path | None) -> float:
+def whole_process(mms: Path, dictionary: Path | None, mode: str = "auto") -> float:
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [str(ROOT / ".venv" / "bin" / "mms-player"), "realize", str(mms), "-o", f"{tmp}/out.glb"]
+        if mode != "auto":
+            cmd.append(f"--{mode}")
         if dictionary is not None:
             cmd += ["--dictionary", str(dictionary)]
         t = time.perf_counter()
@@ -83,27 +86,41 @@ def main() -> None:
     (work / "rows-42.mms.csv").write_text(synthetic_mms(42, signs))
     (work / "rows-250.mms.csv").write_text(synthetic_mms(250, signs))
     (work / "rows-1000.mms.csv").write_text(synthetic_mms(1000, signs))
-    cases = [(name, examples / f"{name}.mms.csv", refd, ref / "dictionary") for name in UPSTREAM_S]
-    cases += [("rows-42 (demo)", work / "rows-42.mms.csv", demo, None),
-              ("rows-250 (demo)", work / "rows-250.mms.csv", demo, None),
-              ("rows-1000 (demo)", work / "rows-1000.mms.csv", demo, None)]
-    print(f"{'case':22} {'rows':>5} {'frames':>6} {'realize ms':>10} {'(cpu ms)':>8} {'ms/row':>6} "
-          f"{'plan+realize ms':>15} {'process s':>9} {'upstream s':>10} {'speed-up':>8}")
-    for name, path, dictionary, folder in cases:
-        result = check(path, dictionary, PlanOptions())
+    # The reference cases carry upstream's own timings: pipeline (in-process) and whole process.
+    cases, upstream = [], {}
+    for tl in sorted((ref / "cases").glob("*.timeline.json")):
+        info = json.loads(tl.read_text())
+        name = info["case"]
+        upstream[f"case {name}"] = (info["timings_s"]["pipeline_s"], info["timings_s"]["process_to_end_s"])
+        mode = "relative" if "--use-relative-time" in info.get("flags", []) else "absolute"
+        cases.append((f"case {name}", ref / "cases" / f"{name}.mms.csv", refd, ref / "dictionary", mode))
+    for name, secs in UPSTREAM_S.items():
+        upstream[name] = (None, secs)
+        cases.append((name, examples / f"{name}.mms.csv", refd, ref / "dictionary", "auto"))
+    cases += [("rows-42 (demo)", work / "rows-42.mms.csv", demo, None, "auto"),
+              ("rows-250 (demo)", work / "rows-250.mms.csv", demo, None, "auto"),
+              ("rows-1000 (demo)", work / "rows-1000.mms.csv", demo, None, "auto")]
+    print(f"{'case':38} {'rows':>4} {'frames':>6} {'realize ms':>10} {'(cpu ms)':>8} {'ms/row':>6} "
+          f"{'plan+realize ms':>15} {'upstream pipeline s':>19} {'process s':>9} {'upstream s':>10} "
+          f"{'speed-up':>8}")
+    for name, path, dictionary, folder, mode in cases:
+        options = PlanOptions(mode=mode)
+        result = check(path, dictionary, options)
         plan = result.plan
         frames = realize(plan, dictionary).motion.frames
         rows = len({r.row for r in plan.rows})
         t_real, c_real = best_of(lambda plan=plan, d=dictionary: realize(plan, d))
-        t_all, _ = best_of(lambda p=path, d=dictionary: realize(check(p, d, PlanOptions()).plan, d))
-        t_proc = whole_process(path, folder)
-        up = UPSTREAM_S.get(name)
+        t_all, _ = best_of(lambda p=path, d=dictionary, o=options: realize(check(p, d, o).plan, d))
+        t_proc = whole_process(path, folder, mode)
+        pipe, up = upstream.get(name, (None, None))
         ratio = f"{up / t_proc:8.0f}x" if up else f"{'-':>9}"
-        print(f"{name:22} {rows:5d} {frames:6d} {t_real * 1e3:10.1f} {c_real * 1e3:8.1f} "
-              f"{t_real * 1e3 / rows:6.2f} {t_all * 1e3:15.1f} "
+        pipe_text = f"{pipe:.2f} ({pipe / t_all:.0f}x)" if pipe else "-"
+        print(f"{name:38} {rows:4d} {frames:6d} {t_real * 1e3:10.1f} {c_real * 1e3:8.1f} "
+              f"{t_real * 1e3 / rows:6.2f} {t_all * 1e3:15.1f} {pipe_text:>19} "
               f"{t_proc:9.2f} "
-              f"{up if up else '-':>10} {ratio}")
-    print("upstream = its whole process incl. Blender start (2-core VM); speed-up = upstream / our process")
+              f"{f'{up:.2f}' if up else '-':>10} {ratio}")
+    print("upstream pipeline = its in-process run (reference case timelines), vs our read+plan+realize;")
+    print("upstream s = its whole process incl. Blender start (2-core VM); speed-up = upstream / our process")
     print(f"load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
