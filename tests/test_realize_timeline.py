@@ -174,3 +174,16 @@ def test_hand_paths_cover_every_row_and_follow_the_mirror():
     a = {(h.row, h.side): h for h in res.hand_paths}
     b = {(h.row, h.side): h for h in mir.hand_paths}
     np.testing.assert_allclose(b[(1, "dom")].after, a[(1, "dom")].after * [-1, 1, 1], atol=2e-3)
+
+
+def test_rows_that_meet_are_blended_not_popped():
+    p = plan(row(1, "WAVE", 0.0, 0.8), row(2, "BOTH", 0.8, 1.8))  # no transition at all
+    m = realize(p, D).motion
+    steps = _angle(m.rotations[:-1], m.rotations[1:]).magnitude().reshape(m.frames - 1, -1).max(axis=1)
+    wave = D.clip(GlossRef("signs", "WAVE"))
+    both = D.clip(GlossRef("signs", "BOTH"))
+    jump = _angle(wave.rotations[-1], both.rotations[0]).magnitude().max()
+    assert jump > 0.5  # the clips really do not meet
+    assert steps[45:55].max() < 0.5 * jump  # spread over the blend, no single-frame pop
+    # the rest of the next row is its clip
+    assert _angle(m.rotations[108], both.rotations[-1]).magnitude().max() < 1e-9

@@ -20,6 +20,8 @@ from .resample import clip_times, resample, sample_many
 from .rig import Rig
 from .transitions import fill_gaps
 
+MIN_BLEND = 0.05  # s: the shortest transition; rows that meet are blended over their first frames
+
 
 @dataclass(frozen=True)
 class RealizeOptions:
@@ -170,6 +172,16 @@ def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, p
             _record_paths(row, f0, fps, baseline, rig, done, paths)
 
 
+def _gap_bounds(spans: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where each transition runs: from a row's last frame to the next row's first. Rows that meet with
+    (almost) no gap would jump from one pose to the other; there the transition borrows the next
+    row's first frames, up to MIN_BLEND seconds in all (keeping two of its frames)."""
+    ends, starts = spans[:-1, 1].copy(), spans[1:, 0].copy()
+    want = math.ceil(MIN_BLEND * fps)
+    borrow = np.clip(want - (starts - ends - 1), 0, np.maximum(spans[1:, 1] - spans[1:, 0] - 1, 0))
+    return ends, starts + borrow
+
+
 def _record_paths(row, first, fps, baseline, rig, done, paths) -> None:
     times = (first + np.arange(baseline.frames)) / fps
     for side in ("dom", "ndom"):
@@ -219,8 +231,8 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     for values in (rot, root, face):  # before the first row its first pose, after the last its last
         values[:first] = values[first]
         values[last + 1 :] = values[last]
-    lengths = spans[:, 1] - spans[:, 0]
-    fill_gaps(rot, root, face, spans[:-1, 1], spans[1:, 0], lengths[:-1] > 0, lengths[1:] > 0, fps)
+    ends, starts = _gap_bounds(spans, fps)
+    fill_gaps(rot, root, face, ends, starts, spans[:-1, 1] > spans[:-1, 0], starts < spans[1:, 1], fps)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
