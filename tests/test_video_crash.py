@@ -126,3 +126,17 @@ def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
         markers = [s.marker for s in runner.sessions]
         runner.close()
     assert not _survivors([pid for m in markers for pid in browser_processes(m)])
+
+
+def test_two_workers_render_in_parallel_on_their_own_browsers(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=2)
+    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg",
+                            options={"testDuration": 1.5})
+    try:
+        ids = [runner.submit(request) for _ in range(4)]
+        states = [_wait(runner, i, lambda s: s["state"] in ("done", "failed"))["state"] for i in ids]
+        assert states == ["done"] * 4
+        assert len(runner.sessions) == 2 and all(s.launches <= 1 for s in runner.sessions)  # reused
+        assert all(ffprobe(runner.file(i))["frames"] == 15 for i in ids)
+    finally:
+        runner.close()
