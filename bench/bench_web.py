@@ -93,7 +93,7 @@ def main() -> None:
         page = browser.new_page(viewport={"width": 1280, "height": 800})
         page.goto(f"{base}/")
         page.wait_for_function("window.mmsEditor && window.mmsEditor.player.avatar", timeout=60_000)
-        canvas = page.evaluate("[window.mmsEditor.player.canvas.width, window.mmsEditor.player.canvas.height]")
+        canvas = page.evaluate("((c) => [c.width, c.height])(window.mmsEditor.player.canvas)")
         paste = [page.evaluate(PASTE_JS, mms.replace("0.4", f"0.4{i}")) for i in range(5)]
         fast = page.evaluate(FRAME_JS, {"finish": False})
         synced = page.evaluate(FRAME_JS, {"finish": True})
@@ -101,8 +101,8 @@ def main() -> None:
     httpd.shutdown()
 
     lines = [
-        f"- machine: {platform.machine()}, {platform.system()}, headless Chromium with SwiftShader (software WebGL);"
-        f" canvas {canvas[0]}x{canvas[1]}",
+        f"- machine: {platform.machine()}, {platform.system()}, headless Chromium with SwiftShader"
+        f" (software WebGL); canvas {canvas[0]}x{canvas[1]}",
         f"- 10-row MMS ({fast['frames']} frames at 60 fps; {fast['sampled']} of them timed), per frame:",
         f"  - update (mixer.setTime + matrices): {stats(fast['update'])}",
         f"  - render call (skinning + draw submission): {stats(fast['render'])}",

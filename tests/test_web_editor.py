@@ -109,3 +109,36 @@ def test_slider_moves_the_hand_in_the_next_frame(editor):
     after = np.array(editor.evaluate("window.mmsEditor.player.jointWorldPosition('hand_r')"))
     assert after[1] - before[1] > 0.05
     assert editor.locator('details[data-group="domhandreloc"].on').count() == 1
+
+
+def test_dictionary_insert_preview_keyboard_paths_and_download(editor):
+    editor.fill(".dict-search", "NICHT")
+    item = editor.locator('.dict-item[data-gloss="NICHT"]')
+    item.locator("button[aria-label='insert NICHT']").click()
+    item.locator("button[aria-label='insert NICHT']").click()
+    wait_realized(editor)
+    assert [r["gloss"] for r in editor.evaluate("window.mmsEditor.player.rows")] == ["NICHT", "NICHT"]
+    assert editor.locator(".mms-table tbody tr").count() == 2
+    # Keyboard: space toggles, arrows step one frame while paused.
+    editor.evaluate("window.mmsEditor.player.pause(); window.mmsEditor.player.seek(0.5)")
+    editor.focus("body")
+    editor.keyboard.press("ArrowRight")
+    assert editor.evaluate("window.mmsEditor.player.currentTime") == pytest.approx(0.5 + 1 / 60, abs=1e-6)
+    editor.keyboard.press("Space")
+    assert editor.evaluate("window.mmsEditor.player.paused") is False
+    editor.keyboard.press("k")
+    assert editor.evaluate("window.mmsEditor.player.paused") is True
+    # Hand paths on request: the current row's dominant wrist path is drawn.
+    rows = editor.evaluate("window.mmsEditor.player.rows")
+    editor.click("label:has(#paths)")
+    editor.evaluate(f"window.mmsEditor.player.seek({(rows[1]['start'] + rows[1]['end']) / 2})")
+    editor.wait_for_function("window.mmsEditor.player.handPaths.shownRow === 2")
+    assert editor.evaluate("window.mmsEditor.player.handPaths.group.children.length") >= 2
+    # GLB download straight from /api/realize.
+    with editor.expect_download() as info:
+        editor.click("[data-download=glb]")
+    assert open(info.value.path(), "rb").read(4) == b"glTF"
+    # Preview one sign alone.
+    item.locator("button[aria-label='preview NICHT']").click()
+    editor.wait_for_function("window.mmsEditor.player.rows.length === 1")
+    assert editor.evaluate("window.mmsEditor.player.duration") > 0.2

@@ -118,3 +118,28 @@ def test_render_page_contract(browser, live_server):  # noqa: F811
     again = np.array(page.evaluate(grab_js, t))
     assert first.size == 240 * 320 and np.array_equal(first, again)
     page.close()
+
+
+AUTOPLAY_PAGE = """<!doctype html><html><body>
+<mms-player id="w" autoplay mms="{mms}" style="width:200px;height:260px"></mms-player>
+<script type="module">
+  import '{server}/mms-player.js';
+  window.readyAt = null;
+  document.getElementById('w').addEventListener('ready', () => {{ window.readyAt = performance.now(); }});
+</script></body></html>"""
+
+
+@pytest.mark.parametrize("reduced", [False, True])
+def test_autoplay_respects_reduced_motion(browser, live_server, other_origin, reduced):  # noqa: F811
+    import html
+
+    base, folder = other_origin
+    (folder / "autoplay.html").write_text(
+        AUTOPLAY_PAGE.format(server=live_server, mms=html.escape(MMS_A, quote=True)), encoding="utf-8")
+    context = browser.new_context(reduced_motion="reduce" if reduced else "no-preference")
+    page = context.new_page()
+    page.goto(f"{base}/autoplay.html")
+    page.wait_for_function("window.readyAt !== null", timeout=30_000)
+    page.wait_for_timeout(300)
+    assert page.evaluate("document.getElementById('w').paused") is reduced
+    context.close()
