@@ -55,6 +55,7 @@ class RealizeResult:
     warnings: list[dict] = field(default_factory=list)
     inflected_paths: tuple[HandPath, ...] = ()  # rows whose wrists an inflection moved
     mirrored: bool = False
+    spans: tuple[tuple[int, int], ...] = ()  # output frames (first, last) of each annotation
 
     @cached_property
     def hand_paths(self) -> list[HandPath]:
@@ -70,9 +71,8 @@ class RealizeResult:
         known = {(p.row, p.side, float(p.times[0])): p for p in self.inflected_paths}
         out = []
         fps = self.motion.fps
-        for a in self.motion.annotations:
-            first = math.ceil(a.start * fps - 1e-6)
-            last = max(first, math.floor(a.end * fps + 1e-6))
+        spans = self.spans or [row_frames(a, fps) for a in self.motion.annotations]
+        for a, (first, last) in zip(self.motion.annotations, spans, strict=True):
             times = np.arange(first, last + 1) / fps
             for side in sides:
                 after = wrist[side][first : last + 1]
@@ -82,7 +82,7 @@ class RealizeResult:
         return out
 
 
-def row_frames(row: PlannedRow, fps: float) -> tuple[int, int]:
+def row_frames(row: PlannedRow | Annotation, fps: float) -> tuple[int, int]:
     """First and last output frame of a row (frame k at k / fps); at least one frame."""
     first = math.ceil(row.start * fps - 1e-6)
     last = max(first, math.floor(row.end * fps + 1e-6))
@@ -241,4 +241,5 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
         motion = mirror_motion(motion, rig)
         paths = [HandPath(p.row, p.side, p.times, mirror_points(p.before), mirror_points(p.after))
                  for p in paths]
-    return RealizeResult(motion, warnings, tuple(paths), options.mirror)
+    spans_t = tuple((int(a), int(b)) for a, b in spans)
+    return RealizeResult(motion, warnings, tuple(paths), options.mirror, spans_t)
