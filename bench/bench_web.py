@@ -41,7 +41,12 @@ FRAME_JS = """async ({finish}) => {
     const t1 = performance.now();
     update.push(p.lastFrame.updateMs); render.push(p.lastFrame.renderMs); total.push(t1 - t0);
   }
-  return {update, render, total, frames: n + 1, sampled: count, mean: (performance.now() - start) / count};
+  const mean = (performance.now() - start) / count;
+  // performance.now() is coarse (0.1 ms) here: the pose update alone, timed over every frame at once.
+  const u0 = performance.now();
+  for (let k = 0; k <= n; k++) { p._time = k / 60; p._pose(); }
+  const poseMean = (performance.now() - u0) / (n + 1);
+  return {update, render, total, frames: n + 1, sampled: count, mean, poseMean};
 }"""
 
 # The player draws the new animation's first frame (seek) just before it dispatches "load".
@@ -104,7 +109,8 @@ def main() -> None:
         f"- machine: {platform.machine()}, {platform.system()}, headless Chromium with SwiftShader"
         f" (software WebGL); canvas {canvas[0]}x{canvas[1]}",
         f"- 10-row MMS ({fast['frames']} frames at 60 fps; {fast['sampled']} of them timed), per frame:",
-        f"  - update (mixer.setTime + matrices): {stats(fast['update'])}",
+        f"  - update (mixer.setTime + matrices): {stats(fast['update'])};"
+        f" mean over all frames {fast['poseMean'] * 1000:.0f} µs",
         f"  - render call (skinning + draw submission): {stats(fast['render'])}",
         f"  - update + render, page-side performance.now: {stats(fast['total'])}, mean {fast['mean']:.2f} ms",
         f"  - update + render + pixel read-back (software rasteriser finished): {stats(synced['total'])}",
