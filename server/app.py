@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import atexit
 from collections.abc import Mapping
-from pathlib import Path
 
 from flask import Flask
 
@@ -16,7 +15,7 @@ from .engine import Engine
 from .errors import install_error_handlers
 from .state import ServerState
 from .video import routes as video_routes
-from .video.jobs import clean_work_dir
+from .video.jobs import clean_work_dir, prune_dead_instances
 
 
 def create_app(config: Mapping[str, object] | None = None) -> Flask:
@@ -30,7 +29,9 @@ def create_app(config: Mapping[str, object] | None = None) -> Flask:
     app.config["MAX_FORM_MEMORY_SIZE"] = settings.max_request_bytes
     app.config["MAX_FORM_PARTS"] = 20
     app.json.sort_keys = False
-    clean_work_dir(Path(settings.work_dir))
+    if settings.work_dir is None:
+        prune_dead_instances(settings.work_path.parent)
+    clean_work_dir(settings.work_path)
     pool = ComputePool(settings.compute_workers, settings.compute_queue, settings.compute_timeout)
     s = ServerState(config=settings, engine=Engine(settings), compute=pool)
     app.extensions["mms_player"] = s

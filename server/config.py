@@ -25,7 +25,7 @@ class ServerConfig:
     compute_queue: int = 32  # waiting beyond the running ones -> 503
     compute_timeout: float = 60.0  # seconds a realisation may take before the request gets a 503
     # Video export.
-    work_dir: str = str(Path(tempfile.gettempdir()) / f"mms-player-video-{os.getuid()}")
+    work_dir: str | None = None  # None: a folder of this process under $TMP/mms-player-video-<uid>/
     video_workers: int = 1  # concurrent exports (one browser each)
     video_queue: int = 8  # queued exports beyond the running ones -> 429
     video_timeout: float = 900.0  # seconds per export job
@@ -58,8 +58,17 @@ class ServerConfig:
         return config
 
     @property
+    def work_path(self) -> Path:
+        """Where video files go. The default is per process, so two servers never clean up each other."""
+        return Path(self.work_dir) if self.work_dir else default_work_root() / f"pid-{os.getpid()}"
+
+    @property
     def render_page_path(self) -> Path:
         return Path(self.render_page) if self.render_page else Path(self.web_dist) / "render.html"
+
+
+def default_work_root() -> Path:
+    return Path(tempfile.gettempdir()) / f"mms-player-video-{os.getuid()}"
 
 
 def _coerce(name: str, raw: str, default: object) -> object:

@@ -140,3 +140,21 @@ def test_two_workers_render_in_parallel_on_their_own_browsers(app, tmp_path):
         assert all(ffprobe(runner.file(i))["frames"] == 15 for i in ids)
     finally:
         runner.close()
+
+
+def test_default_work_dir_is_per_process_and_dead_ones_go(tmp_path, monkeypatch):
+    import server.config
+
+    root = tmp_path / "root"
+    dead, alive = root / "pid-999999999", root / f"pid-{os.getppid()}"
+    for folder in (dead, alive):
+        folder.mkdir(parents=True)
+        (folder / "x.mp4").write_bytes(b"old")
+    monkeypatch.setattr(server.config, "default_work_root", lambda: root)
+    app = create_app()
+    try:
+        mine = app.extensions["mms_player"].config.work_path
+    finally:
+        close_app(app)
+    assert mine == root / f"pid-{os.getpid()}" and mine.is_dir()
+    assert not dead.exists() and (alive / "x.mp4").exists()

@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 import os
 import queue
+import shutil
 import threading
 import time
 import uuid
@@ -85,6 +86,16 @@ def clean_work_dir(work_dir: Path) -> None:
     for path in work_dir.iterdir():
         if path.is_file() and (path.suffix in (".mp4", ".vtt", ".part")):
             path.unlink(missing_ok=True)
+
+
+def prune_dead_instances(root: Path) -> None:
+    """Remove the default work folders (`pid-<n>`) of server processes that are gone."""
+    if not root.is_dir():
+        return
+    for folder in root.glob("pid-*"):
+        pid = folder.name[4:]
+        if folder.is_dir() and pid.isdigit() and not Path(f"/proc/{pid}").exists():
+            shutil.rmtree(folder, ignore_errors=True)
 
 
 def write_atomically(path: Path, data: bytes) -> None:

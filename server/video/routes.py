@@ -31,7 +31,7 @@ def runner(s: ServerState | None = None):
         with _start_lock:
             if s.video is None:
                 c = s.config
-                s.video = InProcessRunner(current_app._get_current_object(), c.work_dir, c.video_workers,
+                s.video = InProcessRunner(current_app._get_current_object(), c.work_path, c.video_workers,
                                           c.video_queue, c.video_timeout, c.video_retries, c.video_keep_jobs)
     return s.video
 
