@@ -323,3 +323,28 @@ def test_video_without_the_web_build_is_503(tmp_path, no_500):
     finally:
         close_app(app)
     assert resp.status_code == 503 and _errors(resp)[0]["code"] == "not-built"
+
+
+@pytest.mark.parametrize("route", ["/api/check", "/api/realize?format=json&fps=10"])
+def test_fuzzed_bodies_never_reach_the_500_handler(app, route, caplog):
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    caplog.set_level(logging.ERROR, logger="server.errors")
+    client = app.test_client()
+    cell = st.one_of(st.sampled_from(["INDEX", "NICHT", "<HOLD>", "fa:A", "../x", "", "0", "-1", "1e9", "nan",
+                                      "30%", "0,5", "\x00", "\ufeff", '"', ";"]), st.text(max_size=8))
+    header = st.lists(st.sampled_from(["maingloss", "duration", "transition", "framestart", "frameend",
+                                       "domarm", "headrotx", "headroty", "headrotz", "junk"]), min_size=1,
+                      max_size=5)
+
+    @settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(header, st.lists(st.lists(cell, min_size=1, max_size=5), max_size=6), st.binary(max_size=64))
+    def check(cols, rows, noise):
+        body = (",".join(cols) + "\n" + "\n".join(",".join(r) for r in rows)).encode("utf-8", "replace")
+        for data in (body, noise, body + noise):
+            resp = client.post(route, data=data, content_type="text/csv")
+            assert resp.status_code in (200, 400, 404, 413), (resp.status_code, data)
+
+    check()
+    assert not [r for r in caplog.records if r.name == "server.errors"]
