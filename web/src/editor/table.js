@@ -29,6 +29,7 @@ export class TableView extends EventTarget {
         text: '×', onclick: () => this.doc.deleteRow(r) }))));
     this.table.replaceChildren(el('thead', {}, headRow), el('tbody', {}, body));
     this.empty.hidden = rows.length > 0 || header.length > 0;
+    this.table.hidden = header.length === 0;
     this._mark();
   }
 
@@ -44,10 +45,19 @@ export class TableView extends EventTarget {
   _mark() {
     for (const n of this.table.querySelectorAll('.has-error, .has-warning')) {
       n.classList.remove('has-error', 'has-warning');
-      n.removeAttribute('title');
+      if (n.tagName === 'TH') n.title = n.textContent; else n.removeAttribute('title');
     }
     for (const d of this.diags || []) {
-      if (!d.row) continue;
+      if (!d.row) {
+        // File-level problems about a column (e.g. a partly filled group) mark the column's header.
+        const c = d.column ? this.doc.column(d.column) : -1;
+        const th = c >= 0 ? this.table.querySelector(`thead th:nth-child(${c + 2})`) : null;
+        if (th) {
+          th.classList.add(d.severity === 'warning' ? 'has-warning' : 'has-error');
+          th.title = th.title ? `${th.title}\n${diagText(d)}` : diagText(d);
+        }
+        continue;
+      }
       const tr = this.table.querySelector(`tbody tr[data-row="${Number(d.row)}"]`);
       if (!tr) continue;
       const cls = d.severity === 'warning' ? 'has-warning' : 'has-error';
