@@ -74,6 +74,9 @@ def test_two_widgets_on_another_origin_play_and_report_glosses(embed, live_serve
     canvases = embed.evaluate("[...document.querySelectorAll('mms-player')]"
                               ".map((e) => e.shadowRoot.querySelectorAll('canvas').length)")
     assert canvases == [1, 1]
+    avatar_fetches = embed.evaluate("performance.getEntriesByType('resource')"
+                                    ".filter((e) => e.name.endsWith('/assets/avatar.glb')).length")
+    assert avatar_fetches == 1
 
 
 def test_widget_survives_reinsertion_and_space_toggles(embed):

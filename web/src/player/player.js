@@ -90,6 +90,13 @@ export class MmsPlayer extends EventTarget {
 
   // ---- animation ----
 
+  /** Realises an MMS on the server (POST /api/realize?format=glb; options.api) and loads it. */
+  async loadMms(mms, { params = {}, keepTime = false } = {}) {
+    if (!this.options.api) throw new Error('MmsPlayer: loadMms needs options.api (an MmsApi)');
+    const glb = await this.options.api.realize(mms, 'glb', params);
+    return this.loadGlb(glb, { keepTime });
+  }
+
   /** Loads an animation GLB (ArrayBuffer). keepTime: keep the playhead (clamped) and play state. */
   async loadGlb(arrayBuffer, { keepTime = false } = {}) {
     const animation = readAnimationGlb(arrayBuffer);

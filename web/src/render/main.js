@@ -7,7 +7,7 @@ const api = new MmsApi('');
 const stage = document.getElementById('stage');
 const out = document.getElementById('out');
 const ctx = out.getContext('2d');
-const player = new MmsPlayer(stage, { avatarUrl: api.avatarUrl, orbit: false, caption: false, pixelRatio: 1 });
+const player = new MmsPlayer(stage, { api, avatarUrl: api.avatarUrl, orbit: false, caption: false, pixelRatio: 1 });
 let subtitles = null;
 
 function setSize(width, height) {
@@ -33,8 +33,7 @@ window.mmsRender = {
     await player.ready;
     setSize(Math.round(width), Math.round(height));
     const params = Object.fromEntries(REALIZE_PARAMS.filter((k) => k in options).map((k) => [k, options[k]]));
-    const glb = await api.realize(mms, 'glb', params);
-    const info = await player.loadGlb(glb);
+    const info = await player.loadMms(mms, { params });
     player.setCamera(camera);
     subtitles = subs ? { ...(typeof subs === 'object' ? subs : {}) } : null;
     await this.seek(0);
