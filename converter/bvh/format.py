@@ -41,6 +41,20 @@ def rotation_order(channels: tuple[str, ...]) -> str:
     return "".join(c[0].upper() for c in channels if c.lower().endswith("rotation"))
 
 
+def rotation_groups(channels, starts) -> dict[str, tuple[list[int], list[list[int]]]]:
+    """Joints grouped by rotation channel order: order -> (joint indices, their rotation columns).
+
+    Converting one group at a time keeps Euler conversion batched over frames and joints."""
+    groups: dict[str, tuple[list[int], list[list[int]]]] = {}
+    for j, chans in enumerate(channels):
+        order = rotation_order(chans)
+        if order:
+            joints, cols = groups.setdefault(order, ([], []))
+            joints.append(j)
+            cols.append([int(starts[j]) + k for k, c in enumerate(chans) if c.lower().endswith("rotation")])
+    return groups
+
+
 def depth_first_order(parents) -> list[int]:
     """Joint indices in the order a BVH HIERARCHY lists them (children in index order)."""
     children: dict[int, list[int]] = {}

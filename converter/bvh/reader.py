@@ -20,7 +20,7 @@ from ..face import ARKIT_BLENDSHAPES
 from ..motion import Motion
 from ..rigs import NO_PROFILE, RigProfile, detect_profile
 from ..skeleton import Skeleton
-from .format import AXIS_VECTORS, UNITS, BvhFormat, rotation_order
+from .format import AXIS_VECTORS, UNITS, BvhFormat, rotation_groups
 
 _MOTION_LINE = re.compile(r"^[ \t]*MOTION[ \t]*\r?$", re.MULTILINE)
 
@@ -422,14 +422,7 @@ def _convert_frames(data: np.ndarray, fmt: BvhFormat, starts: np.ndarray):
     C = fmt.axis_matrix
     rot = np.zeros((T, J, 4))
     rot[..., 3] = 1.0
-    groups: dict[str, tuple[list[int], list[list[int]]]] = {}
-    for j, chans in enumerate(fmt.channels):
-        order = rotation_order(chans)
-        if order:
-            cols = [int(starts[j]) + k for k, c in enumerate(chans) if c.endswith("rotation")]
-            groups.setdefault(order, ([], []))
-            groups[order][0].append(j)
-            groups[order][1].append(cols)
+    groups = rotation_groups(fmt.channels, starts)
     for order, (joints, cols) in groups.items():
         ang = data[:, np.array(cols)]  # (T, Jg, n)
         q = euler_to_quat(order, ang.reshape(-1, len(order)))

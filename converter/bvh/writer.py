@@ -13,7 +13,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..motion import Motion
-from .format import BvhFormat, rotation_order
+from .format import BvhFormat, rotation_groups
 
 
 def write_bvh(motion: Motion, fmt: BvhFormat | None = None) -> str:
@@ -72,14 +72,7 @@ def _frame_matrix(motion: Motion, fmt: BvhFormat) -> np.ndarray:
     rotations = motion.rotations[:, perm]
     starts = np.cumsum([0] + [len(c) for c in fmt.channels])
     data = np.zeros((T, int(starts[-1])))
-    groups: dict[str, tuple[list[int], list[list[int]]]] = {}
-    for j, chans in enumerate(fmt.channels):
-        order = rotation_order(chans)
-        if order:
-            cols = [int(starts[j]) + k for k, c in enumerate(chans) if c.endswith("rotation")]
-            groups.setdefault(order, ([], []))
-            groups[order][0].append(j)
-            groups[order][1].append(cols)
+    groups = rotation_groups(fmt.channels, starts)
     for order, (joints, cols) in groups.items():
         full = order + "".join(a for a in "XYZ" if a not in order)  # fewer than 3 axes: drop the rest
         q = rotations[:, joints].reshape(-1, 4).copy()
