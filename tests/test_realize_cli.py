@@ -69,3 +69,9 @@ def test_bvh_on_the_reference_rig(shared_dir, tmp_path):
     assert ours.skeleton.names == theirs.skeleton.names
     assert ours.format.up == theirs.format.up
     assert abs(ours.motion.fps - 60) < 1e-6
+
+
+def test_bad_dictionary_folder_exits_2(tmp_path, mms, capsys):
+    args = ["realize", str(mms), "-o", str(tmp_path / "x.glb"), "--dictionary", str(tmp_path / "nope")]
+    assert main(args) == 2
+    assert "nope" in capsys.readouterr().err
