@@ -187,3 +187,23 @@ def test_rows_that_meet_are_blended_not_popped():
     assert steps[45:55].max() < 0.5 * jump  # spread over the blend, no single-frame pop
     # the rest of the next row is its clip
     assert _angle(m.rotations[108], both.rotations[-1]).magnitude().max() < 1e-9
+
+
+def test_batched_gaps_equal_the_single_gap_reference():
+    from converter.realize.transitions import fill_gap, fill_gap_linear, fill_gaps
+
+    rng = np.random.default_rng(3)
+    J = 5
+    before = Rotation.from_rotvec(np.cumsum(rng.normal(0, 0.05, (8 * J, 3)), 0)).as_quat().reshape(8, J, 4)
+    after = Rotation.from_rotvec(rng.normal(0, 0.5, (6 * J, 3))).as_quat().reshape(6, J, 4)
+    gap = 9
+    rot = np.concatenate([before, np.zeros((gap, J, 4)), after])
+    root = np.concatenate([rng.normal(size=(8, 3)), np.zeros((gap, 3)), rng.normal(size=(6, 3))])
+    face = np.concatenate([rng.uniform(size=(8, 52)), np.zeros((gap, 52)), rng.uniform(size=(6, 52))])
+    fill_gaps(rot, root, face, np.array([7]), np.array([7 + gap + 1]), np.array([True]), np.array([True]), 60)
+    ref = fill_gap(before, after, gap, 60)
+    assert (Rotation.from_quat(rot[8:17].reshape(-1, 4)).inv()
+            * Rotation.from_quat(ref.reshape(-1, 4))).magnitude().max() < 1e-9
+    np.testing.assert_allclose(root[8:17], fill_gap_linear(root[:8], root[17:], gap, 60), atol=1e-12)
+    np.testing.assert_allclose(face[8:17], np.clip(fill_gap_linear(face[:8], face[17:], gap, 60), 0, 1),
+                               atol=1e-12)

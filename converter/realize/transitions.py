@@ -52,7 +52,8 @@ def _grid(frames: int, fps: float) -> tuple[np.ndarray, float, float]:
 
 def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> np.ndarray:
     """Rotations (frames, J, 4) strictly between the clip `before` (n, J, 4), ending at frame e, and
-    the clip `after`, starting at frame e + frames + 1."""
+    the clip `after`, starting at frame e + frames + 1. (One gap, readable; realisation uses the
+    batched `fill_gaps`, which computes the same curves.)"""
     t, h, tau = _grid(frames, fps)
     out = np.empty((frames,) + before.shape[1:])
     out[:] = before[-1]
