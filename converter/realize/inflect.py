@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..ik import solve_two_bone, swing
+from ..timeline.plan import INFLECTION_GROUPS
 from .frames import (
     CM,
     mms_euler,
@@ -36,10 +37,11 @@ ORDER = (
     "domhandreloc", "ndomhandreloc", "domhandrot", "ndomhandrot",
 )
 IDENTITY = {9: (0, 0, 0, 0, 0, 0, 1, 1, 1), 6: (0,) * 6, 3: (0,) * 3}
+IDENTITY_OF = {g: IDENTITY[len(v)] for g, v in INFLECTION_GROUPS.items()}
 
 
 def is_identity(values: tuple[float, ...]) -> bool:
-    return tuple(float(v) for v in values) == IDENTITY[len(values)]
+    return tuple(float(v) for v in values) == IDENTITY.get(len(values))
 
 
 def _frame(pose: Pose, j: int) -> Rotation:
@@ -209,6 +211,9 @@ def apply_inflections(pose: Pose, baseline: Pose, rig: Rig, inflections: Mapping
         values = inflections.get(group)
         if values is None or is_identity(values):
             continue
+        if len(values) != len(IDENTITY_OF[group]) or not np.all(np.isfinite(values)):
+            need = len(IDENTITY_OF[group])
+            raise ValueError(f"row {row}: {group} needs {need} finite values, got {values}")
         if group == "torsoreloc":
             torso(pose, rig, values, row, warnings)
         elif group == "headrot":
