@@ -73,13 +73,17 @@ class Pose:
             return Rotation.identity(self.frames)
         return self.world_rot(p)
 
-    def _edited(self) -> None:
-        self._q.clear()
-        self._p.clear()
+    def _edited(self, top: int) -> None:
+        """Forget the world transforms below an edited joint (its ancestors stay valid)."""
+        moved = self.skeleton.descendants(top)
+        for j in moved:
+            self._q.pop(int(j), None)
+            if j != top:  # a joint's own rotation does not move its position
+                self._p.pop(int(j), None)
 
     def set_local(self, j: int, local: Rotation) -> None:
         self.rotations[:, j] = local.as_quat()
-        self._edited()
+        self._edited(j)
 
     def set_world_chain(self, chain: list[int], new_world: list[Rotation]) -> None:
         """Give each joint of a parent-to-child chain a new world rotation (descendants follow)."""
@@ -87,7 +91,7 @@ class Pose:
         for j, w in zip(chain, new_world, strict=True):
             self.rotations[:, j] = (parent.inv() * w).as_quat()
             parent = w
-        self._edited()
+        self._edited(chain[0])
 
     def set_world_chain_q(self, chain: list[int], new_world: list[np.ndarray]) -> None:
         """`set_world_chain` with xyzw arrays."""
@@ -96,7 +100,7 @@ class Pose:
         for j, w in zip(chain, new_world, strict=True):
             self.rotations[:, j] = quat_mul(quat_inv(parent), w)
             parent = w
-        self._edited()
+        self._edited(chain[0])
 
     def copy(self) -> Pose:
         p = Pose(self.skeleton, self.rotations, self.root)
