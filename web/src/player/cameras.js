@@ -32,7 +32,11 @@ export function presetView(name, joints, height, fovDeg, aspect) {
   const halfFov = (fovDeg * Math.PI) / 360;
   const fit = (halfH, halfW) => Math.max(halfH / Math.tan(halfFov), halfW / (Math.tan(halfFov) * aspect));
   let target = new Vector3(0, (top + bottom) / 2, head.z);
-  let dist = fit(((top - bottom) / 2) * 1.04, height * 0.36);
+  let dist = fit(((top - bottom) / 2) * 1.04, height * (aspect < 1 ? 0.3 : 0.36)); // portrait: a little tighter
+  // When the width decides the distance (portrait views), more than hips-to-head is visible: keep the
+  // head near the top and show more of the body below, rather than empty space above.
+  const visibleHalf = dist * Math.tan(halfFov);
+  target.y = Math.min(target.y, top - visibleHalf * 0.98);
   let dir = new Vector3(0, 0.06, 1);
   if (name === 'three-quarter') dir = new Vector3(-0.7, 0.1, 0.75);
   else if (name === 'side') dir = new Vector3(-1, 0.06, 0.05);
