@@ -146,3 +146,32 @@ def test_autoplay_respects_reduced_motion(browser, live_server, other_origin, re
     page.wait_for_timeout(300)
     assert page.evaluate("document.getElementById('w').paused") is reduced
     context.close()
+
+
+def test_many_widgets_stay_within_the_webgl_context_budget(browser, live_server, other_origin):  # noqa: F811
+    import html
+
+    base, folder = other_origin
+    mms = html.escape(MMS_A, quote=True)
+    players = "\n".join(f'<mms-player id="p{i}" mms="{mms}" style="display:block;width:160px;height:200px;'
+                        f'margin-bottom:400px"></mms-player>' for i in range(12))
+    (folder / "many.html").write_text(
+        f"<!doctype html><html><body>{players}<script type=module>import '{live_server}/mms-player.js';"
+        "window.ready = 0; document.querySelectorAll('mms-player').forEach((p) => p.addEventListener('ready',"
+        " () => { window.ready++; }));</script></body></html>", encoding="utf-8")
+    page = browser.new_page(viewport={"width": 400, "height": 500})
+    page.goto(f"{base}/many.html")
+    page.wait_for_function("window.ready === 12", timeout=60_000)
+    count = ("[...document.querySelectorAll('mms-player')]"
+             ".filter((p) => p.shadowRoot.querySelector('canvas')).length")
+    page.wait_for_function(f"{count} <= 8")
+    # Every player still answers, and one scrolled into view gets its renderer back and plays.
+    assert page.evaluate("[...document.querySelectorAll('mms-player')].every((p) => p.duration > 1)")
+    released = page.evaluate("[...document.querySelectorAll('mms-player')]"
+                             ".find((p) => !p.shadowRoot.querySelector('canvas')).id")
+    page.evaluate(f"document.getElementById('{released}').scrollIntoView()")
+    page.wait_for_function(f"!!document.getElementById('{released}').shadowRoot.querySelector('canvas')")
+    page.evaluate(f"document.getElementById('{released}').play()")
+    page.wait_for_function(f"document.getElementById('{released}').currentTime > 0.2")
+    assert page.evaluate(count) <= 9
+    page.close()

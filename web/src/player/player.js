@@ -50,6 +50,10 @@ export class MmsPlayer extends EventTarget {
     this.canvas = this.renderer.domElement;
     this.canvas.classList.add('mmsp-canvas');
     container.appendChild(this.canvas);
+    // Browsers cap live WebGL contexts per page and drop the oldest; three.js restores the context
+    // when the browser gives it back, and the next frame is drawn again.
+    this.canvas.addEventListener('webglcontextlost', (e) => { e.preventDefault(); this.contextLost = true; });
+    this.canvas.addEventListener('webglcontextrestored', () => { this.contextLost = false; this._dirty = true; });
     this.scene = new Scene();
     buildStage(this.scene, this.renderer);
     this.camera = new PerspectiveCamera(this.options.fov, 1, 0.05, 50);

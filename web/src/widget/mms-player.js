@@ -7,6 +7,17 @@ import { WIDGET_CSS } from './widget-css.js';
 
 const DEFAULT_SERVER = new URL(import.meta.url).origin;
 const FORWARDED = ['play', 'pause', 'ended', 'glossstart', 'glossend'];
+const MAX_LIVE = 8; // renderers per page; browsers drop the oldest WebGL context beyond about 16
+
+/** Elements of this page that own a renderer, oldest first. */
+const live = new Set();
+
+/** Frees renderers of off-screen, paused players (least recently seen first) beyond MAX_LIVE. */
+function evictIdle(keep) {
+  const idle = [...live].filter((w) => w !== keep && w._visible === false && w.paused)
+    .sort((a, b) => (a._lastSeen || 0) - (b._lastSeen || 0));
+  while (live.size > MAX_LIVE && idle.length) idle.shift()._releasePlayer();
+}
 
 export class MmsPlayerElement extends HTMLElement {
   static get observedAttributes() { return ['mms', 'src', 'server', 'loop', 'speed', 'controls', 'camera']; }
@@ -35,32 +46,62 @@ export class MmsPlayerElement extends HTMLElement {
 
   connectedCallback() {
     if (!this.hasAttribute('aria-label')) this.setAttribute('aria-label', 'sign language player');
-    this._createPlayer();
-    if (this._animation) this._apply(this._animation, { keepTime: true }).catch((err) => this._fail([{ message: err.message }]));
-    else this._load();
+    this._controls.hidden = !this.hasAttribute('controls');
+    this._visibility = new IntersectionObserver(([entry]) => this._onVisibility(entry.isIntersecting));
+    this._visibility.observe(this);
+    this._started = true;
+    this._ensurePlayer({ announce: true });
+    if (!this._animation) this._load();
   }
 
   disconnectedCallback() {
-    if (!this._player) return;
-    this._time = this._player.currentTime;
-    this._wantPlay = !this._player.paused;
     this._visibility?.disconnect();
-    this._player.dispose();
-    this._player = null;
+    this._releasePlayer();
   }
 
   attributeChangedCallback(name, oldValue, value) {
     if (oldValue === value) return;
     if (name === 'mms' || name === 'src' || name === 'server') {
       this._animation = null;
-      if (this.isConnected && this._player) this._load();
+      if (this._started && this.isConnected) this._load(); // before the first connect, connect loads
     } else if (this._player) this._applyAttributes();
     if (name === 'controls') this._controls.hidden = !this.hasAttribute('controls');
   }
 
+  /** Visible again: draw (recreating the renderer if the pool took it); hidden: stop drawing. */
+  _onVisibility(visible) {
+    this._visible = visible;
+    this._lastSeen = performance.now();
+    if (visible) this._ensurePlayer({ announce: false });
+    else if (live.size > MAX_LIVE && this.paused) { this._releasePlayer(); return; }
+    if (this._player) {
+      this._player.suspended = !visible;
+      if (visible) this._player.render();
+    }
+  }
+
+  /** A renderer for this element (at most MAX_LIVE per page: off-screen, paused ones give theirs up). */
+  _ensurePlayer({ announce }) {
+    if (this._player || !this.isConnected) return;
+    this._createPlayer();
+    live.add(this);
+    evictIdle(this);
+    if (this._animation) this._apply(this._animation, { keepTime: true, announce }).catch((err) => this._fail([{ message: err.message }]));
+  }
+
+  /** Frees the renderer (and its WebGL context); time, animation and play state are kept. */
+  _releasePlayer() {
+    live.delete(this);
+    if (!this._player) return;
+    this._time = this._player.currentTime;
+    this._wantPlay = !this._player.paused;
+    this._player.dispose();
+    this._player = null;
+  }
+
   _createPlayer() {
     const api = this._api();
-    this._player = new MmsPlayer(this._view, { avatarUrl: api.avatarUrl, camera: this.getAttribute('camera') || 'front' });
+    this._player = new MmsPlayer(this._view, { api, avatarUrl: api.avatarUrl, camera: this.getAttribute('camera') || 'front' });
     for (const type of FORWARDED) {
       this._player.addEventListener(type, (e) => {
         this.dispatchEvent(new CustomEvent(type, { detail: e.detail ?? null }));
@@ -72,15 +113,8 @@ export class MmsPlayerElement extends HTMLElement {
       this.dispatchEvent(new CustomEvent('timeupdate', { detail: e.detail }));
     });
     this._player.ready.catch((err) => this._fail([{ message: err.message }]));
-    this._controls.hidden = !this.hasAttribute('controls');
+    this._player.suspended = this._visible === false;
     this._applyAttributes();
-    // Off-screen players skip drawing (many per page share the GPU); they draw again when visible.
-    this._visibility = new IntersectionObserver(([entry]) => {
-      if (!this._player) return;
-      this._player.suspended = !entry.isIntersecting;
-      if (entry.isIntersecting) this._player.render();
-    });
-    this._visibility.observe(this);
   }
 
   _api() { return new MmsApi(this.getAttribute('server') || DEFAULT_SERVER); }
@@ -108,25 +142,32 @@ export class MmsPlayerElement extends HTMLElement {
         mms = await res.text();
       }
       const glb = await api.realize(mms, 'glb');
-      if (seq !== this._loadSeq || !this._player) return;
+      if (seq !== this._loadSeq) return;
       this._animation = readAnimationGlb(glb);
       this._time = 0;
-      await this._apply(this._animation, { keepTime: false });
+      this._error.hidden = true;
+      const autoplay = this.hasAttribute('autoplay') && !window.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
+      this._wantPlay = this._wantPlay || autoplay;
+      if (this._player) await this._apply(this._animation, { keepTime: false, announce: true });
+      else this._announce();
     } catch (err) {
       if (seq === this._loadSeq) this._fail(err.errors?.length ? err.errors : [{ message: err.message }]);
     }
   }
 
-  async _apply(animation, { keepTime }) {
+  async _apply(animation, { keepTime, announce }) {
     const p = this._player;
     await p.ready;
-    if (p !== this._player) return;
+    if (p !== this._player || animation !== this._animation) return;
     p.setAnimation(animation);
-    if (keepTime) p.seek(this._time);
+    p.seek(keepTime ? this._time : 0);
     this._syncTime();
-    this.dispatchEvent(new CustomEvent('ready', { detail: { duration: p.duration, rows: p.rows } }));
-    const reduced = window.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
-    if ((keepTime && this._wantPlay) || (!keepTime && this.hasAttribute('autoplay') && !reduced)) p.play();
+    if (announce) this._announce();
+    if (this._wantPlay) { this._wantPlay = false; p.play(); }
+  }
+
+  _announce() {
+    this.dispatchEvent(new CustomEvent('ready', { detail: { duration: this.duration, rows: this.glosses } }));
   }
 
   _fail(errors) {
@@ -137,12 +178,22 @@ export class MmsPlayerElement extends HTMLElement {
 
   // ---- media-element-like API ----
 
-  play() { this._player?.play(); }
-  pause() { this._player?.pause(); }
+  play() {
+    if (this._player?.action) this._player.play();
+    else { this._wantPlay = true; this._ensurePlayer({ announce: false }); }
+  }
+
+  pause() {
+    this._wantPlay = false;
+    this._player?.pause();
+  }
   get paused() { return this._player ? this._player.paused : true; }
   get currentTime() { return this._player ? this._player.currentTime : this._time; }
-  set currentTime(t) { if (this._player) this._player.seek(t); else this._time = Number(t) || 0; }
-  get duration() { return this._player?.action ? this._player.duration : (this._animation?.duration ?? NaN); }
+  set currentTime(t) {
+    if (this._player?.action) this._player.seek(t);
+    else this._time = Math.min(Math.max(Number(t) || 0, 0), this.duration || 0);
+  }
+  get duration() { return this._animation ? this._animation.duration : NaN; }
   get playbackRate() { return this._player ? this._player.playbackRate : Number(this.getAttribute('speed') || 1); }
   set playbackRate(r) { this.setAttribute('speed', String(r)); }
   get loop() { return this.hasAttribute('loop'); }
