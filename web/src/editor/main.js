@@ -278,7 +278,27 @@ $('download-mp4').addEventListener('click', async () => {
 
 for (const id of ['opt-mode', 'opt-noinfl', 'opt-ignoredur', 'opt-mirror']) $(id).addEventListener('change', () => refresh());
 
+// ---- start: ?example=<file> opens an example; otherwise the last MMS of this browser comes back ----
+const STORE_KEY = 'mms-player.editor.mms';
+const saveSoon = debounce(() => {
+  try { localStorage.setItem(STORE_KEY, JSON.stringify({ text: doc.text, name: baseName })); } catch { /* private mode */ }
+}, 500);
+doc.addEventListener('change', saveSoon);
+
+async function start() {
+  const wanted = new URLSearchParams(location.search).get('example');
+  if (wanted && /^[\w.() -]+\.csv$/.test(wanted)) {
+    const res = await fetch(`./examples/${encodeURIComponent(wanted)}`);
+    if (res.ok) { openText(await res.text(), wanted); return; }
+    toast(`No example named ${wanted}`);
+  }
+  let saved = null;
+  try { saved = JSON.parse(localStorage.getItem(STORE_KEY) || 'null'); } catch { saved = null; }
+  if (saved?.text) openText(saved.text, saved.name);
+}
+
 loadExamples();
 dictionary.load();
 setStatus('idle', 'Type or paste an MMS, or open an example.');
+start();
 player.ready.catch((err) => setStatus('error', err.message));
