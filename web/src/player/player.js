@@ -62,6 +62,7 @@ export class MmsPlayer extends EventTarget {
       this.controls = new OrbitControls(this.camera, this.canvas);
       this.controls.enableDamping = false;
       this.controls.addEventListener('change', () => { this._dirty = true; });
+      this.controls.addEventListener('start', () => { this._autoFramed = false; });
     }
     this.caption = this.options.caption ? new Caption(container) : null;
     this.handPaths = new HandPaths(this.scene);
@@ -280,8 +281,7 @@ export class MmsPlayer extends EventTarget {
     this.camera.position.copy(view.position);
     this.camera.lookAt(view.target);
     if (this.controls) { this.controls.target.copy(view.target); this.controls.update(); }
-    this._autoFramed = true;
-    if (this.controls) this.controls.addEventListener('start', () => { this._autoFramed = false; }, { once: true });
+    this._autoFramed = true; // until the user orbits, a resize re-frames the preset
     this._dirty = true;
   }
 
