@@ -1,12 +1,13 @@
 """Lexicons for the MMS reader/planner tests: a fixed table for the project's examples (no
-/work/shared needed), and the upstream reference dictionary read from its BVH headers."""
+/work/shared needed), and the upstream reference dictionary's nominal lengths."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from converter.dictionary.bvh_folder import load_bvh_folder
 from converter.gloss import GlossRef
-from converter.timeline.lexicon import TableLexicon, bvh_folder_nominals
+from converter.timeline.lexicon import TableLexicon
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
@@ -24,7 +25,7 @@ def example_lexicon() -> TableLexicon:
 
 def reference_lexicon(shared: Path, extra: dict[str, int] | None = None) -> TableLexicon:
     """The upstream dictionary's nominal lengths (`Frames:` of each <class>/<GLOSS>.bvh), plus extras."""
-    ref = bvh_folder_nominals(shared / "reference" / "upstream" / "dictionary")
+    ref = load_bvh_folder(shared / "reference" / "upstream" / "dictionary")
     frames: dict[str | GlossRef, int] = {g: ref.nominal(g).frames for g in ref.glosses()}
     frames.update(extra or {})
     return TableLexicon(frames, fps=60.0)

@@ -17,7 +17,7 @@ def lexicon(monkeypatch):
     """The examples' table lexicon instead of a dictionary folder (keeps the test independent of assets)."""
     seen = []
 
-    def fake(path, out):
+    def fake(path):
         seen.append(path)
         return example_lexicon(), None
 

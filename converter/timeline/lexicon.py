@@ -3,11 +3,7 @@
 from __future__ import annotations
 
 import difflib
-import re
 from collections.abc import Iterable, Mapping
-from pathlib import Path
-
-import numpy as np
 
 from ..gloss import GlossRef, Lexicon, Nominal
 
@@ -39,33 +35,3 @@ def nearest_glosses(lexicon: Lexicon, gloss: GlossRef, known: Iterable[GlossRef]
     others = difflib.get_close_matches(str(gloss), list(by_text), n=n, cutoff=0.5)
     hits += [h for h in others if h not in hits]
     return [by_text[h] for h in hits[:n]]
-
-
-def bvh_folder_nominals(folder: str | Path) -> TableLexicon:
-    """Nominal lengths of a `<class>/<GLOSS>.bvh` folder from the BVH headers only (`Frames:` and
-    `Frame Time:`), without reading any motion: enough to check and plan an MMS."""
-    root = Path(folder)
-    frames: dict[GlossRef, int] = {}
-    rates: list[float] = []
-    for path in sorted(root.glob("*/*.[bB][vV][hH]")):
-        head = _bvh_head(path)
-        n = re.search(r"^\s*Frames:\s*(\d+)", head, re.M)
-        t = re.search(r"^\s*Frame Time:\s*([0-9.eE+-]+)", head, re.M)
-        if not n or not t or float(t.group(1)) <= 0:
-            continue
-        cls = path.parent.name
-        frames[GlossRef(cls, path.stem)] = int(n.group(1))
-        rates.append(1.0 / float(t.group(1)))
-    fps = float(np.median(rates)) if rates else 60.0
-    return TableLexicon(frames, round(fps) if abs(fps - round(fps)) < 0.01 else fps)
-
-
-def _bvh_head(path: Path) -> str:
-    """The text up to the first motion line (headers are small; clips can be large)."""
-    with path.open("r", encoding="utf-8", errors="replace") as f:
-        lines = []
-        for line in f:
-            lines.append(line)
-            if line.lstrip().startswith("Frame Time"):
-                break
-        return "".join(lines)

@@ -6,12 +6,10 @@ import argparse
 import json
 import math
 import sys
-from pathlib import Path
 from typing import TextIO
 
 from converter.mms import check
 from converter.mms.diagnostics import error
-from converter.timeline.lexicon import bvh_folder_nominals
 from converter.timeline.planner import PlanOptions, PlanResult, plan_rows_dict
 
 EXIT_OK = 0
@@ -38,30 +36,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run, mode="auto")
 
 
-def _lexicon(path: str | None, out: TextIO):
-    """(dictionary or None, error diagnostic or None). Without --dictionary a missing demo is not fatal."""
-    try:
-        from converter.dictionary import load_dictionary
+def _lexicon(path: str | None):
+    """(dictionary, None) or (None, error diagnostic) when the folder cannot be read."""
+    from converter.dictionary import load_dictionary
 
+    try:
         return load_dictionary(path), None
-    except ImportError:
-        # The full BVH backend is not installed: the headers alone give the nominal lengths.
-        if path is not None and Path(path).is_dir():
-            lexicon = bvh_folder_nominals(path)
-            if lexicon.glosses():
-                return lexicon, None
-        return None, error("dictionary", "this kind of dictionary cannot be read here", value=path,
-                           hint="give a folder with index.json")
     except ValueError as exc:  # DictionaryError is a ValueError
-        if path is None:
-            print(f"note: no dictionary ({exc}); glosses are not checked", file=sys.stderr)
-            return None, None
         return None, error("dictionary", str(exc), value=path, hint="give a dictionary folder")
 
 
 def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
     out = out or sys.stdout
-    lexicon, problem = _lexicon(args.dictionary, out)
+    lexicon, problem = _lexicon(args.dictionary)
     if problem is not None:
         result = PlanResult(None, [problem], [], None)
     else:
