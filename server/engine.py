@@ -103,6 +103,9 @@ class Engine:
         if fmt in ("glb", "gltf"):
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "embed_avatar": self.avatar_path if embed_avatar else None}
+        elif fmt == "bvh":  # a BVH dictionary's own rig (names, axes, units), as `mms-player realize`
+            opts = {"avatar_skeleton": self.avatar_skeleton,
+                    "bvh_format": self.dictionary.meta.get("bvh_format")}
         return write_motion(result.motion, fmt, **opts)
 
     def upstream_json(self, result: RealizeResult) -> dict:

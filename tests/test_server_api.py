@@ -348,3 +348,16 @@ def test_fuzzed_bodies_never_reach_the_500_handler(app, route, caplog):
 
     check()
     assert not [r for r in caplog.records if r.name == "server.errors"]
+
+
+def test_bvh_from_a_bvh_dictionary_stays_on_its_rig(shared_dir, tmp_path, no_500):
+    """With upstream's BVH dictionary, /api/realize?format=bvh writes on upstream's rig (as the CLI)."""
+    app = create_app({"work_dir": str(tmp_path),
+                      "dictionary": str(shared_dir / "reference" / "upstream" / "dictionary")})
+    try:
+        resp = app.test_client().post("/api/realize?format=bvh", data=SMALL_MMS, content_type="text/csv")
+    finally:
+        close_app(app)
+    assert resp.status_code == 200
+    text = resp.get_data(as_text=True)
+    assert text.startswith("HIERARCHY") and "ROOT Bone_Root" in text and "Bone_R_Hand" in text
