@@ -36,7 +36,8 @@ export class Timeline extends EventTarget {
         blocks.push(el('div', { class: 'tl-transition', title: `transition ${(r.start - prevEnd).toFixed(2)} s`,
           style: `left:${pct(prevEnd)};width:${pct(r.start - prevEnd)}` }));
       }
-      const block = el('div', { class: `tl-block${r.hold ? ' hold' : ''}`, dataset: { row: String(r.row) },
+      const narrow = (r.end - r.start) / (duration || 1) < 0.035; // too small for a label: tooltip only
+      const block = el('div', { class: `tl-block${r.hold ? ' hold' : ''}${narrow ? ' narrow' : ''}`, dataset: { row: String(r.row) },
         title: `row ${r.row}: ${r.gloss}  ${r.start.toFixed(2)}–${r.end.toFixed(2)} s${r.hold ? ' (hold)' : ''}`,
         style: `left:${pct(r.start)};width:${pct(Math.max(r.end - r.start, 0))}` },
       el('span', { class: 'tl-gloss', text: r.gloss }));
