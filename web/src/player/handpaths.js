@@ -1,5 +1,8 @@
 // The current row's wrist paths in 3D: before inflection (dashed, grey) and after (solid, coloured).
-import { BufferGeometry, Float32BufferAttribute, Group, Line, LineBasicMaterial, LineDashedMaterial } from 'three';
+import { Group } from 'three';
+import { Line2 } from 'three/addons/lines/Line2.js';
+import { LineGeometry } from 'three/addons/lines/LineGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 
 const COLOURS = { dom: '#e8590c', ndom: '#1c7ed6' };
 
@@ -74,17 +77,21 @@ export class HandPaths {
     this._clear();
     const sides = row === null ? {} : this.paths.get(row);
     for (const [side, { before, after }] of Object.entries(sides)) {
-      if (before) this._line(before, new LineDashedMaterial({ color: '#5c6470', dashSize: 0.012, gapSize: 0.008, depthTest: false, transparent: true, opacity: 0.9 }), true);
-      if (after) this._line(after, new LineBasicMaterial({ color: COLOURS[side], depthTest: false, transparent: true }), false);
+      const moved = before && !(after && before.length === after.length && before.every((v, i) => Math.abs(v - after[i]) < 1e-4));
+      if (moved) this._line(before, { color: '#5c6470', dashed: true, dashSize: 0.012, gapSize: 0.008, opacity: 0.85 });
+      if (after) this._line(after, { color: COLOURS[side], dashed: false, opacity: 1 });
     }
   }
 
   get shownRow() { return this._row; }
 
-  _line(points, material, dashed) {
-    const geometry = new BufferGeometry();
-    geometry.setAttribute('position', new Float32BufferAttribute(points, 3));
-    const line = new Line(geometry, material);
+  /** A screen-space 3 px line drawn over the body (the path may pass behind it). */
+  _line(points, { color, dashed, dashSize = 1, gapSize = 0, opacity }) {
+    const geometry = new LineGeometry();
+    geometry.setPositions(points);
+    const material = new LineMaterial({ color, linewidth: 3, dashed, dashSize, gapSize, transparent: true, opacity,
+      depthTest: false, worldUnits: false });
+    const line = new Line2(geometry, material);
     if (dashed) line.computeLineDistances();
     line.renderOrder = 10;
     line.frustumCulled = false;
