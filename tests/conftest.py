@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import http.server
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -33,20 +35,29 @@ def browser():
         b.close()
 
 
-@pytest.fixture(scope="session")
-def static_server():
-    """Serves the repository root over http://127.0.0.1:<port>/ (for pages that need no API)."""
-    handler = functools.partial(_QuietHandler, directory=str(ROOT))
+@contextlib.contextmanager
+def serve_folder(folder: Path | str) -> Iterator[str]:
+    """Serve `folder` over http://127.0.0.1:<free port>/ in a thread; yields the base URL."""
+    handler = functools.partial(_QuietHandler, directory=str(folder))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
+    try:
+        yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    finally:
+        httpd.shutdown()
+
+
+@pytest.fixture(scope="session")
+def static_server():
+    """Serves the repository root over http://127.0.0.1:<port>/ (for pages that need no API)."""
+    with serve_folder(ROOT) as url:
+        yield url
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
     extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map, ".js": "text/javascript",
-                      ".mjs": "text/javascript", ".glb": "model/gltf-binary"}
+                      ".mjs": "text/javascript", ".glb": "model/gltf-binary", ".csv": "text/csv"}
 
     def log_message(self, *args) -> None:
         pass

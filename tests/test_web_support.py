@@ -6,8 +6,6 @@ is missing or older than its sources.
 
 from __future__ import annotations
 
-import functools
-import http.server
 import shutil
 import subprocess
 import threading
@@ -15,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import serve_folder
 
 ROOT = Path(__file__).resolve().parent.parent
 WEB = ROOT / "web"
@@ -67,24 +66,12 @@ def live_server(web_build):
     httpd.shutdown()
 
 
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map, ".js": "text/javascript",
-                      ".csv": "text/csv"}
-
-    def log_message(self, *args) -> None:
-        pass
-
-
 @pytest.fixture(scope="session")
 def other_origin(tmp_path_factory):
     """(base URL, folder) of a second static server: a page of another origin than the player's server."""
     folder = tmp_path_factory.mktemp("other-origin")
-    handler = functools.partial(_Quiet, directory=str(folder))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}", folder
-    httpd.shutdown()
+    with serve_folder(folder) as url:
+        yield url, folder
 
 
 def example(name: str) -> str:
