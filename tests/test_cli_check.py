@@ -118,3 +118,12 @@ def test_fingerspell_unknown_flag(lexicon, tmp_path, capsys) -> None:
     assert main(["check", path, "--fingerspell-unknown"]) == 0
     out = capsys.readouterr().out
     assert "fingerspelled (fa:A fa:B fa:B fa:A)" in out and out.splitlines()[-1].startswith("OK: 1 rows")
+
+
+def test_a_folder_is_an_error_not_text(tmp_path, capsys) -> None:
+    """The FILE argument is always a path: a folder named like text must not be read as an MMS."""
+    from mms_player.cli import main
+
+    code = main(["check", str(tmp_path)])
+    assert code == 2
+    assert "is a folder" in capsys.readouterr().out

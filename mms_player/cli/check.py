@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 from typing import TextIO
 
 from converter.mms import check
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
         options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
                               without_inflection=args.without_inflection,
                               unknown="fingerspell" if args.fingerspell_unknown else "error")
-        result = check(args.file, lexicon, options)
+        result = check(Path(args.file), lexicon, options)  # a path, never text
     if args.json:
         json.dump(result.to_dict(), out, indent=1, ensure_ascii=False)
         out.write("\n")
