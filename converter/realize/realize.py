@@ -18,7 +18,7 @@ from .mirror import mirror_motion, mirror_points
 from .pose import Pose
 from .resample import clip_times, resample, sample_many
 from .rig import Rig
-from .transitions import fill_gaps
+from .transitions import blend_windows, fill_gaps
 
 MIN_BLEND = 0.05  # s: the shortest transition; rows that meet are blended over their first frames
 
@@ -232,7 +232,9 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
         values[:first] = values[first]
         values[last + 1 :] = values[last]
     ends, starts = _gap_bounds(spans, fps)
-    fill_gaps(rot, root, face, ends, starts, spans[:-1, 1] > spans[:-1, 0], starts < spans[1:, 1], fps)
+    lead, trail = blend_windows(rot, ends, starts, spans[:-1, 0], spans[1:, 1], fps)
+    fill_gaps(rot, root, face, ends, starts, spans[:-1, 1] > spans[:-1, 0], starts < spans[1:, 1], fps,
+              lead, trail)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:

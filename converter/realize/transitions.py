@@ -20,6 +20,11 @@ from .frames import CHUNK, quat_exp, quat_inv, quat_log, quat_mul, slerp
 
 TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
 MAX_TAU = 0.15  # s ... and at most this long
+MAX_ACCEL = 300.0  # rad/s^2: the peak joint acceleration a gap's blend may ask for ...
+TARGET_ACCEL = 50.0  # rad/s^2: ... else its window widens until the blend peaks at this
+EDGE_FRACTION = 0.3  # ... else it widens into each neighbouring clip by at most this fraction of it
+MAX_EDGE = 0.15  # s ... and at most this long
+MIN_JERK_PEAK_ACCEL = 10 / np.sqrt(3)  # peak of w'' for w(u) = 10u^3 - 15u^4 + 6u^5
 
 
 def end_velocity(values: np.ndarray, fps: float, at_start: bool) -> np.ndarray:
@@ -80,50 +85,88 @@ def fill_gap_linear(before: np.ndarray, after: np.ndarray, frames: int, fps: flo
     return a * (1 - w) + b * w
 
 
+def blend_windows(rot: np.ndarray, ends: np.ndarray, starts: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                  fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Frames (lead, trail) by which each gap's blend reaches into the clip before it and the clip after
+    it. A minimum-jerk move over an angle theta in H seconds peaks at 5.77 theta / H^2 rad/s^2; when
+    the gap between frame ends[g] and starts[g] is too short for the largest joint angle between the
+    two poses at MAX_ACCEL, the window widens by the missing frames, half into each clip, but never
+    beyond EDGE_FRACTION of that clip's frames (lo[g] / hi[g]: the clip's first / last frame) nor
+    MAX_EDGE seconds, so most of every recorded sign stays as recorded."""
+    theta = np.linalg.norm(quat_log(quat_mul(quat_inv(rot[ends]), rot[starts])), axis=-1).max(axis=-1)
+    have = (starts - ends) / fps
+    short = MIN_JERK_PEAK_ACCEL * theta > MAX_ACCEL * have**2
+    need = np.where(short, np.sqrt(MIN_JERK_PEAK_ACCEL * theta / TARGET_ACCEL) * fps - (starts - ends), 0.0)
+    need = np.ceil(np.maximum(need, 0.0)).astype(np.int64)
+    cap = int(MAX_EDGE * fps)
+    lo = np.maximum(lo, np.concatenate([[-1], starts[:-1]]))  # a row's frames before its own blend
+    room_a = np.maximum(np.minimum(np.floor(EDGE_FRACTION * (ends - lo)).astype(np.int64), cap), 0)
+    room_b = np.maximum(np.minimum(np.floor(EDGE_FRACTION * (hi - starts)).astype(np.int64), cap), 0)
+    # half each side; what one clip has no room for, the other takes (within its own room)
+    lead = np.minimum((need + 1) // 2, room_a)
+    trail = np.minimum(need - lead, room_b)
+    lead = np.minimum(need - trail, room_a)
+    return np.maximum(lead, 0), np.maximum(trail, 0)
+
+
 def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndarray, starts: np.ndarray,
-              moving_before: np.ndarray, moving_after: np.ndarray, fps: float) -> None:
+              moving_before: np.ndarray, moving_after: np.ndarray, fps: float,
+              lead: np.ndarray | None = None, trail: np.ndarray | None = None) -> None:
     """Every gap of a timeline at once, in place: gap g lies strictly between frame ends[g] (the last
     frame of a row) and starts[g] (the first of the next). `moving_before[g]` says whether the row
     before has a frame ends[g] - 1 to take its end velocity from, `moving_after[g]` whether the row
-    after has a frame starts[g] + 1. The same curves as `fill_gap`, batched over all gaps."""
+    after has a frame starts[g] + 1. Without `lead`/`trail`, the same curves as `fill_gap`, batched
+    over all gaps. With them (see `blend_windows`), gap g's blend runs from frame ends[g] - lead[g]
+    to starts[g] + trail[g]: inside the clips the curves A and B are the recorded frames themselves
+    (only carried on beyond the clip's end), so the window's edges keep the clips' pose, velocity and
+    acceleration and the recorded motion fades out under the minimum-jerk weight."""
     n = starts - ends - 1
-    keep = n > 0
-    ends, starts, n = ends[keep], starts[keep], n[keep]
+    lead = np.zeros_like(n) if lead is None else np.asarray(lead, dtype=np.int64)
+    trail = np.zeros_like(n) if trail is None else np.asarray(trail, dtype=np.int64)
+    keep = n + lead + trail > 0
+    ends, starts, n, lead, trail = ends[keep], starts[keep], n[keep], lead[keep], trail[keep]
     ma, mb = moving_before[keep], moving_after[keep]
     if not len(n):
         return
-    gi = np.repeat(np.arange(len(n)), n)
-    step = np.arange(len(gi)) - np.repeat(np.cumsum(n) - n, n) + 1  # 1..n inside each gap
+    m = n + lead + trail  # frames the blend rewrites
+    gi = np.repeat(np.arange(len(m)), m)
+    step = np.arange(len(gi)) - np.repeat(np.cumsum(m) - m, m) + 1 - lead[gi]  # frames after ends[g]
     frames = ends[gi] + step
-    h = (n + 1) / fps
+    h = (n + 1) / fps  # the gap: how long each end's velocity is carried
     t = step / fps
     tau = np.minimum(TAU_FRACTION * h, MAX_TAU)[gi]
-    fa, fb = carry(t, tau), carry(h[gi] - t, tau)
-    w = minimum_jerk(t / h[gi])
+    fa, fb = carry(np.maximum(t, 0.0), tau), carry(np.maximum(h[gi] - t, 0.0), tau)
+    w = minimum_jerk((step + lead[gi]) / (m + 1)[gi])
+    # A: the clip before up to its end, then carried on; B: carried back to the next clip's start.
+    ia = np.minimum(frames, ends[gi])
+    ib = np.maximum(frames, starts[gi])
 
     qa, qb = rot[ends], rot[starts]
     prev = rot[np.where(ma, ends - 1, ends)]
     nxt = rot[np.where(mb, starts + 1, starts)]
     wa = quat_log(quat_mul(quat_inv(prev), qa)) * fps  # zero where there is no earlier frame
     wb = quat_log(quat_mul(quat_inv(qb), nxt)) * fps
+    widened = np.repeat(lead + trail > 0, m)
     live = np.flatnonzero(np.any(wa != 0, axis=(0, 2)) | np.any(wb != 0, axis=(0, 2))
-                          | np.any(qa != qb, axis=(0, 2)))
+                          | np.any(qa != qb, axis=(0, 2))
+                          | np.any(rot[ia[widened]] != rot[ib[widened]], axis=(0, 2)))
     still = np.setdiff1d(np.arange(rot.shape[1]), live)
     if len(still):
         rot[frames[:, None], still[None, :]] = qa[gi][:, still]
     block = max(1, CHUNK // max(len(live), 1))  # frames per block: the arrays stay in cache
-    qa, qb, wa, wb = qa[:, live], qb[:, live], wa[:, live], wb[:, live]
+    wa, wb = wa[:, live], wb[:, live]
+    src_a, src_b = rot[ia][:, live], rot[ib][:, live]  # read before any frame is rewritten
     for s in range(0, len(frames) if len(live) else 0, block):
         g, sl = gi[s : s + block], slice(s, s + block)
-        a = quat_mul(qa[g], quat_exp(wa[g] * fa[sl, None, None]))
-        b = quat_mul(qb[g], quat_exp(-wb[g] * fb[sl, None, None]))
+        a = quat_mul(src_a[sl], quat_exp(wa[g] * fa[sl, None, None]))
+        b = quat_mul(src_b[sl], quat_exp(-wb[g] * fb[sl, None, None]))
         rot[frames[sl, None], live[None, :]] = slerp(a, b, np.broadcast_to(w[sl, None], a.shape[:2]))
 
     for values, clip01 in ((root, False), (face, True)):
         va, vb = values[ends], values[starts]
         da = (va - values[np.where(ma, ends - 1, ends)]) * fps
         db = (values[np.where(mb, starts + 1, starts)] - vb) * fps
-        a = va[gi] + da[gi] * fa[:, None]
-        b = vb[gi] - db[gi] * fb[:, None]
+        a = values[ia] + da[gi] * fa[:, None]
+        b = values[ib] - db[gi] * fb[:, None]
         out = a * (1 - w[:, None]) + b * w[:, None]
         values[frames] = np.clip(out, 0.0, 1.0) if clip01 else out
