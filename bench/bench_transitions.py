@@ -27,26 +27,38 @@ from converter.realize import realize, row_frames  # noqa: E402
 from converter.realize.smoothness import join_frames, velocity_jumps  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 
+GOAL = 0.25  # ours at most this fraction of upstream's mean jump, in every case
+
+
+def cases(shared: Path) -> list[str]:
+    """Names of the shared reference cases (cases/<name>.mms.csv)."""
+    folder = shared / "reference" / "upstream" / "cases"
+    return sorted(c.name[: -len(".mms.csv")] for c in folder.glob("*.mms.csv"))
+
+
+def measure_case(shared: Path, name: str, dictionary=None) -> dict:
+    """One case: number of joins, our and upstream's mean jump (rad/s) and their ratio."""
+    ref = shared / "reference" / "upstream"
+    dictionary = dictionary or load_dictionary(ref / "dictionary")
+    timeline = json.loads((ref / "cases" / f"{name}.timeline.json").read_text())
+    mode = "absolute" if "--use-relative-time" not in timeline.get("flags", []) else "relative"
+    result = check(ref / "cases" / f"{name}.mms.csv", dictionary, PlanOptions(mode=mode))
+    motion = realize(result.plan, dictionary).motion
+    ours = velocity_jumps(motion.rotations, motion.fps,
+                          join_frames([row_frames(r, motion.fps) for r in result.plan.rows]))
+    up = read_bvh(ref / "cases" / f"{name}.bvh").motion
+    first = int(timeline["action_frame_range"][0])
+    spans = [(int(r["start_frame"]) - first, int(r["end_frame"]) - first) for r in timeline["rows"]]
+    theirs = velocity_jumps(up.rotations, up.fps, join_frames(spans))
+    row = {"case": name, "joins": len(ours), "ours": float(np.mean(ours)) if len(ours) else 0.0,
+           "upstream": float(np.mean(theirs)) if len(theirs) else 0.0}
+    row["ratio"] = row["ours"] / row["upstream"] if row["upstream"] else float("nan")
+    return row
+
 
 def measure(shared: Path) -> list[dict]:
-    ref = shared / "reference" / "upstream"
-    dictionary = load_dictionary(ref / "dictionary")
-    out = []
-    for case in sorted((ref / "cases").glob("*.mms.csv")):
-        name = case.name[: -len(".mms.csv")]
-        timeline = json.loads((ref / "cases" / f"{name}.timeline.json").read_text())
-        mode = "absolute" if "--use-relative-time" not in timeline.get("flags", []) else "relative"
-        result = check(case, dictionary, PlanOptions(mode=mode))
-        motion = realize(result.plan, dictionary).motion
-        ours = velocity_jumps(motion.rotations, motion.fps,
-                              join_frames([row_frames(r, motion.fps) for r in result.plan.rows]))
-        up = read_bvh(ref / "cases" / f"{name}.bvh").motion
-        first = int(timeline["action_frame_range"][0])
-        spans = [(int(r["start_frame"]) - first, int(r["end_frame"]) - first) for r in timeline["rows"]]
-        theirs = velocity_jumps(up.rotations, up.fps, join_frames(spans))
-        out.append({"case": name, "joins": len(ours), "ours": float(np.mean(ours)) if len(ours) else 0.0,
-                    "upstream": float(np.mean(theirs)) if len(theirs) else 0.0})
-    return out
+    dictionary = load_dictionary(shared / "reference" / "upstream" / "dictionary")
+    return [measure_case(shared, name, dictionary) for name in cases(shared)]
 
 
 def main() -> None:
@@ -54,8 +66,7 @@ def main() -> None:
     rows = measure(shared)
     print(f"{'case':32} {'joins':>5} {'ours rad/s':>11} {'upstream':>9} {'ratio':>6}")
     for r in rows:
-        ratio = r["ours"] / r["upstream"] if r["upstream"] else float("nan")
-        print(f"{r['case']:32} {r['joins']:5d} {r['ours']:11.3f} {r['upstream']:9.3f} {ratio:6.3f}")
+        print(f"{r['case']:32} {r['joins']:5d} {r['ours']:11.3f} {r['upstream']:9.3f} {r['ratio']:6.3f}")
     ours = sum(r["ours"] * r["joins"] for r in rows) / max(sum(r["joins"] for r in rows), 1)
     theirs = sum(r["upstream"] * r["joins"] for r in rows) / max(sum(r["joins"] for r in rows), 1)
     print(f"{'all joins (mean)':32} {'':5} {ours:11.3f} {theirs:9.3f} {ours / theirs:6.3f}")
