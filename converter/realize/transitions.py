@@ -9,7 +9,9 @@ The gap is the slerp from A(t) to B(t) by the minimum-jerk weight `w(u) = 10u^3 
 step in acceleration either. Upstream instead eases every Euler channel to zero velocity at both
 ends: the "disruption of flow" of the paper's study. The clips' end accelerations are not carried:
 the recorded clips oscillate frame to frame, and extrapolating their accelerations overshoots.
-Root translation and face weights follow the same scheme, linearly.
+Root translation and face weights follow the same scheme, linearly. A gap too short for the pose
+change widens its window into the neighbouring clips (`blend_windows`), cross-fading from the
+recorded frames there (docs/realization.md, "Transitions").
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ..
 MAX_TAU = 0.15  # s ... and at most this long
 MAX_ACCEL = 300.0  # rad/s^2: the peak joint acceleration a gap's blend may ask for ...
 TARGET_ACCEL = 50.0  # rad/s^2: ... else its window widens until the blend peaks at this
-EDGE_FRACTION = 0.3  # ... else it widens into each neighbouring clip by at most this fraction of it
-MAX_EDGE = 0.15  # s ... and at most this long
+EDGE_FRACTION = 0.3  # a widened window takes at most this fraction of each neighbouring clip ...
+MAX_EDGE = 0.15  # s: ... and at most this long
 MIN_JERK_PEAK_ACCEL = 10 / np.sqrt(3)  # peak of w'' for w(u) = 10u^3 - 15u^4 + 6u^5
 
 
@@ -88,11 +90,12 @@ def fill_gap_linear(before: np.ndarray, after: np.ndarray, frames: int, fps: flo
 def blend_windows(rot: np.ndarray, ends: np.ndarray, starts: np.ndarray, lo: np.ndarray, hi: np.ndarray,
                   fps: float) -> tuple[np.ndarray, np.ndarray]:
     """Frames (lead, trail) by which each gap's blend reaches into the clip before it and the clip after
-    it. A minimum-jerk move over an angle theta in H seconds peaks at 5.77 theta / H^2 rad/s^2; when
-    the gap between frame ends[g] and starts[g] is too short for the largest joint angle between the
-    two poses at MAX_ACCEL, the window widens by the missing frames, half into each clip, but never
-    beyond EDGE_FRACTION of that clip's frames (lo[g] / hi[g]: the clip's first / last frame) nor
-    MAX_EDGE seconds, so most of every recorded sign stays as recorded."""
+    it. A minimum-jerk move over an angle theta in H seconds peaks at 5.77 theta / H^2 rad/s^2. A gap
+    (frame ends[g] to starts[g]) whose largest joint angle between the two poses would need more than
+    MAX_ACCEL widens to the window that needs TARGET_ACCEL: half the missing frames from each clip,
+    each side at most EDGE_FRACTION of its clip's frames (lo[g] / hi[g]: the clip's first / last frame;
+    after the blend at the clip's other end) and MAX_EDGE seconds; what one side has no room for, the
+    other takes. Long enough gaps get (0, 0): most of every recorded sign stays as recorded."""
     theta = np.linalg.norm(quat_log(quat_mul(quat_inv(rot[ends]), rot[starts])), axis=-1).max(axis=-1)
     have = (starts - ends) / fps
     short = MIN_JERK_PEAK_ACCEL * theta > MAX_ACCEL * have**2
