@@ -82,3 +82,31 @@ def test_build_demo_to_a_folder(capsys, tmp_path: Path) -> None:
     code, out, _ = _run(capsys, "dictionary", "build-demo", "-o", str(tmp_path / "demo"))
     assert code == 0 and "102 glosses" in out
     assert len(load_dictionary(tmp_path / "demo")) == 102
+
+
+def test_import_with_a_user_rig_profile(capsys, tmp_path: Path) -> None:
+    """A rig whose bone names no built-in profile knows imports with --rig-profile FILE."""
+    import re
+
+    from converter.bvh import write_bvh
+
+    demo = load_dictionary()
+    text = write_bvh(demo.clip(GlossRef("fa", "B")))
+    text = re.sub(r"^(\s*(?:ROOT|JOINT)) (\S+)", r"\1 zz_\2", text, flags=re.M)  # unknown names
+    (tmp_path / "bvh" / "fa").mkdir(parents=True)
+    (tmp_path / "bvh" / "fa" / "B.bvh").write_text(text)
+    code, _, err = _run(capsys, "dictionary", "import", str(tmp_path / "bvh"), "-o", str(tmp_path / "a"))
+    assert code == 2 and "--rig-profile" in err
+    profile = tmp_path / "zz.json"
+    roles = {r: f"zz_{j}" for r, j in demo.skeleton.roles.items()}
+    profile.write_text(json.dumps({"name": "zz", "roles": roles}))
+    code, _, err = _run(capsys, "dictionary", "import", str(tmp_path / "bvh"), "-o", str(tmp_path / "b"),
+                        "--rig-profile", str(profile))
+    assert code == 0, err
+    ours = load_dictionary(tmp_path / "b")
+    assert ours.skeleton.roles["rightHand"] == "zz_hand_r"
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    code, _, err = _run(capsys, "dictionary", "import", str(tmp_path / "bvh"), "-o", str(tmp_path / "c"),
+                        "--rig-profile", str(bad))
+    assert code == 2 and "not a JSON rig profile" in err and "Traceback" not in err

@@ -18,6 +18,7 @@ import pandas as pd
 from ..bvh import BvhError, BvhFormat, peek_bvh, read_bvh
 from ..gloss import DEFAULT_CLASS, GlossRef
 from ..motion import Motion
+from ..rigs import RigProfile
 from ..skeleton import Skeleton
 from .base import Dictionary, Entry
 from .store import DictionaryError
@@ -28,9 +29,11 @@ def load_bvh_folder(
     mapping: str | Path | None = None,
     units: str | float | None = None,
     up: str | None = None,
+    profile: RigProfile | None = None,
 ) -> Dictionary:
-    """A Dictionary over the BVH files of `path` (see the module docstring). DictionaryError when the
-    folder, the mapping or a file is unusable (the message names it)."""
+    """A Dictionary over the BVH files of `path` (see the module docstring). `profile`: the rig's
+    role map when its names are not auto-detected (a user's file, `converter.rigs.load_profile`).
+    DictionaryError when the folder, the mapping or a file is unusable (the message names it)."""
     folder = Path(path)
     if not folder.is_dir():
         raise DictionaryError(f"{folder}: not a folder")
@@ -47,11 +50,11 @@ def load_bvh_folder(
         entries.append(Entry(gloss, frames, fps, source=file.relative_to(root).as_posix()))
     first = min(files)
     try:
-        head = read_bvh(files[first], units=units, up=up)
+        head = read_bvh(files[first], units=units, up=up, profile=profile)
     except BvhError as e:
         raise DictionaryError(str(e)) from None
     fmt, skeleton = head.format, head.skeleton
-    loader = _ClipLoader(files, fmt, skeleton)
+    loader = _ClipLoader(files, fmt, skeleton, profile)
     return Dictionary(
         skeleton,
         entries,
@@ -64,15 +67,19 @@ def load_bvh_folder(
 class _ClipLoader:
     """Reads one gloss's file, with the dictionary's units and axes, onto the dictionary's skeleton."""
 
-    def __init__(self, files: dict[GlossRef, Path], fmt: BvhFormat, skeleton: Skeleton) -> None:
+    def __init__(
+        self, files: dict[GlossRef, Path], fmt: BvhFormat, skeleton: Skeleton, profile: RigProfile | None
+    ) -> None:
         self._files = dict(files)
         self._fmt = fmt
         self._skeleton = skeleton
+        self._profile = profile
 
     def __call__(self, entry: Entry) -> Motion:
         file = self._files[entry.gloss]  # from the listing: the gloss text is only a key
         try:
-            clip = read_bvh(file, units=self._fmt.unit, up=self._fmt.up, left=self._fmt.left)
+            clip = read_bvh(file, units=self._fmt.unit, up=self._fmt.up, left=self._fmt.left,
+                            profile=self._profile)
         except BvhError as e:
             raise DictionaryError(str(e)) from None
         same = clip.skeleton.names == self._skeleton.names

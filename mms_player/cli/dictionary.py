@@ -31,6 +31,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     imp.add_argument("--mapping", type=Path, default=None, help="CSV/JSON: gloss, class -> BVH file")
     imp.add_argument("--units", choices=("cm", "m"), default=None, help="BVH length unit (default: detect)")
     imp.add_argument("--up", choices=("y", "z"), default=None, help="BVH up axis (default: detect)")
+    imp.add_argument("--rig-profile", type=Path, default=None, metavar="FILE",
+                     help="JSON rig profile (role -> bone name) when the rig's names are not detected")
     imp.set_defaults(func=run_import)
     bd = dsub.add_parser("build-demo", help="compile the demo DGS dictionary from its sign descriptions")
     bd.add_argument("-o", "--output", type=Path, default=None,
@@ -97,10 +99,16 @@ def run_import(args: argparse.Namespace) -> int:
     if not args.source.is_dir():
         raise DictionaryError(f"{args.source}: not a folder of BVH files")
     start = time.perf_counter()
-    d = load_bvh_folder(args.source, mapping=args.mapping, units=args.units, up=args.up)
+    profile = None
+    if args.rig_profile is not None:
+        from converter.rigs import load_profile
+
+        profile = load_profile(args.rig_profile)
+    d = load_bvh_folder(args.source, mapping=args.mapping, units=args.units, up=args.up, profile=profile)
     if not d.skeleton.roles:
-        raise DictionaryError(f"{args.source}: the BVH rig was not recognised (no joint roles); "
-                              "rename its joints to a known profile (MPFB, upstream, Mixamo, VRM)")
+        raise DictionaryError(f"{args.source}: the BVH rig was not recognised (no joint roles); give "
+                              "--rig-profile FILE, or rename its joints to a known profile (MPFB, upstream, "
+                              "Mixamo, VRM)")
     clips = [ClipRecord(e.gloss, d.clip(e.gloss), source=e.source, licence=e.licence) for e in d.entries()]
     meta = {"name": args.output.name, "description": f"imported from BVH folder {args.source}",
             "synthetic": False, "source": str(args.source), "licence": "as the source's",
