@@ -20,6 +20,7 @@ from converter.writers import write_motion, write_upstream_json
 
 from .config import ServerConfig
 from .errors import ApiError, problem
+from .inputs import too_many_rows
 
 FORMATS = ("glb", "gltf", "bvh", "json", "paths")
 MIME = {
@@ -80,9 +81,7 @@ class Engine:
     def _check_limits(self, plan: Plan) -> None:
         rows = len({r.row for r in plan.rows})
         if rows > self.config.max_rows:
-            raise ApiError.one(413, f"the MMS has {rows} rows, more than the {self.config.max_rows} "
-                                    "this server accepts", code="too-many-rows", value=str(rows),
-                               hint="split it into shorter MMS files")
+            raise too_many_rows(rows, self.config.max_rows)
         if plan.duration > self.config.max_duration:
             raise ApiError.one(413, f"the MMS lasts {plan.duration:.1f} s, more than the "
                                     f"{self.config.max_duration:g} s this server realises",
