@@ -63,20 +63,10 @@ class _Planner:
     # -- glosses -----------------------------------------------------------------------------
     def resolve(self, r: MmsRow, text: str, column: str, compounds: bool = True) -> _Resolved | None:
         key = f"{column}\0{text}" if not compounds else text
-        if key in self._cache:
-            res = self._cache[key]
-            if res is None:
-                self._unknown(r, text, column)
-            elif res.spelled:
-                self._spelled(r, text, column, res)
-            return res
-        res = self._resolve(text, compounds)
-        if res is None and compounds and self.opt.unknown == "fingerspell" and self.lexicon is not None:
-            letters = spell(GlossRef.parse(text).name, self.lexicon)
-            if letters:
-                noms = [self.lexicon.nominal(x) for x in letters]
-                res = _Resolved(letters, [n.duration for n in noms if n is not None], spelled=True)
-        self._cache[key] = res
+        if key not in self._cache:
+            self._cache[key] = self._resolve(text, compounds)
+        res = self._cache[key]
+        # every occurrence reports, cached or not
         if res is None:
             self._unknown(r, text, column)
         elif res.spelled:
@@ -100,6 +90,11 @@ class _Planner:
             noms = [self.lexicon.nominal(p) if p.name else None for p in parts]
             if all(n is not None for n in noms):
                 return _Resolved(parts, [n.duration for n in noms])  # type: ignore[union-attr]
+        if compounds and self.opt.unknown == "fingerspell":
+            letters = spell(g.name, self.lexicon)
+            if letters:
+                noms = [self.lexicon.nominal(x) for x in letters]
+                return _Resolved(letters, [n.duration for n in noms if n is not None], spelled=True)
         return None
 
     def _unknown(self, r: MmsRow, text: str, column: str) -> None:
