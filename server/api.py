@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
@@ -123,6 +124,11 @@ def dictionary_sign(gloss: str):
     return _attachment(body, fmt, "sign", [])
 
 
+@functools.cache
+def _openapi_bytes() -> bytes:
+    return OPENAPI.read_bytes()  # a file of the package: read once, not per request
+
+
 @bp.get("/openapi.json")
 def openapi():
-    return Response(OPENAPI.read_bytes(), mimetype="application/json")
+    return Response(_openapi_bytes(), mimetype="application/json")

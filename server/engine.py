@@ -59,6 +59,7 @@ class Engine:
         self.dictionary = load_dictionary(config.dictionary)
         self.avatar_path: Path = avatar_path()
         self.avatar_skeleton = load_avatar_skeleton()
+        self._dictionary_json = self._build_dictionary_json()  # the dictionary never changes
 
     # -- planning ---------------------------------------------------------------------------------
     def plan(self, data: bytes, settings: PlanSettings) -> PlanResult:
@@ -112,6 +113,10 @@ class Engine:
 
     # -- the dictionary ---------------------------------------------------------------------------
     def dictionary_json(self) -> dict:
+        """GET /api/dictionary's answer, built once at start-up."""
+        return self._dictionary_json
+
+    def _build_dictionary_json(self) -> dict:
         entries = self.dictionary.entries()
         return {
             "name": self.dictionary.name,
