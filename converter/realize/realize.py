@@ -16,7 +16,7 @@ from ..timeline.plan import Plan, PlannedRow
 from .inflect import apply_inflections
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
-from .resample import clip_times, resample, sample_many
+from .resample import clip_times, sample_many
 from .rig import Rig
 from .transitions import blend_windows, fill_gaps
 
@@ -101,7 +101,8 @@ def _clip(dictionary: Dictionary, gloss: GlossRef, row: int) -> Motion:
 
 def _retimed(clip: Motion, start: float, end: float, first: int, last: int, fps: float):
     times = np.arange(first, last + 1) / fps
-    return resample(clip, clip_times(times, start, end, clip))
+    positions = clip_times(times, start, end, clip.frames)
+    return sample_many([clip], np.zeros(len(times), dtype=np.int64), positions)
 
 
 def _spans(rows: list[PlannedRow], fps: float) -> np.ndarray:
@@ -135,11 +136,11 @@ def _sample_rows(rows, spans, dictionary, fps, rot, root, face) -> None:
     rk = np.repeat(np.arange(len(sel)), n)
     frames = np.repeat(first, n) + (np.arange(len(rk)) - np.repeat(np.cumsum(n) - n, n))
     start = np.array([rows[k].start for k in playing])[rk]
-    span = np.array([rows[k].end - rows[k].start for k in playing])[rk]
+    end = np.array([rows[k].end for k in playing])[rk]
     which = np.array([index[rows[k].gloss] for k in playing])[rk]
     F = np.array([c.frames for c in clips])[which]
-    u = np.where(span > 0, np.clip((frames / fps - start) / np.where(span > 0, span, 1.0), 0.0, 1.0), 0.0)
-    rot[frames], root[frames], face[frames] = sample_many(clips, which, u * (F - 1))
+    positions = clip_times(frames / fps, start, end, F)
+    rot[frames], root[frames], face[frames] = sample_many(clips, which, positions)
 
 
 def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths) -> None:
