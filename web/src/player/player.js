@@ -231,8 +231,11 @@ export class MmsPlayer extends EventTarget {
     if (this.suspended) { this._dirty = true; this._pose(); return; }
     const t0 = performance.now();
     this._pose();
-    if (this.caption) this.caption.show(this.activeRows());
-    this.handPaths.update(this.activeRows());
+    if (this.caption || this.handPaths.visible) { // the rows at t, found once per frame and only when shown
+      const active = this.activeRows();
+      this.caption?.show(active);
+      this.handPaths.update(active);
+    }
     const t1 = performance.now();
     this.renderer.render(this.scene, this.camera);
     const t2 = performance.now();
