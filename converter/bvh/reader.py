@@ -18,6 +18,7 @@ import numpy as np
 
 from ..face import ARKIT_BLENDSHAPES
 from ..motion import Motion
+from ..quat import quat_mul
 from ..rigs import NO_PROFILE, RigProfile, detect_profile
 from ..skeleton import Skeleton
 from .format import AXIS_VECTORS, UNITS, BvhFormat, rotation_groups
@@ -396,23 +397,8 @@ def euler_to_quat(order: str, degrees: np.ndarray) -> np.ndarray:
         e = np.zeros((len(degrees), 4))  # elementary rotation about one axis
         e[:, "XYZ".index(axis)] = s[:, k]
         e[:, 3] = c[:, k]
-        q = _quat_mul(q, e)
+        q = quat_mul(q, e)
     return q
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of xyzw arrays (rotation a then b in the body frame: R = Ra Rb)."""
-    ax, ay, az, aw = a.T
-    bx, by, bz, bw = b.T
-    return np.stack(
-        [
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ],
-        axis=1,
-    )
 
 
 # -- frames ---------------------------------------------------------------------------------------

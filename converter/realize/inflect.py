@@ -14,19 +14,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..ik import solve_two_bone, swing
+from ..quat import quat_inv, quat_mul, quat_rotate
 from ..timeline.plan import INFLECTION_GROUPS
-from .frames import (
-    CM,
-    mms_euler,
-    mms_frame,
-    mms_frame_q,
-    power,
-    quat_inv,
-    quat_mul,
-    quat_rotate,
-    swing_q,
-    world_delta,
-)
+from .frames import CM, mms_euler, mms_frame, mms_frame_q, power, swing_q, world_delta
 from .guard import MAX_DELTA, WRIST_BEND, WRIST_TWIST, Capsule, clamp_rotation, clamp_wrist
 from .pose import Pose
 from .report import warning

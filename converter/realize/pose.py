@@ -5,23 +5,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..quat import quat_inv, quat_mul, quat_rotate
 from ..skeleton import Skeleton
-from .frames import quat_inv, quat_mul, quat_rotate
-
-
-def fast_fk(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Skeleton.fk in plain numpy quaternion arithmetic (no Rotation objects, several times faster)."""
-    T, J = rotations.shape[:2]
-    wq = np.empty((T, J, 4))
-    wp = np.empty((T, J, 3))
-    wq[:, 0] = rotations[:, 0]
-    wp[:, 0] = root
-    for idx in skeleton.levels[1:]:
-        par = skeleton.parents[idx]
-        pq = wq[:, par]
-        wq[:, idx] = quat_mul(pq, rotations[:, idx])
-        wp[:, idx] = wp[:, par] + quat_rotate(pq, np.broadcast_to(skeleton.offsets[idx], pq.shape[:2] + (3,)))
-    return wq, wp
 
 
 class Pose:
@@ -38,10 +23,6 @@ class Pose:
     @property
     def frames(self) -> int:
         return len(self.rotations)
-
-    def world(self) -> tuple[np.ndarray, np.ndarray]:
-        """World rotations and positions of every joint (one batched FK)."""
-        return fast_fk(self.skeleton, self.rotations, self.root)
 
     def world_quat(self, j: int) -> np.ndarray:
         q = self._q.get(j)

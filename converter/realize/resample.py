@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..motion import Motion
-from .frames import CHUNK, slerp
+from ..quat import CHUNK, slerp
 
 
 def clip_times(frame_times: np.ndarray, start: np.ndarray | float, end: np.ndarray | float,

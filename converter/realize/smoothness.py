@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import quat_inv, quat_log, quat_mul
+from ..quat import quat_inv, quat_log, quat_mul
 
 
 def angular_velocity(rotations: np.ndarray, fps: float) -> np.ndarray:

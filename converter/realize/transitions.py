@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import CHUNK, quat_exp, quat_inv, quat_log, quat_mul, slerp
+from ..quat import CHUNK, quat_exp, quat_inv, quat_log, quat_mul, slerp
 
 TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
 MAX_TAU = 0.15  # s ... and at most this long
