@@ -1,6 +1,6 @@
 // The editor page: MMS text and table in sync, server diagnostics as you type, the realisation
 // playing as soon as it is valid, timeline, dictionary, inflection tuning, downloads and keyboard.
-import { ApiError, cameraLabel, MmsApi, MmsPlayer } from '../player/index.js';
+import { ApiError, cameraLabel, isMainRow, MmsApi, MmsPlayer } from '../player/index.js';
 import { debounce, diagText, el, formatTime } from './dom.js';
 import { DictionaryPanel } from './dictionary.js';
 import { MmsDocument } from './document.js';
@@ -74,7 +74,7 @@ async function refresh({ keepTime = false } = {}) {
     timeline.setRows(info.rows, info.duration);
     timeline.setTime(player.currentTime);
     const warn = diags.length - errors.length;
-    setStatus('ok', `${info.rows.filter((r) => r.part_of == null).length} rows · ${info.duration.toFixed(2)} s${warn ? ` · ${warn} warning${warn === 1 ? '' : 's'}` : ''}`);
+    setStatus('ok', `${info.rows.filter(isMainRow).length} rows · ${info.duration.toFixed(2)} s${warn ? ` · ${warn} warning${warn === 1 ? '' : 's'}` : ''}`);
     if (!keepTime || wasPlaying) player.play();
     if (player.handPathsVisible) loadPaths(seq);
     document.body.dataset.realized = String(state.realized);

@@ -1,5 +1,6 @@
 // Timeline under the view: one block per row (gloss; holds marked), transitions between, a ruler,
 // the playhead; click or drag to seek, click a block to select its row.
+import { isMainRow } from '../player/index.js';
 import { el } from './dom.js';
 
 export class Timeline extends EventTarget {
@@ -28,7 +29,7 @@ export class Timeline extends EventTarget {
     this.rows = rows;
     this.duration = duration;
     const pct = (t) => `${(100 * t) / (duration || 1)}%`;
-    const main = rows.filter((r) => r.part_of === null || r.part_of === undefined);
+    const main = rows.filter(isMainRow);
     const blocks = [];
     main.forEach((r, i) => {
       const prevEnd = i === 0 ? 0 : main[i - 1].end;

@@ -1,4 +1,5 @@
 // The current gloss and its row's inflections, over the view (text only: MMS data never becomes HTML).
+import { captionRows } from './rows.js';
 
 export class Caption {
   constructor(container) {
@@ -10,8 +11,7 @@ export class Caption {
   }
 
   show(rows) {
-    const main = rows.filter((r) => r.part_of === null || r.part_of === undefined);
-    const shown = main.length ? main : rows;
+    const shown = captionRows(rows);
     const key = shown.map((r) => `${r.row}:${r.gloss}`).join('|');
     if (key === this._key) return;
     this._key = key;

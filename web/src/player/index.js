@@ -3,5 +3,5 @@ export { MmsPlayer, MIN_RATE, MAX_RATE } from './player.js';
 export { MmsApi, ApiError } from './api.js';
 export { CAMERA_PRESETS, cameraLabel } from './cameras.js';
 export { readAnimationGlb } from './animation.js';
-export { rowsAt, crossings } from './rows.js';
+export { rowsAt, crossings, isMainRow } from './rows.js';
 export { loadAvatarGltf } from './avatar.js';

@@ -1,5 +1,14 @@
 // Which MMS rows play at a time, and which row boundaries playback crossed between two times.
 
+/** A row that is a sign of its own (not one of the parts a row was split into, which carry part_of). */
+export const isMainRow = (r) => r.part_of === null || r.part_of === undefined;
+
+/** What a caption shows of the rows playing: the main rows, or the parts when only parts play. */
+export function captionRows(rows) {
+  const main = rows.filter(isMainRow);
+  return main.length ? main : rows;
+}
+
 /** Rows whose span [start, end) contains t (the last row also at t = end), in row order. */
 export function rowsAt(rows, t) {
   const last = rows.length ? Math.max(...rows.map((r) => r.end)) : 0;
