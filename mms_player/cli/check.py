@@ -11,7 +11,9 @@ from typing import TextIO
 
 from converter.mms import check
 from converter.mms.diagnostics import error
-from converter.timeline.planner import PlanOptions, PlanResult, plan_rows_dict
+from converter.timeline.planner import PlanResult, plan_rows_dict
+
+from .options import add_plan_options, plan_options
 
 EXIT_OK = 0
 EXIT_INVALID = 2
@@ -21,16 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("check", help="validate an MMS and show where each row plays",
                        description="Read and plan an MMS file. Exit 0 when valid, 2 when not.")
     p.add_argument("file", metavar="FILE", help="the MMS (.mms.csv; ',' or ';' separated)")
-    mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
-                      help="timing from duration/transition (default: inferred)")
-    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute",
-                      help="timing from framestart/frameend, in seconds (default: inferred)")
-    p.add_argument("--dictionary", metavar="DIR", default=None,
-                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
-    p.add_argument("--ignore-gloss-duration", action="store_true",
-                   help="play every sign at its recorded length (as 100%%)")
-    p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
+    add_plan_options(p)
     p.add_argument("--fingerspell-unknown", action="store_true",
                    help="spell glosses the dictionary lacks with the finger alphabet (a warning)")
     p.add_argument("--json", action="store_true", help="print the plan and diagnostics as JSON")
@@ -53,9 +46,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
     if problem is not None:
         result = PlanResult(None, [problem], [], None)
     else:
-        options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
-                              without_inflection=args.without_inflection,
-                              unknown="fingerspell" if args.fingerspell_unknown else "error")
+        options = plan_options(args, unknown="fingerspell" if args.fingerspell_unknown else "error")
         result = check(Path(args.file), lexicon, options)  # a path, never text
     if args.json:
         json.dump(result.to_dict(), out, indent=1, ensure_ascii=False)

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
+from .options import add_mirror_option, add_plan_options, plan_options
+
 EXIT_OK = 0
 EXIT_INVALID = 2
 FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json"}
@@ -18,17 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", metavar="FILE", help="the MMS (.mms.csv)")
     p.add_argument("-o", "--output", required=True, metavar="OUT",
                    help="output file: .glb / .gltf (avatar animation), .bvh, .json (upstream animation JSON)")
-    p.add_argument("--dictionary", metavar="DIR", default=None,
-                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
-    mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
-                      help="timing from duration/transition (default: inferred)")
-    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute",
-                      help="timing from framestart/frameend, in seconds (default: inferred)")
-    p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
-    p.add_argument("--ignore-gloss-duration", action="store_true",
-                   help="play every sign at its recorded length (as 100%%)")
-    p.add_argument("--mirror", action="store_true", help="left-handed signer: mirror the sides")
+    add_plan_options(p)
+    add_mirror_option(p)
     p.add_argument("--fps", type=float, default=60.0, metavar="N", help="output frame rate (default 60)")
     p.add_argument("--embed-avatar", action="store_true",
                    help="include the avatar in the .glb/.gltf: one file any glTF viewer plays")
@@ -45,7 +38,6 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
     from converter.dictionary import load_dictionary
     from converter.mms import check
     from converter.realize import RealizeOptions, realize
-    from converter.timeline.planner import PlanOptions
     from converter.writers import write_motion
 
     target = Path(args.output)
@@ -61,9 +53,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
         dictionary = load_dictionary(args.dictionary)
     except ValueError as exc:
         return _fail(str(exc), err)
-    options = PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
-                          without_inflection=args.without_inflection)
-    result = check(args.file, dictionary, options)
+    result = check(args.file, dictionary, plan_options(args))
     for d in result.warnings + result.errors:
         print(str(d), file=err)
     if not result.ok or result.plan is None:

@@ -7,6 +7,8 @@ import sys
 import time
 from pathlib import Path
 
+from .options import add_mirror_option, add_plan_options
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("render", help="render an MMS as an MP4 video (headless Chromium)",
@@ -21,14 +23,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--camera", default="front", help="camera preset: front, three-quarter, side, hands")
     p.add_argument("--route", choices=("webcodecs", "ffmpeg", "auto"), default="auto",
                    help="encoder: in-page WebCodecs or ffmpeg/libx264 (default: the faster, webcodecs)")
-    p.add_argument("--dictionary", metavar="DIR", default=None, help="sign dictionary folder")
-    mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--relative", dest="mode", action="store_const", const="relative")
-    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute")
-    p.add_argument("--without-inflection", action="store_true")
-    p.add_argument("--ignore-gloss-duration", action="store_true")
-    p.add_argument("--mirror", action="store_true", help="left-handed signer")
-    p.set_defaults(func=run, mode=None)
+    add_plan_options(p)
+    add_mirror_option(p)
+    p.set_defaults(func=run, mode=None)  # None: the server infers it
 
 
 def _query(args: argparse.Namespace) -> dict[str, str]:

@@ -1,0 +1,37 @@
+"""Options `check`, `realize` and `render` share: which dictionary, how the MMS is timed and read."""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from converter.timeline.result import PlanOptions
+
+DICTIONARY_HELP = "sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo"
+
+
+def add_plan_options(p: argparse.ArgumentParser) -> None:
+    """--dictionary, --relative/--absolute (dest `mode`), --ignore-gloss-duration, --without-inflection.
+    The caller sets the default of `mode`."""
+    p.add_argument("--dictionary", metavar="DIR", default=None, help=DICTIONARY_HELP)
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
+                      help="timing from duration/transition (default: inferred)")
+    mode.add_argument("--absolute", dest="mode", action="store_const", const="absolute",
+                      help="timing from framestart/frameend, in seconds (default: inferred)")
+    p.add_argument("--ignore-gloss-duration", action="store_true",
+                   help="play every sign at its recorded length (as 100%%)")
+    p.add_argument("--without-inflection", action="store_true", help="skip every inflection column")
+
+
+def add_mirror_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--mirror", action="store_true", help="left-handed signer: mirror the sides")
+
+
+def plan_options(args: argparse.Namespace, unknown: str = "error") -> PlanOptions:
+    """The PlanOptions the shared flags ask for."""
+    from converter.timeline.result import PlanOptions
+
+    return PlanOptions(mode=args.mode, ignore_gloss_duration=args.ignore_gloss_duration,
+                       without_inflection=args.without_inflection, unknown=unknown)
