@@ -1,17 +1,12 @@
-"""Realisation warnings: Diagnostic-like dicts naming the row (converter/mms/diagnostics.py shape)."""
+"""Realisation warnings: Diagnostic dicts (converter/mms/diagnostics.py) naming the row."""
 
 from __future__ import annotations
+
+from ..mms import diagnostics
 
 
 def warning(code: str, row: int | None, message: str, column: str | None = None, value: object = None,
             hint: str = "") -> dict:
-    return {
-        "severity": "warning",
-        "code": code,
-        "row": row,
-        "line": None if row is None else row + 1,  # header = line 1
-        "column": column,
-        "value": None if value is None else str(value),
-        "message": message,
-        "hint": hint,
-    }
+    line = None if row is None else row + 1  # header = line 1
+    return diagnostics.warning(code, message, row=row, line=line, column=column,
+                               value=None if value is None else str(value), hint=hint).to_dict()

@@ -36,7 +36,7 @@ def _fail(message: str, err: TextIO) -> int:
 def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
     out, err = out or sys.stdout, err or sys.stderr
     from converter.dictionary import load_dictionary
-    from converter.mms import check
+    from converter.mms import Diagnostic, check
     from converter.realize import RealizeOptions, realize
     from converter.writers import write_motion
 
@@ -64,10 +64,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
     except ValueError as exc:
         return _fail(str(exc), err)
     for w in realised.warnings:
-        where = ", ".join(x for x in (f"line {w['line']}" if w.get("line") else "",
-                                      f"row {w['row']}" if w.get("row") else "",
-                                      f"column {w['column']}" if w.get("column") else "") if x)
-        print(f"warning: {where}: {w['message']}", file=err)
+        print(f"warning: {Diagnostic(**w).where()}: {w['message']}", file=err)
     opts: dict = {}
     if fmt in ("glb", "gltf") and args.embed_avatar:
         from converter.avatar import avatar_path
