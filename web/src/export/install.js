@@ -3,22 +3,18 @@
 import { base64Slice, defaultBitrate, exportMp4, pickAvcCodec, pngFrames } from './mms-export.js';
 
 export function install(Mb, render = window.mmsRender) {
-  let last = null;
   window.mmsExport = {
-    /** Encodes; the file streams to the driver through window.mmsExportWrite(base64, position). */
+    /** Encodes; the file streams to the driver through window.mmsExportWrite(base64, position); -> its size. */
     async encode(opts) {
-      last = null;
       if (!Mb) throw new Error('the MP4 muxer (npm mediabunny) is not installed: run npm ci, or use route=ffmpeg');
       const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel
       const write = window.mmsExportWrite;
-      const result = await exportMp4(render, Mb, {
+      if (!write) throw new Error('window.mmsExportWrite is missing: the driver must expose it before encode()');
+      return exportMp4(render, Mb, {
         ...opts,
         onProgress: progress ? (d, n) => progress(d, n) : undefined,
-        onWrite: write ? (bytes, position) => write(base64Slice(bytes, 0, bytes.length), position) : undefined,
+        onWrite: (bytes, position) => write(base64Slice(bytes, 0, bytes.length), position),
       });
-      if (typeof result === 'number') return result;
-      last = result;
-      return last.length;
     },
     async canEncode(width, height, fps) {
       if (!Mb) return false;
@@ -28,8 +24,6 @@ export function install(Mb, render = window.mmsRender) {
         return false;
       }
     },
-    chunk(start, length) { return base64Slice(last, start, length); },
-    release() { last = null; },
     pngFrames(start, count, fps) { return pngFrames(render, start, count, fps); },
   };
   return window.mmsExport;
