@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Protocol
@@ -47,3 +48,13 @@ class Lexicon(Protocol):
     def nominal(self, gloss: GlossRef) -> Nominal | None: ...
 
     def glosses(self) -> Iterable[GlossRef]: ...
+
+
+def closest_glosses(gloss: GlossRef, pool: Iterable[GlossRef], n: int = 3) -> list[GlossRef]:
+    """The glosses of `pool` closest to `gloss` by spelling, same class first (for 'did you mean')."""
+    by_text = {str(g): g for g in pool}
+    same = [t for t, g in by_text.items() if g.cls == gloss.cls]
+    hits = difflib.get_close_matches(str(gloss), same, n=n, cutoff=0.5)
+    others = difflib.get_close_matches(str(gloss), list(by_text), n=n, cutoff=0.5)
+    hits += [h for h in others if h not in hits]
+    return [by_text[h] for h in hits[:n]]

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
-from ..gloss import GlossRef, Nominal
+from ..gloss import GlossRef, Nominal, closest_glosses
 from ..motion import Motion
 from ..skeleton import Skeleton
 
@@ -74,9 +73,4 @@ class Dictionary:
 
     def nearest(self, gloss: GlossRef, n: int = 3) -> list[GlossRef]:
         """Closest known glosses by spelling, same class first (for 'did you mean')."""
-        known = {str(g): g for g in self._entries}
-        same = [str(g) for g in self._entries if g.cls == gloss.cls]
-        hits = difflib.get_close_matches(str(gloss), same, n=n, cutoff=0.5)
-        others = difflib.get_close_matches(str(gloss), list(known), n=n, cutoff=0.5)
-        hits += [h for h in others if h not in hits]
-        return [known[h] for h in hits[:n]]
+        return closest_glosses(gloss, self._entries, n)

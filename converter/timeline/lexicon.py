@@ -1,11 +1,10 @@
-"""A Lexicon from a plain table (gloss -> frames), and 'did you mean' for any Lexicon."""
+"""A Lexicon from a plain table (gloss -> frames)."""
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 
-from ..gloss import GlossRef, Lexicon, Nominal
+from ..gloss import GlossRef, Nominal
 
 
 class TableLexicon:
@@ -20,18 +19,3 @@ class TableLexicon:
 
     def glosses(self) -> list[GlossRef]:
         return sorted(self._nominal)
-
-
-def nearest_glosses(lexicon: Lexicon, gloss: GlossRef, known: Iterable[GlossRef] | None = None,
-                    n: int = 3) -> list[GlossRef]:
-    """Closest known glosses by spelling, same class first (the Dictionary's own method when it has one)."""
-    nearest = getattr(lexicon, "nearest", None)
-    if callable(nearest):
-        return list(nearest(gloss, n))
-    pool = list(known if known is not None else lexicon.glosses())
-    by_text = {str(g): g for g in pool}
-    same = [str(g) for g in pool if g.cls == gloss.cls]
-    hits = difflib.get_close_matches(str(gloss), same, n=n, cutoff=0.5)
-    others = difflib.get_close_matches(str(gloss), list(by_text), n=n, cutoff=0.5)
-    hits += [h for h in others if h not in hits]
-    return [by_text[h] for h in hits[:n]]

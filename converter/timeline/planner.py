@@ -10,11 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..gloss import DEFAULT_CLASS, GlossRef, Lexicon
+from ..gloss import DEFAULT_CLASS, GlossRef, Lexicon, closest_glosses
 from ..mms.columns import MAX_TIMELINE_SECONDS
 from ..mms.diagnostics import Diagnostic, error, errors_of, warning, warnings_of
 from ..mms.table import MmsRow, MmsTable, is_hold
-from .lexicon import nearest_glosses
 from .plan import ArmOverride, Plan, PlannedRow
 from .result import DEFAULT_TRANSITION, MODES, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
 from .spelling import spell
@@ -107,7 +106,7 @@ class _Planner:
             lacking = [p for p in g.name.split("-") if not p.strip() or
                        self.lexicon.nominal(GlossRef(g.cls, p.strip())) is None]
             missing = f"; as a compound, its parts {', '.join(repr(p) for p in lacking)} are unknown too"
-        near = nearest_glosses(self.lexicon, g, self._known)
+        near = closest_glosses(g, self._known)
         hint = (f"did you mean {', '.join(str(x) for x in near)}?" if near
                 else "check the spelling and the class prefix (fa:, num:, ...)")
         self.err(r, column, "unknown-gloss", f"the dictionary has no gloss {str(g)!r}{missing}", text, hint)
