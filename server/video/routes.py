@@ -6,6 +6,7 @@ import json
 import re
 import threading
 import time
+from dataclasses import replace
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
@@ -42,7 +43,8 @@ def _param(opts: Options, name: str) -> str:
     return alt if alt in opts.values and name not in opts.values else name
 
 
-def render_request(opts: Options, mms: str, duration: float) -> RenderRequest:
+def render_request(opts: Options) -> RenderRequest:
+    """The export the options ask for (the MMS text is filled in once planned); errors collect on `opts`."""
     c = state().config
     res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
     res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
@@ -54,26 +56,32 @@ def render_request(opts: Options, mms: str, duration: float) -> RenderRequest:
     passed = ("mode", "without_inflection", "ignore_gloss_duration", "mirror")
     realize_opts = {k: opts.values[k] for k in passed if k in opts.values}
     realize_opts["fps"] = str(fps)
-    opts.raise_if_bad()
     width, height = output_size(res_x, res_y, pct)
-    frames = frame_count(duration, fps)
-    if frames > c.video_max_frames:
-        raise ApiError.one(413, f"the video would have {frames} frames, more than the {c.video_max_frames} "
+    return RenderRequest(mms="", width=width, height=height, fps=fps, subtitles=subtitles, camera=camera,
+                         route=route, options=realize_opts)
+
+
+def check_frames(req: RenderRequest, duration: float) -> None:
+    limit = state().config.video_max_frames
+    frames = frame_count(duration, req.fps)
+    if frames > limit:
+        raise ApiError.one(413, f"the video would have {frames} frames, more than the {limit} "
                                 "this server renders", code="too-many-frames", field="fps", value=str(frames),
                            hint="lower fps, or a shorter MMS")
-    return RenderRequest(mms=mms, width=width, height=height, fps=fps, subtitles=subtitles, camera=camera,
-                         route=route, options=realize_opts)
 
 
 @bp.post("")
 def start():
     opts = options_of(request)
     settings = plan_settings(opts)
+    req = render_request(opts)
+    opts.raise_if_bad()  # bad options are answered before any planning, as on the other routes
     data = read_mms()
     s = state()
     planned = s.compute.run(lambda: s.engine.plan(data, settings))
+    check_frames(req, planned.plan.duration)
     text, _ = decode_bytes(data)  # as the reader decoded it (UTF-8, UTF-16 or Windows-1252)
-    req = render_request(opts, text or "", planned.plan.duration)
+    req = replace(req, mms=text or "")
     if not s.config.render_page_path.is_file():
         raise ApiError.one(503, "video export needs the web build: the render page is missing",
                            code="not-built", hint="run `npm run build` (it writes web/dist/render.html)")
