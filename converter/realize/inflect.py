@@ -38,6 +38,14 @@ def _frame(pose: Pose, j: int) -> Rotation:
     return mms_frame(pose.world_quat(j))
 
 
+def _spread(pose: Pose, chain: list[int], G: Rotation) -> None:
+    """Turn a parent-to-child chain by the world rotation G shared evenly: joint k of n turns by
+    G^(k/n), so the chain keeps its recorded bend and its last joint turns by exactly G."""
+    n = len(chain)
+    worlds = [pose.world_rot(j) for j in chain]
+    pose.set_world_chain(chain, [power(G, (k + 1) / n) * w for k, w in enumerate(worlds)])
+
+
 def _limited(group: str, rot: Rotation, row: int, warnings: list[dict]) -> Rotation:
     rot, clamped = clamp_rotation(rot, MAX_DELTA[group])
     if clamped:
@@ -63,8 +71,7 @@ def torso(pose: Pose, rig: Rig, values: tuple[float, ...], row: int, warnings: l
     n = len(chain)
     pelvis = _frame(pose, hips)
     G = world_delta(pelvis, _limited("torsoreloc", mms_euler(*values[3:6]), row, warnings))
-    worlds = [pose.world_rot(j) for j in chain]
-    pose.set_world_chain(chain, [power(G, (k + 1) / n) * w for k, w in enumerate(worlds)])
+    _spread(pose, chain, G)
     offset = np.asarray(values[:3], float) * CM
     if not np.any(offset) or n < 2:
         return
@@ -74,10 +81,7 @@ def torso(pose: Pose, rig: Rig, values: tuple[float, ...], row: int, warnings: l
     benders = chain[:-1]
     for _ in range(4):  # each pass removes most of the remaining error (a few mm after two)
         base_pos = pose.position(base)
-        Q = swing(pose.position(top) - base_pos, target - base_pos)
-        worlds = [pose.world_rot(j) for j in benders]
-        new = [power(Q, (k + 1) / len(benders)) * w for k, w in enumerate(worlds)]
-        pose.set_world_chain(benders, new)
+        _spread(pose, benders, swing(pose.position(top) - base_pos, target - base_pos))
     pose.set_world_chain([top], [top_world])
 
 
@@ -88,9 +92,7 @@ def head(pose: Pose, rig: Rig, values: tuple[float, ...], row: int, warnings: li
         warnings.append(warning("unsupported", row, "headrot: this rig has no head role", "headrot"))
         return
     G = world_delta(_frame(pose, chain[-1]), _limited("headrot", mms_euler(*values), row, warnings))
-    n = len(chain)
-    worlds = [pose.world_rot(j) for j in chain]
-    pose.set_world_chain(chain, [power(G, (k + 1) / n) * w for k, w in enumerate(worlds)])
+    _spread(pose, chain, G)
 
 
 def shoulder(pose: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
