@@ -8,6 +8,8 @@ from pathlib import Path
 
 from flask import Blueprint, Response, jsonify, request
 
+from converter.realize import RealizeResult
+
 from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
 from .inputs import Options, check_row_limit, mms_bytes, options_of
 from .jsonable import jsonable
@@ -54,32 +56,33 @@ def check():
     return jsonify(body), status
 
 
-def realize_response(data: bytes, opts: Options, fmt: str, name: str) -> Response:
-    s = state()
-    psettings, rsettings = plan_settings(opts), realize_settings(opts)
-    embed = opts.flag("embed_avatar")
-    opts.raise_if_bad()
-
-    def work():
-        planned = s.engine.plan(data, psettings)
-        result = s.engine.realize_plan(planned.plan, rsettings)
-        warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
-        if fmt == "paths":
-            body = {"rows": jsonable(list(result.motion.annotations)), "duration": planned.plan.duration,
-                    "fps": result.motion.fps, "hand_paths": jsonable(result.hand_paths), "warnings": warnings}
-            return json.dumps(body).encode("utf-8"), warnings
-        return s.engine.write(result, fmt, embed_avatar=embed), warnings
-
-    body, warnings = s.compute.run(work)
-    return _attachment(body, fmt, name, warnings)
+def _paths_json(result: RealizeResult, **extra: object) -> bytes:
+    """format=paths: the rows and each row's hand paths (before/after inflection), plus `extra`."""
+    body = {"rows": jsonable(list(result.motion.annotations)), "hand_paths": jsonable(result.hand_paths),
+            **extra}
+    return json.dumps(body).encode("utf-8")
 
 
 @bp.post("/realize")
 def realize():
     opts = options_of(request)
     fmt = opts.choice("format", "glb", FORMATS)
+    psettings, rsettings = plan_settings(opts), realize_settings(opts)
+    embed = opts.flag("embed_avatar")
     opts.raise_if_bad()
-    return realize_response(read_mms(), opts, fmt, "animation")
+    data = read_mms()
+    s = state()
+
+    def work():
+        planned, result = s.engine.plan_and_realize(data, psettings, rsettings)
+        warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+        if fmt == "paths":
+            return _paths_json(result, duration=planned.plan.duration, fps=result.motion.fps,
+                               warnings=warnings), warnings
+        return s.engine.write(result, fmt, embed_avatar=embed), warnings
+
+    body, warnings = s.compute.run(work)
+    return _attachment(body, fmt, "animation", warnings)
 
 
 @bp.post("/mms/animation")
@@ -90,12 +93,8 @@ def upstream_animation():
     psettings, rsettings = plan_settings(opts), realize_settings(opts)
     opts.raise_if_bad()
     data = read_mms()
-
-    def work():
-        planned = s.engine.plan(data, psettings)
-        return s.engine.upstream_json(s.engine.realize_plan(planned.plan, rsettings))
-
-    return jsonify(s.compute.run(work))
+    return jsonify(s.compute.run(lambda: s.engine.upstream_json(
+        s.engine.plan_and_realize(data, psettings, rsettings)[1])))
 
 
 @bp.get("/dictionary")
@@ -115,10 +114,7 @@ def dictionary_sign(gloss: str):
 
     def work():
         result = s.engine.realize_plan(s.engine.sign_plan(ref), rsettings)
-        if fmt == "paths":
-            return json.dumps({"rows": jsonable(list(result.motion.annotations)),
-                               "hand_paths": jsonable(result.hand_paths)}).encode("utf-8")
-        return s.engine.write(result, fmt)
+        return _paths_json(result) if fmt == "paths" else s.engine.write(result, fmt)
 
     body = s.compute.run(work)
     return _attachment(body, fmt, "sign", [])

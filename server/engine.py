@@ -97,6 +97,12 @@ class Engine:
                                value=f"{frames:.0f}", field="fps", hint="lower fps")
         return realize(plan, self.dictionary, RealizeOptions(fps=settings.fps, mirror=settings.mirror))
 
+    def plan_and_realize(self, data: bytes, plan: PlanSettings,
+                         settings: RealizeSettings) -> tuple[PlanResult, RealizeResult]:
+        """The MMS planned, then realised: (the plan with its warnings, the realisation)."""
+        planned = self.plan(data, plan)
+        return planned, self.realize_plan(planned.plan, settings)
+
     def write(self, result: RealizeResult, fmt: str, embed_avatar: bool = False) -> bytes:
         """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON)."""
         opts: dict[str, object] = {}
