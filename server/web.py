@@ -31,11 +31,15 @@ def _dist() -> Path:
     return Path(state().config.web_dist)
 
 
-def _page(name: str):
-    path = _dist() / name
+def _built(path: Path, name: str):
+    """A page of the web build, never cached (a rebuild shows at once); 404 not-built when absent."""
     if not path.is_file():
         raise _missing(name)
     return send_file(path, max_age=0)
+
+
+def _page(name: str):
+    return _built(_dist() / name, name)
 
 
 @bp.get("/")
@@ -50,10 +54,7 @@ def widget():
 
 @bp.get("/render.html")
 def render_page():
-    path = state().config.render_page_path
-    if not path.is_file():
-        raise _missing("render.html")
-    return send_file(path, max_age=0)
+    return _built(state().config.render_page_path, "render.html")
 
 
 @bp.get("/assets/avatar.glb")
@@ -77,9 +78,10 @@ def web_file(name: str):
     """Other files of the build (vite's hashed assets, icons); 404 JSON outside web/dist."""
     if name.startswith("api/"):  # an API route asked with the wrong method, or no such route
         raise _api_miss("/" + name)
-    if not (_dist() / "index.html").is_file() and not _dist().is_dir():
+    dist = _dist()
+    if not dist.is_dir():
         raise _missing("the web player")
-    return send_from_directory(_dist(), name, max_age=3600 if name.startswith("assets/") else 0)
+    return send_from_directory(dist, name, max_age=3600 if name.startswith("assets/") else 0)
 
 
 def _api_miss(path: str) -> HTTPException:
