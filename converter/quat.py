@@ -66,6 +66,12 @@ def quat_log(q: np.ndarray) -> np.ndarray:
     return q[..., :3] * k
 
 
+def twist_angle(q: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Signed angle (radians, in [-pi, pi)) of the twist of quaternions (T, 4) about a unit axis (3,)."""
+    t = 2.0 * np.arctan2(q[:, :3] @ axis, q[:, 3])
+    return (t + np.pi) % (2 * np.pi) - np.pi
+
+
 CHUNK = 16384  # quaternions per block: big batches stay in cache instead of streaming through memory
 
 

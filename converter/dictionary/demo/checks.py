@@ -10,6 +10,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...motion import Motion
+from ...quat import twist_angle
 from ...roles import FINGER_SUFFIXES
 
 MIN_DURATION, MAX_DURATION = 0.4, 1.5  # seconds: about as long as a real sign
@@ -107,12 +108,6 @@ def clip_problems(motion: Motion, rest: Motion | None = None) -> list[str]:
     return out
 
 
-def _twist(q: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """Signed twist angle (radians) of quaternions (T, 4) about a unit axis."""
-    t = 2.0 * np.arctan2(q[:, :3] @ axis, q[:, 3])
-    return (t + np.pi) % (2 * np.pi) - np.pi
-
-
 def _wrist_problems(motion: Motion) -> list[str]:
     """Wrist bend (swing of the hand off the forearm) and forearm twist (elbow + wrist joints)."""
     sk, out = motion.skeleton, []
@@ -122,9 +117,9 @@ def _wrist_problems(motion: Motion) -> list[str]:
         rest = Rotation.from_quat(sk.rest_rotations[[lo, hand]])
         ql = (rest[0].inv() * Rotation.from_quat(motion.rotations[:, lo])).as_quat()
         qh = (rest[1].inv() * Rotation.from_quat(motion.rotations[:, hand])).as_quat()
-        th = _twist(qh, axis)
+        th = twist_angle(qh, axis)
         bend = np.degrees((Rotation.from_quat(qh) * Rotation.from_rotvec(-th[:, None] * axis)).magnitude())
-        twist = np.degrees(np.abs(th + _twist(ql, axis)))
+        twist = np.degrees(np.abs(th + twist_angle(ql, axis)))
         if bend.max() > WRIST_MAX_BEND:
             out.append(f"{side} wrist bends {bend.max():.0f} deg (limit {WRIST_MAX_BEND:.0f})")
         if twist.max() > FOREARM_TWIST:

@@ -19,6 +19,7 @@ from scipy.spatial.transform import Rotation
 from ...face import FACE_INDEX
 from ...ik import solve_two_bone
 from ...motion import Motion
+from ...quat import twist_angle
 from ...skeleton import Skeleton
 from .hand import PARAM_COUNT, HandGeometry, finger_rotations, shape_params
 from .handshapes import handshape
@@ -181,9 +182,7 @@ def _solve_arm(rig: Rig, side: str, rot: np.ndarray, wq: np.ndarray, wp: np.ndar
     hand_local = lower.inv() * hand_world
     # Split the forearm twist: half at the elbow joint (about the forearm bone: the wrist stays put).
     ax = arm["twist_axis"]
-    q = hand_local.as_quat()
-    twist = 2.0 * np.arctan2(q[:, :3] @ ax, q[:, 3])
-    twist = (twist + np.pi) % (2 * np.pi) - np.pi
+    twist = twist_angle(hand_local.as_quat(), ax)
     half = Rotation.from_rotvec(0.5 * twist[:, None] * ax[None, :])
     rot[:, rig.idx(side + "UpperArm")] = (clav.inv() * upper).as_quat()
     rot[:, rig.idx(side + "LowerArm")] = (lower_local * half).as_quat()
