@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 from ...face import FACE_INDEX
 from ...ik import solve_two_bone
 from ...motion import Motion
-from ...quat import twist_angle
+from ...quat import slerp, twist_angle
 from ...skeleton import Skeleton
 from .hand import PARAM_COUNT, HandGeometry, finger_rotations, shape_params
 from .handshapes import handshape
@@ -53,11 +53,6 @@ def _lerp(values: np.ndarray, i: np.ndarray, s: np.ndarray) -> np.ndarray:
     v = np.asarray(values, dtype=float)
     w = s.reshape((-1,) + (1,) * (v.ndim - 1))
     return v[i] + w * (v[i + 1] - v[i])
-
-
-def _slerp(quats: np.ndarray, i: np.ndarray, s: np.ndarray) -> Rotation:
-    a, b = Rotation.from_quat(quats[i]), Rotation.from_quat(quats[i + 1])
-    return a * Rotation.from_rotvec((a.inv() * b).as_rotvec() * s[:, None])
 
 
 def _spline(points: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -220,7 +215,7 @@ def compile_sign(sign: Sign, rig: Rig, fps: float = FPS) -> Motion:
                 pts = np.array([hands[seg].pos, *nxt.via, nxt.pos], float)
                 pos[frames] = _spline(pts, s[frames])
         quats = np.array([_hand_frame(h, side) for h in hands])
-        _solve_arm(rig, side, rot, wq, wp, pos, _slerp(quats, i, s))
+        _solve_arm(rig, side, rot, wq, wp, pos, Rotation.from_quat(slerp(quats[i], quats[i + 1], s)))
         params = _lerp(np.array([shape_params(handshape(h.shape)) for h in hands]), i, s)
         assert params.shape[1] == PARAM_COUNT
         for r, q in finger_rotations(rig.hands[side], params).items():
