@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from .quat import quat_mul, quat_rotate
+
 
 @dataclass(frozen=True, eq=False)
 class Skeleton:
@@ -103,8 +105,14 @@ class Skeleton:
         """World rotations (T, J, 4) and positions (T, J, 3) from local rotations (T, J, 4).
 
         `root_translation` (T, 3) is the root joint's world position (default: its rest offset).
+        Quaternions are normalised first (as `Rotation.from_quat` would); the products are plain array
+        arithmetic (converter.quat), a few times faster than building Rotation objects per level.
         """
         rot = np.asarray(rotations, dtype=np.float64)
+        norm = np.linalg.norm(rot, axis=-1, keepdims=True)
+        if not np.all(norm > 0):
+            raise ValueError("found zero norm quaternions")  # as Rotation.from_quat
+        rot = rot / norm
         T, J = rot.shape[:2]
         world_q = np.empty((T, J, 4))
         world_p = np.empty((T, J, 3))
@@ -112,11 +120,10 @@ class Skeleton:
         world_p[:, 0] = self.offsets[0] if root_translation is None else root_translation
         for idx in self.levels[1:]:
             par = self.parents[idx]
-            pq = Rotation.from_quat(world_q[:, par].reshape(-1, 4))
-            lq = Rotation.from_quat(rot[:, idx].reshape(-1, 4))
-            world_q[:, idx] = (pq * lq).as_quat().reshape(T, len(idx), 4)
-            off = np.tile(self.offsets[idx], (T, 1))
-            world_p[:, idx] = world_p[:, par] + pq.apply(off).reshape(T, len(idx), 3)
+            pq = world_q[:, par]
+            world_q[:, idx] = quat_mul(pq, rot[:, idx])
+            off = np.broadcast_to(self.offsets[idx], pq.shape[:-1] + (3,))
+            world_p[:, idx] = world_p[:, par] + quat_rotate(pq, off)
         return world_q, world_p
 
     def rest_world(self) -> tuple[np.ndarray, np.ndarray]:
