@@ -10,19 +10,20 @@ from pathlib import Path
 from converter.dictionary import Dictionary, DictionaryError, Entry, load_dictionary
 from converter.gloss import GlossRef
 
+from .options import add_dictionary_option
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("dictionary", help="list, inspect, import or build sign dictionaries",
                        description="Sign dictionaries: our format (index.json), BVH folders, the demo.")
     dsub = p.add_subparsers(dest="dictionary_command", required=True, metavar="ACTION")
-    where = {"default": None, "help": "dictionary folder (default: the built-in demo dictionary)"}
     ls = dsub.add_parser("list", help="list the glosses with class, duration, frames and source")
-    ls.add_argument("--dictionary", **where)
+    add_dictionary_option(ls)
     ls.add_argument("--json", action="store_true", help="print JSON")
     ls.set_defaults(func=run_list)
     info = dsub.add_parser("info", help="describe one gloss's entry and clip")
     info.add_argument("gloss", help="gloss-ID with class prefix, e.g. fa:A, num:5, INDEX")
-    info.add_argument("--dictionary", **where)
+    add_dictionary_option(info)
     info.add_argument("--json", action="store_true", help="print JSON")
     info.set_defaults(func=run_info)
     imp = dsub.add_parser("import", help="convert a BVH folder (<class>/<GLOSS>.bvh) into our format")

@@ -1,4 +1,5 @@
-"""Options `check`, `realize` and `render` share: which dictionary, how the MMS is timed and read."""
+"""Options the subcommands share: which dictionary (all that read one); how the MMS is timed and read
+(check, realize, render)."""
 
 from __future__ import annotations
 
@@ -8,13 +9,15 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from converter.timeline.result import PlanOptions
 
-DICTIONARY_HELP = "sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo"
+def add_dictionary_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dictionary", metavar="DIR", default=None,
+                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
 
 
 def add_plan_options(p: argparse.ArgumentParser) -> None:
     """--dictionary, --relative/--absolute (dest `mode`), --ignore-gloss-duration, --without-inflection.
     The caller sets the default of `mode`."""
-    p.add_argument("--dictionary", metavar="DIR", default=None, help=DICTIONARY_HELP)
+    add_dictionary_option(p)
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--relative", dest="mode", action="store_const", const="relative",
                       help="timing from duration/transition (default: inferred)")

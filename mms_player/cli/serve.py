@@ -5,14 +5,15 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .options import add_dictionary_option
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("serve", help="run the web player and the API (http://127.0.0.1:8000/)",
                        description="Serve the editor, the widget, the API and video export.")
     p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=8000, help="port (default 8000; 0 = any free port)")
-    p.add_argument("--dictionary", metavar="DIR", default=None,
-                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
+    add_dictionary_option(p)
     p.add_argument("--work-dir", metavar="DIR", default=None, help="where video exports are written")
     p.add_argument("--video-workers", type=int, default=None, help="concurrent video exports (default 1)")
     p.set_defaults(func=run)
