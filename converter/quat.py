@@ -66,6 +66,11 @@ def quat_log(q: np.ndarray) -> np.ndarray:
     return q[..., :3] * k
 
 
+def rotvec_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Rotation vectors (..., 3) of a^-1 b: the turn from a to b, in a's own (body) frame."""
+    return quat_log(quat_mul(quat_inv(a), b))
+
+
 def twist_angle(q: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Signed angle (radians, in [-pi, pi)) of the twist of quaternions (T, 4) about a unit axis (3,)."""
     t = 2.0 * np.arctan2(q[:, :3] @ axis, q[:, 3])

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..quat import quat_inv, quat_log, quat_mul
+from ..quat import rotvec_between
 
 
 def angular_velocity(rotations: np.ndarray, fps: float) -> np.ndarray:
     """(T - 1, J, 3) per-second local angular velocity between consecutive frames (body frame)."""
-    return quat_log(quat_mul(quat_inv(rotations[:-1]), rotations[1:])) * fps
+    return rotvec_between(rotations[:-1], rotations[1:]) * fps
 
 
 def velocity_jumps(rotations: np.ndarray, fps: float, joins: list[int]) -> np.ndarray:

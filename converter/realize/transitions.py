@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..quat import CHUNK, quat_exp, quat_inv, quat_log, quat_mul, slerp
+from ..quat import CHUNK, quat_exp, quat_mul, rotvec_between, slerp
 
 TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
 MAX_TAU = 0.15  # s ... and at most this long
@@ -34,7 +34,7 @@ def end_velocity(values: np.ndarray, fps: float, at_start: bool) -> np.ndarray:
     if len(values) < 2:
         return np.zeros(values.shape[1:-1] + (3,))
     a, b = (values[0], values[1]) if at_start else (values[-2], values[-1])
-    return quat_log(quat_mul(quat_inv(a), b)) * fps
+    return rotvec_between(a, b) * fps
 
 
 def linear_velocity(values: np.ndarray, fps: float, at_start: bool) -> np.ndarray:
@@ -96,7 +96,7 @@ def blend_windows(rot: np.ndarray, ends: np.ndarray, starts: np.ndarray, lo: np.
     each side at most EDGE_FRACTION of its clip's frames (lo[g] / hi[g]: the clip's first / last frame;
     after the blend at the clip's other end) and MAX_EDGE seconds; what one side has no room for, the
     other takes. Long enough gaps get (0, 0): most of every recorded sign stays as recorded."""
-    theta = np.linalg.norm(quat_log(quat_mul(quat_inv(rot[ends]), rot[starts])), axis=-1).max(axis=-1)
+    theta = np.linalg.norm(rotvec_between(rot[ends], rot[starts]), axis=-1).max(axis=-1)
     have = (starts - ends) / fps
     short = MIN_JERK_PEAK_ACCEL * theta > MAX_ACCEL * have**2
     need = np.where(short, np.sqrt(MIN_JERK_PEAK_ACCEL * theta / TARGET_ACCEL) * fps - (starts - ends), 0.0)
@@ -147,8 +147,8 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
     qa, qb = rot[ends], rot[starts]
     prev = rot[np.where(ma, ends - 1, ends)]
     nxt = rot[np.where(mb, starts + 1, starts)]
-    wa = quat_log(quat_mul(quat_inv(prev), qa)) * fps  # zero where there is no earlier frame
-    wb = quat_log(quat_mul(quat_inv(qb), nxt)) * fps
+    wa = rotvec_between(prev, qa) * fps  # zero where there is no earlier frame
+    wb = rotvec_between(qb, nxt) * fps
     widened = np.repeat(lead + trail > 0, m)
     live = np.flatnonzero(np.any(wa != 0, axis=(0, 2)) | np.any(wb != 0, axis=(0, 2))
                           | np.any(qa != qb, axis=(0, 2))
