@@ -7,38 +7,20 @@ import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 const COLOURS = { dom: '#e8590c', ndom: '#1c7ed6' };
 
 /**
- * Accepts the server's paths answer ({hand_paths: [{row, side, before, after}]}), or {rows: [...]} / a list; per row
- * {row, dom: {before, after}, ndom: {...}} or {row, dom_before, dom_after, ...}; points [[x, y, z], ...]
- * or flat [x, y, z, ...]. Returns Map row -> {dom: {before, after}, ndom: {...}} of flat Float32Arrays.
+ * The server's paths answer (POST /api/realize?format=paths: {hand_paths: [{row, side: "dom" | "ndom",
+ * times, before, after}]}, points [[x, y, z], ...]) as Map row -> {dom: {before, after}, ndom: {...}}
+ * of flat Float32Arrays (null where a path is missing or too short to draw).
  */
 export function normalisePaths(data) {
-  if (Array.isArray(data?.hand_paths)) {
-    // The server's shape: one entry per row and side {row, side: "dom"|"ndom", times, before, after}.
-    const out = new Map();
-    for (const p of data.hand_paths) {
-      if (!p || !['dom', 'ndom'].includes(p.side)) continue;
-      const before = flat(p.before);
-      const after = flat(p.after);
-      if (!before && !after) continue;
-      if (!out.has(p.row)) out.set(p.row, {});
-      out.get(p.row)[p.side] = { before, after };
-    }
-    return out;
-  }
-  const list = Array.isArray(data) ? data : (data?.rows || data?.paths || []);
   const out = new Map();
-  list.forEach((entry, i) => {
-    if (!entry) return;
-    const row = entry.row ?? i + 1;
-    const sides = {};
-    for (const side of ['dom', 'ndom']) {
-      const s = entry[side] || {};
-      const before = flat(s.before ?? entry[`${side}_before`]);
-      const after = flat(s.after ?? entry[`${side}_after`]);
-      if (before || after) sides[side] = { before, after };
-    }
-    out.set(row, sides);
-  });
+  for (const p of data?.hand_paths || []) {
+    if (!p || !['dom', 'ndom'].includes(p.side)) continue;
+    const before = flat(p.before);
+    const after = flat(p.after);
+    if (!before && !after) continue;
+    if (!out.has(p.row)) out.set(p.row, {});
+    out.get(p.row)[p.side] = { before, after };
+  }
   return out;
 }
 
