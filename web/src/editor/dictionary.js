@@ -1,13 +1,10 @@
 // Dictionary browser: search the server's glosses; insert a row or preview the sign alone.
 import { el } from './dom.js';
 
-/** Accepts {glosses|entries|signs: [...]} or a list; items as strings or {gloss|name|id, duration, ...}. */
+/** GET /api/dictionary's {glosses: [{gloss, class, duration, source, ...}]} as the panel's entries. */
 export function normaliseDictionary(data) {
-  const list = Array.isArray(data) ? data : (data?.glosses || data?.entries || data?.signs || []);
-  return list.map((item) => (typeof item === 'string' ? { gloss: item }
-    : { gloss: String(item.gloss ?? item.name ?? item.id ?? ''), duration: item.duration, source: item.source,
-      cls: item.class ?? item.cls }))
-    .filter((e) => e.gloss);
+  return (data?.glosses || []).map((item) => ({ gloss: String(item.gloss), duration: item.duration,
+    source: item.source, cls: item.class }));
 }
 
 export class DictionaryPanel extends EventTarget {
