@@ -20,15 +20,11 @@ export async function downloadRealization(api, mms, format, params, baseName) {
 
 /** Runs a video job, reporting progress (0..1) through onProgress; resolves with the file URL. */
 export async function renderVideo(api, mms, params, onProgress) {
-  const job = await api.startVideo(mms, params);
-  const id = job.id ?? job.job_id ?? job.job?.id;
+  const { id } = await api.startVideo(mms, params);
   if (id === undefined || id === null) throw new Error('the server did not return a video job id');
   await waitForJob(api, id, onProgress);
   return api.videoFileUrl(id);
 }
-
-const DONE = ['done', 'finished', 'complete', 'completed', 'succeeded', 'success'];
-const FAILED = ['error', 'failed', 'failure', 'cancelled', 'canceled'];
 
 /** Progress from the job's server-sent events; polling GET /api/video/<id> when SSE is unavailable. */
 function waitForJob(api, id, onProgress) {
@@ -42,15 +38,12 @@ function waitForJob(api, id, onProgress) {
       source?.close();
       if (err) reject(err); else resolve();
     };
-    const settle = (status, type = '') => {
-      const state = String(status.state ?? status.status ?? type).toLowerCase();
+    // A job status (GET /api/video/<id>, or an event's data): state queued | running | done | failed | cancelled.
+    const settle = (status) => {
       const p = Number(status.progress);
-      if (Number.isFinite(p)) onProgress(p > 1 ? p / 100 : p);
-      if (DONE.includes(state)) finish();
-      else if (FAILED.includes(state)) {
-        const e = status.error;
-        finish(new Error((e && (e.message || e)) || status.message || 'video export failed'));
-      }
+      if (Number.isFinite(p)) onProgress(p);
+      if (status.state === 'done') finish();
+      else if (status.state === 'failed' || status.state === 'cancelled') finish(new Error(status.error || 'video export failed'));
     };
     const poll = async () => {
       if (polling || finished) return;
@@ -62,10 +55,8 @@ function waitForJob(api, id, onProgress) {
     };
     if (typeof EventSource === 'function') {
       source = new EventSource(api.videoEventsUrl(id));
-      const handle = (type) => (e) => { try { settle(JSON.parse(e.data), type); } catch { /* not JSON: keep-alive */ } };
-      source.onmessage = handle('');
       // The server names each event after the job's state: progress, then done / failed / cancelled.
-      for (const type of ['progress', 'done', 'failed', 'cancelled']) source.addEventListener(type, handle(type === 'progress' ? '' : type));
+      for (const type of ['progress', 'done', 'failed', 'cancelled']) source.addEventListener(type, (e) => settle(JSON.parse(e.data)));
       source.onerror = () => { source.close(); poll(); };
     } else poll();
   });
