@@ -8,6 +8,7 @@ export class Timeline extends EventTarget {
     super();
     this.duration = 0;
     this.rows = [];
+    this.blocks = []; // [{row, el}] of the lane, kept so the per-frame setActive queries no DOM
     this.ruler = el('div', { class: 'tl-ruler' });
     this.lane = el('div', { class: 'tl-lane' });
     this.head = el('div', { class: 'tl-playhead' });
@@ -31,6 +32,7 @@ export class Timeline extends EventTarget {
     const pct = (t) => `${(100 * t) / (duration || 1)}%`;
     const main = rows.filter(isMainRow);
     const blocks = [];
+    this.blocks = [];
     main.forEach((r, i) => {
       const prevEnd = i === 0 ? 0 : main[i - 1].end;
       if (r.start - prevEnd > 1e-3) {
@@ -44,6 +46,7 @@ export class Timeline extends EventTarget {
       el('span', { class: 'tl-gloss', text: r.gloss }));
       block.addEventListener('pointerdown', () => this.dispatchEvent(new CustomEvent('select', { detail: { row: r.row } })));
       blocks.push(block);
+      this.blocks.push({ row: Number(r.row), el: block });
     });
     this.lane.replaceChildren(...blocks);
     const step = duration > 20 ? 5 : duration > 8 ? 1 : 0.5;
@@ -59,11 +62,11 @@ export class Timeline extends EventTarget {
 
   setSelected(row) {
     this.selectedRow = row;
-    for (const b of this.lane.querySelectorAll('.tl-block')) b.classList.toggle('selected', Number(b.dataset.row) === row);
+    for (const b of this.blocks) b.el.classList.toggle('selected', b.row === row);
   }
 
   setActive(rows) {
     const set = new Set(rows.map((r) => r.row));
-    for (const b of this.lane.querySelectorAll('.tl-block')) b.classList.toggle('active', set.has(Number(b.dataset.row)));
+    for (const b of this.blocks) b.el.classList.toggle('active', set.has(b.row));
   }
 }
