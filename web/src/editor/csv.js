@@ -17,6 +17,11 @@ function records(text, delimiter) {
   let line = 1;
   let startLine = 1;
   let sawQuote = false;
+  const endRecord = () => {
+    record.push(field);
+    out.push({ cells: record, line: startLine, blank: !sawQuote && record.every((c) => c.trim() === '') });
+    record = []; field = ''; sawQuote = false;
+  };
   for (let i = 0; i < text.length; i++) {
     const ch = text[i];
     if (quoted) {
@@ -30,17 +35,12 @@ function records(text, delimiter) {
     else if (ch === delimiter) { record.push(field); field = ''; }
     else if (ch === '\n' || ch === '\r') {
       if (ch === '\r' && text[i + 1] === '\n') i++;
-      record.push(field);
-      out.push({ cells: record, line: startLine, blank: !sawQuote && record.every((c) => c.trim() === '') });
-      record = []; field = ''; sawQuote = false;
+      endRecord();
       line++;
       startLine = line;
     } else field += ch;
   }
-  if (field !== '' || record.length) {
-    record.push(field);
-    out.push({ cells: record, line: startLine, blank: !sawQuote && record.every((c) => c.trim() === '') });
-  }
+  if (field !== '' || record.length) endRecord();
   return out;
 }
 
