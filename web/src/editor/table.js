@@ -47,25 +47,22 @@ export class TableView extends EventTarget {
       n.classList.remove('has-error', 'has-warning');
       if (n.tagName === 'TH') n.title = n.textContent; else n.removeAttribute('title');
     }
+    const note = (node, d) => { node.title = node.title ? `${node.title}\n${diagText(d)}` : diagText(d); };
     for (const d of this.diags || []) {
+      const cls = d.severity === 'warning' ? 'has-warning' : 'has-error';
+      const c = d.column ? this.doc.column(d.column) : -1;
       if (!d.row) {
         // File-level problems about a column (e.g. a partly filled group) mark the column's header.
-        const c = d.column ? this.doc.column(d.column) : -1;
         const th = c >= 0 ? this.table.querySelector(`thead th:nth-child(${c + 2})`) : null;
-        if (th) {
-          th.classList.add(d.severity === 'warning' ? 'has-warning' : 'has-error');
-          th.title = th.title ? `${th.title}\n${diagText(d)}` : diagText(d);
-        }
+        if (th) { th.classList.add(cls); note(th, d); }
         continue;
       }
       const tr = this.table.querySelector(`tbody tr[data-row="${Number(d.row)}"]`);
       if (!tr) continue;
-      const cls = d.severity === 'warning' ? 'has-warning' : 'has-error';
       if (!tr.classList.contains('has-error')) tr.classList.add(cls);
-      const c = d.column ? this.doc.column(d.column) : -1;
       const td = c >= 0 ? tr.children[c + 1] : tr.children[0];
       if (!td.classList.contains('has-error')) td.classList.add(cls);
-      td.title = td.title ? `${td.title}\n${diagText(d)}` : diagText(d);
+      note(td, d);
     }
   }
 
