@@ -225,7 +225,8 @@ def test_bad_parameters_name_the_field(client, query, field, no_500):
 
 @pytest.mark.parametrize("query, field", [("res-x=0", "res-x"), ("res-y=99999", "res-y"),
                                           ("render-size-pct=500", "render-size-pct"), ("fps=2.5", "fps"),
-                                          ("camera=../../x", "camera"), ("route=gpu", "route")])
+                                          ("camera=../../x", "camera"), ("route=gpu", "route"),
+                                          ("mirror=perhaps", "mirror"), ("mode=sideways", "mode")])
 def test_bad_video_parameters(client, query, field, no_500):
     resp = client.post(f"/api/video?{query}", data=SMALL_MMS)
     assert resp.status_code == 400 and field in {e.get("field") for e in _errors(resp)}

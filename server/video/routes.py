@@ -53,6 +53,7 @@ def render_request(opts: Options) -> RenderRequest:
     subtitles = opts.flag("subtitles")
     camera = opts.choice("camera", "front", CAMERAS)
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
+    opts.flag("mirror")  # checked here (a bad value is a 400 now, not a failed job later)
     passed = ("mode", "without_inflection", "ignore_gloss_duration", "mirror")
     realize_opts = {k: opts.values[k] for k in passed if k in opts.values}
     realize_opts["fps"] = str(fps)
