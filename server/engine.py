@@ -14,6 +14,7 @@ from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
 from converter.mms import check
 from converter.realize import RealizeOptions, RealizeResult, realize
+from converter.rigs import rig_for
 from converter.timeline.plan import Plan, PlannedRow
 from converter.timeline.planner import PlanOptions, PlanResult
 from converter.writers import write_motion, write_upstream_json
@@ -59,6 +60,8 @@ class Engine:
         self.dictionary = load_dictionary(config.dictionary)
         self.avatar_path: Path = avatar_path()
         self.avatar_skeleton = load_avatar_skeleton()
+        # The rig whose bone axes upstream's JSON is written in: the dictionary's own, else upstream's.
+        self.rig = rig_for(self.dictionary.skeleton, self.dictionary.meta.get("rig"))
         self._dictionary_json = self._build_dictionary_json()  # the dictionary never changes
 
     # -- planning ---------------------------------------------------------------------------------
@@ -109,13 +112,15 @@ class Engine:
         if fmt in ("glb", "gltf"):
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "embed_avatar": self.avatar_path if embed_avatar else None}
+        elif fmt == "json":
+            opts = {"rig": self.rig}
         elif fmt == "bvh":  # a BVH dictionary's own rig (names, axes, units), as `mms-player realize`
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "bvh_format": self.dictionary.meta.get("bvh_format")}
         return write_motion(result.motion, fmt, **opts)
 
     def upstream_json(self, result: RealizeResult) -> dict:
-        return write_upstream_json(result.motion)
+        return write_upstream_json(result.motion, self.rig)
 
     # -- the dictionary ---------------------------------------------------------------------------
     def dictionary_json(self) -> dict:

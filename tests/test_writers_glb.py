@@ -81,15 +81,19 @@ def test_sign_continuity_of_quaternions():
 
 
 def test_upstream_json_shape():
+    """On upstream's rig (the avatar's motion is retargeted onto it); quaternions as strings
+    (its convention is checked against upstream's output in tests/test_upstream_json.py)."""
+    from converter.rigs import upstream_rig
+
     data = json.loads(write_motion(MOTION, "json"))
-    assert data["bones"] == list(D.skeleton.names)
+    assert data["bones"] == list(upstream_rig().names)
     assert abs(float(data["samplingRate"]) - 1 / 60) < 1e-12
     assert len(data["animData"]) == MOTION.frames
     first = data["animData"][0]["rotationsDatas"]
-    assert len(first) == D.skeleton.joint_count
-    w, x, y, z = (float(v) for v in first[D.skeleton.index("hand_r")]["boneRotation"])
+    assert len(first) == len(data["bones"])
     assert isinstance(first[0]["boneRotation"][0], str)
-    np.testing.assert_allclose([x, y, z, w], MOTION.rotations[0, D.skeleton.index("hand_r")], atol=1e-6)
+    w, x, y, z = (float(v) for v in first[data["bones"].index("Bone_R_Hand")]["boneRotation"])
+    assert abs(w * w + x * x + y * y + z * z - 1) < 1e-5
 
 
 def test_unknown_format_is_a_clear_error():

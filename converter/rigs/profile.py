@@ -141,7 +141,7 @@ def builtin_profiles() -> tuple[RigProfile, ...]:
     folder = resources.files(__package__) / "profiles"
     out = []
     for f in sorted(folder.iterdir(), key=lambda f: f.name):
-        if f.name.endswith(".json"):
+        if f.name.endswith(".json") and not f.name.endswith(".rig.json"):  # rig files: converter/rigs/rig.py
             out.append(RigProfile.from_dict(json.loads(f.read_text(encoding="utf-8")), where=f.name))
     return tuple(out)
 

@@ -34,11 +34,13 @@ def write_motion(
     avatar_skeleton: Skeleton | None = None,
     embed_avatar: Path | str | None = None,
     bvh_format: object | None = None,
+    rig: object | None = None,
 ) -> bytes:
     """Encode a motion as `fmt`: "glb" | "gltf" (for the avatar, retargeted when on another rig;
     `embed_avatar`: path of the avatar GLB to include), "bvh" (on the rig of `bvh_format`, a BVH
     dictionary's `meta["bvh_format"]`; without it on the avatar's skeleton), "json" (upstream's
-    animation JSON, on the motion's own skeleton)."""
+    animation JSON: on `rig`, a dictionary's own `converter.rigs.Rig`, when the motion is on it, else on
+    upstream's reference rig; see converter/writers/upstream_json.py)."""
     fmt = fmt.lower().lstrip(".")
     if fmt in ("glb", "gltf"):
         writer = write_glb if fmt == "glb" else write_gltf
@@ -48,7 +50,7 @@ def write_motion(
             motion = on_avatar(motion, _avatar(avatar_skeleton))
         return write_bvh_bytes(motion, bvh_format)
     if fmt == "json":
-        return json.dumps(write_upstream_json(motion), separators=(",", ":")).encode("utf-8")
+        return json.dumps(write_upstream_json(motion, rig), separators=(",", ":")).encode("utf-8")
     raise ValueError(f"unknown output format {fmt!r}: choose one of {', '.join(FORMATS)}")
 
 

@@ -72,6 +72,10 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
         opts["embed_avatar"] = avatar_path()
     if fmt == "bvh":
         opts["bvh_format"] = dictionary.meta.get("bvh_format")
+    if fmt == "json":
+        from converter.rigs import rig_for
+
+        opts["rig"] = rig_for(dictionary.skeleton, dictionary.meta.get("rig"))
     data = write_motion(realised.motion, fmt, **opts)
     try:
         target.write_bytes(data)
