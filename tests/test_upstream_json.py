@@ -94,7 +94,10 @@ def _per_bone_medians(ref: Path, dictionary, case: str, inflected: bool) -> tupl
     return np.median(np.concatenate(errors), axis=0), names
 
 
-@pytest.mark.parametrize(("case", "inflected"), [(c, False) for c in UNINFLECTED] + [(c, True) for c in INFLECTED])
+CASES = [(c, False) for c in UNINFLECTED] + [(c, True) for c in INFLECTED]
+
+
+@pytest.mark.parametrize(("case", "inflected"), CASES)
 def test_json_is_upstreams_convention_on_the_reference_cases(ref, dictionary, case, inflected):
     medians, names = _per_bone_medians(ref, dictionary, case, inflected)
     worst = int(np.argmax(medians))

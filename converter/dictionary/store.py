@@ -39,6 +39,7 @@ FORMAT = "mms-player-dictionary"
 VERSION = 1
 INDEX_FILE = "index.json"
 SKELETON_FILE = "skeleton.json"
+RIG_FILE = "rig.json"
 CLIP_DIR = "clips"
 _QUAT_SCALE = 32767.0
 _FACE_SCALE = 255.0
@@ -121,6 +122,11 @@ def write_dictionary(
     for old in clip_dir.glob("*.npz"):
         old.unlink()
     skeleton.save(root / SKELETON_FILE)
+    rig_path = root / RIG_FILE  # the bones' own rest axes (converter/rigs/rig.py), when known
+    if isinstance(meta.get("rig"), Mapping):
+        rig_path.write_text(json.dumps(meta["rig"], indent=1) + "\n", encoding="utf-8")
+    elif rig_path.exists():
+        rig_path.unlink()
     entries = []
     fps_seen = set()
     for rec in sorted(clips, key=lambda c: (c.gloss.cls, c.gloss.name)):
@@ -290,6 +296,8 @@ def read_dictionary(folder: str | Path) -> Dictionary:
             raise DictionaryError(f"{index_path}: gloss {e.gloss} is listed twice")
         seen.add(e.gloss)
     meta = {k: v for k, v in index.items() if k != "entries"}
+    if (root / RIG_FILE).is_file():
+        meta["rig"] = _read_json(root / RIG_FILE)
     return Dictionary(
         skeleton,
         entries,

@@ -11,7 +11,7 @@ A rig file (JSON) says what that needs::
 
     {"format": "mms-player-rig", "version": 1, "name": "...", "profile": "upstream-avasag",
      "axes": {"up": "+Z", "left": "+X"}, "unit": 1.0,
-     "bones": [{"name", "parent", "head": [x, y, z], "tail": [x, y, z], "roll", "rest_quat_wxyz"}, ...]}
+     "bones": [{"name", "parent", "head": [x, y, z], "tail": [x, y, z], "rest_quat_wxyz"}, ...]}
 
 in the rig's own axes and units (`unit` metres per file unit), bones in the rig's order (parents
 first). `profile` names the built-in rig profile whose roles the bones play (detected when absent).
@@ -52,7 +52,6 @@ class Rig:
     parents: tuple[int, ...]  # -1 for the root; parents come first
     heads: np.ndarray  # (B, 3) metres, in the rig's axes
     tails: np.ndarray  # (B, 3) metres, in the rig's axes
-    rolls: np.ndarray  # (B,) radians (Blender's roll; informative)
     rest: np.ndarray  # (B, 4) xyzw: bone axes -> rig axes at rest (Blender's Bone.matrix_local)
     up: str = "+Z"
     left: str = "+X"
@@ -67,7 +66,6 @@ class Rig:
             raise ValueError("a rig needs exactly one root bone, first, and every parent before its children")
         for key in ("heads", "tails"):
             object.__setattr__(self, key, np.asarray(getattr(self, key), float).reshape(n, 3))
-        object.__setattr__(self, "rolls", np.asarray(self.rolls, float).reshape(n))
         rest = np.asarray(self.rest, float).reshape(n, 4)
         object.__setattr__(self, "rest", rest / np.linalg.norm(rest, axis=1, keepdims=True))
 
@@ -104,7 +102,6 @@ class Rig:
             bones.append({"name": n, "parent": None if self.parents[j] < 0 else self.names[self.parents[j]],
                           "head": [round(float(x), 7) for x in self.heads[j]],
                           "tail": [round(float(x), 7) for x in self.tails[j]],
-                          "roll": round(float(self.rolls[j]), 9),
                           "rest_quat_wxyz": [round(float(x), 9) for x in (w[3], w[0], w[1], w[2])]})
         out: dict = {"format": RIG_FORMAT, "version": 1, "name": self.name, "description": self.description}
         if self.profile:
@@ -125,7 +122,7 @@ class Rig:
         unit = data.get("unit", 1.0)
         if not isinstance(unit, (int, float)) or not unit > 0:
             raise RigProfileError(f"{where}: field 'unit' must be a positive number (metres per unit)")
-        names, parents, heads, tails, rolls, rest = [], [], [], [], [], []
+        names, parents, heads, tails, rest = [], [], [], [], []
         index: dict[str, int] = {}
         for k, b in enumerate(data["bones"]):
             at = f"{where}: bones[{k}]"
@@ -150,7 +147,6 @@ class Rig:
             parents.append(-1 if parent is None else index[parent])
             heads.append(head)
             tails.append(tail)
-            rolls.append(float(b.get("roll", 0.0)))
             rest.append([x, y, z, w])
         profile = data.get("profile")
         if profile is not None:
@@ -161,7 +157,7 @@ class Rig:
                     f"{where}: field 'profile': no built-in rig profile {profile!r}") from None
         try:
             return cls(name=str(data.get("name") or where), names=tuple(names), parents=tuple(parents),
-                       heads=np.array(heads) * unit, tails=np.array(tails) * unit, rolls=np.array(rolls),
+                       heads=np.array(heads) * unit, tails=np.array(tails) * unit,
                        rest=np.array(rest), up=up, left=left,
                        profile=None if profile is None else str(profile),
                        description=str(data.get("description", "")))

@@ -26,8 +26,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_dictionary_option(info)
     info.add_argument("--json", action="store_true", help="print JSON")
     info.set_defaults(func=run_info)
-    imp = dsub.add_parser("import", help="convert a BVH folder (<class>/<GLOSS>.bvh) into our format")
-    imp.add_argument("source", type=Path, help="folder of BVH files")
+    imp = dsub.add_parser("import", help="convert a folder of BVH, .blend or glTF/VRMA clips into our format",
+                          description="Sources: BVH <class>/<GLOSS>.bvh; Blender "
+                                      "<class>/trimmed/<GLOSS>.blend (upstream's layout; needs the [blender] "
+                                      "extra); .glb/.gltf/.vrma clips.")
+    imp.add_argument("source", type=Path, help="folder (or one .blend/.glb/.gltf/.vrma file)")
     imp.add_argument("-o", "--output", type=Path, required=True, help="folder to write (created)")
     imp.add_argument("--mapping", type=Path, default=None, help="CSV/JSON: gloss, class -> BVH file")
     imp.add_argument("--units", choices=("cm", "m"), default=None, help="BVH length unit (default: detect)")
@@ -97,14 +100,24 @@ def run_import(args: argparse.Namespace) -> int:
     from converter.dictionary.bvh_folder import load_bvh_folder
     from converter.dictionary.store import ClipRecord, write_dictionary
 
-    if not args.source.is_dir():
-        raise DictionaryError(f"{args.source}: not a folder of BVH files")
     start = time.perf_counter()
     profile = None
     if args.rig_profile is not None:
         from converter.rigs import load_profile
 
         profile = load_profile(args.rig_profile)
+    from converter.importers import find_importer, write_imported
+
+    importer = find_importer(args.source) if args.source.exists() else None
+    if importer is not None:  # .blend files, glTF/VRMA clips (converter/importers)
+        imported = importer(args.source, profile=profile)
+        for w in imported.warnings:
+            print(f"warning: {w}")
+        write_imported(imported, args.output, args.source)
+        print(f"wrote {args.output} ({len(imported.clips)} glosses) in {time.perf_counter() - start:.1f} s")
+        return 0
+    if not args.source.is_dir():
+        raise DictionaryError(f"{args.source}: not a folder of BVH, .blend or glTF clips")
     d = load_bvh_folder(args.source, mapping=args.mapping, units=args.units, up=args.up, profile=profile)
     if not d.skeleton.roles:
         raise DictionaryError(f"{args.source}: the BVH rig was not recognised (no joint roles); give "
