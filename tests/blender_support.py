@@ -87,8 +87,9 @@ IMPORT = r"""
 import json, sys
 import bpy
 out = []
-for path in json.loads(sys.argv[1]):
+for path, fps in json.loads(sys.argv[1]):
     bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.context.scene.render.fps = fps  # the importers place keys at time * the scene's rate
     if path.endswith(".fbx"):
         bpy.ops.import_scene.fbx(filepath=path)
     else:
@@ -134,8 +135,9 @@ def build_blend_files(exe: str, specs: list[dict], work: Path) -> list[dict]:
     return _run(exe, BUILD, str(spec_file))
 
 
-def blender_import(exe: str, paths: list[Path]) -> list[dict]:
-    return _run(exe, IMPORT, json.dumps([str(p) for p in paths]))
+def blender_import(exe: str, files: list[tuple[Path, float]]) -> list[dict]:
+    """Per (file, its frame rate): {"start": first frame, "fps", "frames": [{name: world head}, ...]}."""
+    return _run(exe, IMPORT, json.dumps([[str(p), round(fps)] for p, fps in files]))
 
 
 def blender_to_ours(points: np.ndarray) -> np.ndarray:

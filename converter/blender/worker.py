@@ -65,6 +65,7 @@ def read_blend(path: str, arrays: str) -> dict:
         scene.collection.objects.link(obj)
     bones = obj.data.bones
     names = [b.name for b in bones]
+    pose_order = [obj.pose.bones.find(n) for n in names]
     parents = [names.index(b.parent.name) if b.parent else -1 for b in bones]
     start, end = (int(round(f)) for f in action.frame_range)
     frames = list(range(start, max(end, start) + 1))
@@ -74,7 +75,7 @@ def read_blend(path: str, arrays: str) -> dict:
     for k, f in enumerate(frames):  # Blender evaluates the action (any rotation mode, constraints)
         scene.frame_set(f)
         world[k] = np.array(obj.matrix_world)
-        pose[k] = _matrices(obj.pose.bones, B)
+        pose[k] = _matrices(obj.pose.bones, B)[pose_order]
     tails = np.array([b.tail_local for b in bones], float).reshape(B, 3)
     np.savez(arrays, names=np.array(names), parents=np.array(parents),
              rest=_matrices(bones, B, "matrix_local"), tails=tails, world=world, pose=pose)
@@ -109,7 +110,8 @@ def write_file(arrays: str, fmt: str, out: str) -> dict:
             eb.parent = edit[parents[j]]
         edit.append(eb)
     bpy.ops.object.mode_set(mode="OBJECT")
-    got = _matrices(arm.bones, len(names), "matrix_local")[:, :3, :3]
+    order = [arm.bones.find(n) for n in names]  # Blender keeps its own bone order
+    got = _matrices(arm.bones, len(names), "matrix_local")[order, :3, :3]
     want = np.array([np.array(mathutils.Quaternion((q[3], q[0], q[1], q[2])).to_matrix()) for q in rest])
     if np.abs(got - want).max() > 1e-4:
         raise FileProblemError("Blender did not keep the bones' rest orientations")

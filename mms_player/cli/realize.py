@@ -1,4 +1,5 @@
-"""`mms-player realize FILE -o OUT`: an MMS as avatar animation (.glb/.gltf), BVH or upstream JSON."""
+"""`mms-player realize FILE -o OUT`: an MMS as avatar animation (.glb/.gltf), BVH, upstream JSON, or
+FBX / .blend (through Blender: the [blender] extra)."""
 
 from __future__ import annotations
 
@@ -11,15 +12,16 @@ from .options import add_mirror_option, add_plan_options, plan_options
 
 EXIT_OK = 0
 EXIT_INVALID = 2
-FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json"}
+FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json", ".fbx": "fbx", ".blend": "blend"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("realize", help="realise an MMS as animation (GLB, glTF, BVH or upstream JSON)",
+    p = sub.add_parser("realize", help="realise an MMS as animation (GLB, glTF, BVH, JSON, FBX, .blend)",
                        description="Read, plan and realise an MMS; write the animation. Exit 2 on bad input.")
     p.add_argument("file", metavar="FILE", help="the MMS (.mms.csv)")
     p.add_argument("-o", "--output", required=True, metavar="OUT",
-                   help="output file: .glb / .gltf (avatar animation), .bvh, .json (upstream animation JSON)")
+                   help="output file: .glb / .gltf (avatar animation), .bvh, .json (upstream animation "
+                        "JSON), .fbx / .blend (an armature with the action; needs the [blender] extra)")
     add_plan_options(p)
     add_mirror_option(p)
     p.add_argument("--fps", type=float, default=60.0, metavar="N", help="output frame rate (default 60)")
@@ -65,6 +67,19 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
         return _fail(str(exc), err)
     for w in realised.warnings:
         print(f"warning: {Diagnostic(**w).where()}: {w['message']}", file=err)
+    if fmt in ("fbx", "blend"):  # Blender writes the file itself
+        from converter.rigs import rig_for
+        from converter.writers.blender_files import write_blender_file
+
+        try:
+            rig = rig_for(dictionary.skeleton, dictionary.meta.get("rig"))
+            write_blender_file(realised.motion, target, rig)
+        except ValueError as exc:
+            return _fail(str(exc), err)
+        m = realised.motion
+        print(f"{target}: {m.frames} frames, {m.duration:.2f} s at {m.fps:g} fps, "
+              f"{target.stat().st_size} bytes", file=out)
+        return EXIT_OK
     opts: dict = {}
     if fmt in ("glb", "gltf") and args.embed_avatar:
         from converter.avatar import avatar_path
