@@ -38,8 +38,10 @@ class GltfClip:
 
 def load_gltf(path: Path) -> gl.GLTF2:
     """A parsed glTF with its buffers in memory (GLB chunk, data URIs or .bin files beside it)."""
-    try:
-        gltf = gl.GLTF2().load(str(path))
+    try:  # by content, not suffix: .vrma files are GLB
+        with open(path, "rb") as f:
+            binary = f.read(4) == b"glTF"
+        gltf = gl.GLTF2().load_binary(str(path)) if binary else gl.GLTF2().load_json(str(path))
     except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds on bad input
         raise GltfError(f"{path}: not a readable glTF/GLB file ({type(e).__name__}: {e})") from None
     if gltf is None or gltf.asset is None:
