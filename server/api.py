@@ -10,6 +10,7 @@ from flask import Blueprint, Response, jsonify, request
 
 from converter.realize import RealizeResult
 
+from .avatar_rig import AvatarRig, avatar_of
 from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
 from .inputs import Options, check_row_limit, mms_bytes, options_of
 from .jsonable import jsonable
@@ -71,6 +72,7 @@ def realize():
     embed = opts.flag("embed_avatar")
     opts.raise_if_bad()
     data = read_mms()
+    avatar = avatar_of(request)  # a user's avatar: retarget onto it (server/avatar_rig.py)
     s = state()
 
     def work():
@@ -79,10 +81,16 @@ def realize():
         if fmt == "paths":
             return _paths_json(result, duration=planned.plan.duration, fps=result.motion.fps,
                                warnings=warnings), warnings
-        return s.engine.write(result, fmt, embed_avatar=embed), warnings
+        return s.engine.write(result, fmt, embed_avatar=embed, avatar=avatar), warnings
 
     body, warnings = s.compute.run(work)
-    return _attachment(body, fmt, "animation", warnings)
+    return _with_avatar(_attachment(body, fmt, "animation", warnings), avatar)
+
+
+def _with_avatar(resp: Response, avatar: AvatarRig | None) -> Response:
+    if avatar is not None:
+        resp.headers["X-MMS-Avatar"] = avatar.header()
+    return resp
 
 
 @bp.post("/mms/animation")
@@ -102,22 +110,24 @@ def dictionary():
     return jsonify(state().engine.dictionary_json())
 
 
-@bp.get("/dictionary/<path:gloss>")
+@bp.route("/dictionary/<path:gloss>", methods=["GET", "POST"])
 def dictionary_sign(gloss: str):
-    """One sign alone (a one-row plan), for previews: glb (default), gltf, bvh, json or paths."""
+    """One sign alone (a one-row plan), for previews: glb (default), gltf, bvh, json or paths. POST
+    with the part `rig`: on a user's avatar."""
     opts = options_of(request)
     fmt = opts.choice("format", "glb", FORMATS)
     rsettings = realize_settings(opts)
     opts.raise_if_bad()
+    avatar = avatar_of(request) if request.method == "POST" else None
     s = state()
     ref = s.engine.lookup(gloss)
 
     def work():
         result = s.engine.realize_plan(s.engine.sign_plan(ref), rsettings)
-        return _paths_json(result) if fmt == "paths" else s.engine.write(result, fmt)
+        return _paths_json(result) if fmt == "paths" else s.engine.write(result, fmt, avatar=avatar)
 
     body = s.compute.run(work)
-    return _attachment(body, fmt, "sign", [])
+    return _with_avatar(_attachment(body, fmt, "sign", []), avatar)
 
 
 @functools.cache

@@ -6,7 +6,7 @@ from flask import Flask, Response, request
 
 ALLOW_METHODS = "GET, POST, DELETE, OPTIONS"
 ALLOW_HEADERS = "Content-Type, Accept, Range"
-EXPOSE_HEADERS = "Content-Disposition, Content-Length, Location, X-MMS-Warnings"
+EXPOSE_HEADERS = "Content-Disposition, Content-Length, Location, X-MMS-Warnings, X-MMS-Avatar"
 
 
 def install_cors(app: Flask, origins: str) -> None:

@@ -19,6 +19,7 @@ from converter.timeline.plan import Plan, PlannedRow
 from converter.timeline.planner import PlanOptions, PlanResult
 from converter.writers import write_motion, write_upstream_json
 
+from .avatar_rig import AvatarRig
 from .config import ServerConfig
 from .errors import ApiError, problem
 from .inputs import too_many_rows
@@ -106,10 +107,14 @@ class Engine:
         planned = self.plan(data, plan)
         return planned, self.realize_plan(planned.plan, settings)
 
-    def write(self, result: RealizeResult, fmt: str, embed_avatar: bool = False) -> bytes:
-        """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON)."""
+    def write(self, result: RealizeResult, fmt: str, embed_avatar: bool = False,
+              avatar: AvatarRig | None = None) -> bytes:
+        """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON). `avatar`: a user's
+        avatar (glb/gltf only): the animation retargeted onto its skeleton, channels on its nodes."""
         opts: dict[str, object] = {}
-        if fmt in ("glb", "gltf"):
+        if fmt in ("glb", "gltf") and avatar is not None:
+            opts = {"avatar_skeleton": avatar.skeleton}
+        elif fmt in ("glb", "gltf"):
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "embed_avatar": self.avatar_path if embed_avatar else None}
         elif fmt == "json":

@@ -121,7 +121,7 @@ def clips_from_gltf(path: Path, fps: float = 60.0, profile: RigProfile | None = 
     if not anims:
         raise GltfError(f"{path}: the glTF has no animations (nothing to import as a clip)")
     targets = {ch.target.node for a in anims for ch in a.channels or []
-               if ch.target and ch.target.node is not None}
+               if ch.target and ch.target.node is not None and ch.target.path in ("rotation", "translation")}
     gs = gltf_skeleton(gltf, str(path), targets, profile)
     out = []
     for k, anim in enumerate(anims):
