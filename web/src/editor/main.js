@@ -24,7 +24,7 @@ let baseName = 'mms';
 
 // ---- state shared with tests and the benchmark ----
 const state = { checks: 0, realized: 0, lastDiagnostics: [], valid: false, busy: false, seq: 0 };
-window.mmsEditor = { player, doc, state, api, setText: (t) => doc.setText(t, 'load') };
+window.mmsEditor = { player, doc, state, api, setText: (t) => doc.setText(t, 'load'), chooseAvatar };
 
 // ---- options ----
 function realizeParams() {
@@ -65,10 +65,10 @@ async function refresh({ keepTime = false } = {}) {
   }
   setStatus('busy', 'Realising…');
   try {
-    const glb = await api.realize(mms, 'glb', realizeParams());
+    const { glb, avatarWarnings } = await api.realizeGlb(mms, realizeParams(), player.avatarRig);
     if (seq !== state.seq) return;
     const wasPlaying = !player.paused;
-    const info = await player.loadGlb(glb, { keepTime });
+    const info = await player.loadGlb(glb, { keepTime, avatarWarnings });
     if (seq !== state.seq) return;
     state.realized++;
     timeline.setRows(info.rows, info.duration);
@@ -198,7 +198,7 @@ dictionary.addEventListener('insert', (e) => insertGloss(e.detail.gloss));
 dictionary.addEventListener('preview', async (e) => {
   try {
     setStatus('busy', `Preview: ${e.detail.gloss}`);
-    const glb = await api.signGlb(e.detail.gloss);
+    const glb = await api.signGlb(e.detail.gloss, player.avatarRig);
     state.seq++; // a pending realisation must not replace the preview
     const info = await player.loadGlb(glb);
     timeline.setRows(info.rows, info.duration);
@@ -208,6 +208,38 @@ dictionary.addEventListener('preview', async (e) => {
     setStatus('error', err.message);
   }
 });
+
+// ---- avatar picker: the built-in avatar, or the user's GLB (VRM 1.0, Mixamo), retargeted by the server ----
+let avatarBlobUrl = null;
+async function chooseAvatar(url, label) {
+  setStatus('busy', `Loading avatar ${label}…`);
+  try {
+    await player.setAvatar(url || api.avatarUrl, { custom: Boolean(url) });
+    state.avatar = url ? label : '';
+    document.body.dataset.avatar = state.avatar;
+    player.setCamera(player.cameraName);
+    await refresh({ keepTime: true });
+  } catch (err) {
+    setStatus('error', err.message);
+    $('avatar-choice').value = '';
+    if (url) await player.setAvatar(api.avatarUrl, { custom: false }).catch(() => {});
+    state.avatar = '';
+  }
+}
+$('avatar-choice').addEventListener('change', () => {
+  if ($('avatar-choice').value === 'file') $('avatar-input').click();
+  else chooseAvatar(null, 'built-in');
+});
+$('avatar-input').addEventListener('change', () => {
+  const file = $('avatar-input').files[0];
+  if (!file) { $('avatar-choice').value = state.avatar ? 'file' : ''; return; }
+  if (avatarBlobUrl) URL.revokeObjectURL(avatarBlobUrl);
+  avatarBlobUrl = URL.createObjectURL(file);
+  $('avatar-choice').options[1].textContent = `${file.name} (your avatar)`;
+  chooseAvatar(avatarBlobUrl, file.name);
+  $('avatar-input').value = '';
+});
+player.addEventListener('warning', (e) => toast(e.detail.warnings.join(' · ')));
 
 // ---- opening files and examples ----
 function openText(content, name) {

@@ -29,7 +29,10 @@ export function readAnimationGlb(arrayBuffer) {
       interpolation = 'LINEAR';
     }
     if (times.length) end = Math.max(end, times[times.length - 1]);
-    channels.push({ node: node.name, path: ch.target.path, times, values, interpolation });
+    // morph weights: the names of the targets they drive (ARKit names on our "Body" stand-in)
+    const targetNames = ch.target.path === 'weights' ? gltf.json.meshes?.[node.mesh]?.extras?.targetNames : undefined;
+    channels.push({ node: node.name, path: ch.target.path, times, values, interpolation,
+      ...(Array.isArray(targetNames) ? { targetNames } : {}) });
   }
   const extras = anim.extras || {};
   const rows = Array.isArray(extras.rows) ? extras.rows.map(normaliseRow) : [];
@@ -66,12 +69,32 @@ export function nodesByName(root) {
   return map;
 }
 
-/** The meshes with morph targets under the avatar's face node (one glTF mesh may become several). */
-export function faceMeshes(root) {
-  const body = nodesByName(root).get(FACE_NODE);
+/** The meshes with morph targets under the avatar's face node (one glTF mesh may become several);
+ * `anywhere`: every mesh of the avatar with morph targets (weights bound by target name). */
+export function faceMeshes(root, anywhere = false) {
+  const body = anywhere ? null : nodesByName(root).get(FACE_NODE);
   const meshes = [];
   (body || root).traverse((o) => { if (o.morphTargetInfluences?.length) meshes.push(o); });
   return meshes;
+}
+
+/** A weights track for one mesh: by target name when the channel names its targets (so an avatar with
+ * other or fewer face targets gets only the ones it has), else by index. Null when nothing matches. */
+function weightsTrack(ch, mesh, mode) {
+  const n = mesh.morphTargetInfluences.length;
+  const count = ch.times.length;
+  const stride = ch.values.length / count;
+  const pairs = []; // [index in the channel, index in the mesh]
+  if (ch.targetNames) {
+    const dict = mesh.morphTargetDictionary || {};
+    ch.targetNames.forEach((name, k) => { if (k < stride && name in dict) pairs.push([k, dict[name]]); });
+  } else {
+    for (let k = 0; k < Math.min(n, stride); k++) pairs.push([k, k]);
+  }
+  if (!pairs.length) return null;
+  const values = new Float32Array(count * n);
+  for (let i = 0; i < count; i++) for (const [k, m] of pairs) values[i * n + m] = ch.values[i * stride + k];
+  return { track: new NumberKeyframeTrack(`${mesh.uuid}.morphTargetInfluences`, ch.times, values, mode), bound: pairs.length };
 }
 
 /**
@@ -80,20 +103,17 @@ export function faceMeshes(root) {
  */
 export function bindAnimation(animation, root) {
   const nodes = nodesByName(root);
-  const faces = faceMeshes(root);
   const tracks = [];
   const missing = [];
+  let faceTargets = 0; // avatar morph targets the face channel drives
+  let faceChannel = false;
   for (const ch of animation.channels) {
     const mode = ch.interpolation === 'STEP' ? InterpolateDiscrete : InterpolateLinear;
     if (ch.path === 'weights') {
-      for (const mesh of faces) {
-        const n = mesh.morphTargetInfluences.length;
-        const count = ch.times.length;
-        const stride = ch.values.length / count;
-        const values = new Float32Array(count * n);
-        const k = Math.min(n, stride);
-        for (let i = 0; i < count; i++) values.set(ch.values.subarray(i * stride, i * stride + k), i * n);
-        tracks.push(new NumberKeyframeTrack(`${mesh.uuid}.morphTargetInfluences`, ch.times, values, mode));
+      faceChannel = true;
+      for (const mesh of faceMeshes(root, Boolean(ch.targetNames))) {
+        const bound = weightsTrack(ch, mesh, mode);
+        if (bound) { tracks.push(bound.track); faceTargets += bound.bound; }
       }
       continue;
     }
@@ -105,5 +125,5 @@ export function bindAnimation(animation, root) {
     tracks.push(new Track(`${target.uuid}.${prop}`, ch.times, ch.values, mode));
   }
   const clip = new AnimationClip(animation.name, animation.duration, tracks);
-  return { clip, missing };
+  return { clip, missing, faceChannel, faceTargets };
 }

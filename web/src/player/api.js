@@ -65,6 +65,19 @@ export class MmsApi {
     return res.text();
   }
 
+  /**
+   * POST /api/realize?format=glb, for the built-in avatar or (rig: avatarRig(gltf) of a user's
+   * avatar) retargeted onto that avatar: {glb: ArrayBuffer, avatarWarnings: [text]}.
+   */
+  async realizeGlb(mms, params = {}, rig = null, signal) {
+    if (!rig) return { glb: await this.realize(mms, 'glb', params, signal), avatarWarnings: [] };
+    const form = new FormData();
+    form.append('file', new Blob([mms], { type: 'text/csv' }), 'mms.csv');
+    form.append('rig', new Blob([rig], { type: 'application/json' }), 'rig.json');
+    const res = await this._fetch(`/api/realize${query({ ...params, format: 'glb' })}`, { method: 'POST', body: form, signal });
+    return { glb: await res.arrayBuffer(), avatarWarnings: avatarWarnings(res) };
+  }
+
   /** The realisation as a Blob (for downloads). */
   async realizeBlob(mms, format, params = {}) {
     const res = await this._post(`/api/realize${query({ ...params, format })}`, mms);
@@ -76,9 +89,13 @@ export class MmsApi {
     return res.json();
   }
 
-  async signGlb(gloss) {
-    const res = await this._fetch(`/api/dictionary/${encodeURIComponent(gloss)}?format=glb`);
-    return res.arrayBuffer();
+  /** One sign alone as a GLB; on a user's avatar when `rig` (avatarRig) is given. */
+  async signGlb(gloss, rig = null) {
+    const path = `/api/dictionary/${encodeURIComponent(gloss)}?format=glb`;
+    if (!rig) return (await this._fetch(path)).arrayBuffer();
+    const form = new FormData();
+    form.append('rig', new Blob([rig], { type: 'application/json' }), 'rig.json');
+    return (await this._fetch(path, { method: 'POST', body: form })).arrayBuffer();
   }
 
   /** POST /api/video: the job's description ({id, ...}). */
@@ -94,6 +111,15 @@ export class MmsApi {
 
   videoFileUrl(id) { return this.url(`/api/video/${encodeURIComponent(id)}/file`); }
   videoEventsUrl(id) { return this.url(`/api/video/${encodeURIComponent(id)}/events`); }
+}
+
+/** The X-MMS-Avatar header's warnings (what the avatar cannot show). */
+function avatarWarnings(res) {
+  try {
+    return JSON.parse(res.headers.get('X-MMS-Avatar') || '{}').warnings || [];
+  } catch {
+    return [];
+  }
 }
 
 function query(params) {

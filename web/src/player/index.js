@@ -4,4 +4,4 @@ export { MmsApi, ApiError } from './api.js';
 export { CAMERA_PRESETS, cameraLabel } from './cameras.js';
 export { readAnimationGlb } from './animation.js';
 export { rowsAt, crossings, isMainRow } from './rows.js';
-export { loadAvatarGltf } from './avatar.js';
+export { avatarRig, loadAvatarGltf } from './avatar.js';

@@ -5,7 +5,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { bindAnimation, nodesByName, readAnimationGlb } from './animation.js';
-import { instantiateAvatar, measureAvatar } from './avatar.js';
+import { avatarRig, instantiateAvatar, loadAvatarGltf, measureAvatar } from './avatar.js';
 import { CAMERA_PRESETS, presetView, restJoints } from './cameras.js';
 import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
@@ -18,13 +18,18 @@ export const MAX_RATE = 2;
 
 /**
  * Events (EventTarget): ready, load {duration, rows}, play, pause, ended, timeupdate {time},
- * glossstart / glossend {row, gloss, start, end}, frame {time, ms}.
+ * glossstart / glossend {row, gloss, start, end}, frame {time, ms}, warning {warnings} (what a user's
+ * avatar cannot show: no fingers, no face blendshapes, ...).
+ * options.customAvatar: the avatar is a user's (not the server's built-in one), so realisations are
+ * retargeted onto its skeleton by the server (`avatarRig`).
  */
 export class MmsPlayer extends EventTarget {
   constructor(container, options = {}) {
     super();
-    this.options = { avatarUrl: '/assets/avatar.glb', orbit: true, caption: true, pixelRatio: null,
-      preserveDrawingBuffer: false, camera: 'front', fov: 30, ...options };
+    this.options = { avatarUrl: '/assets/avatar.glb', customAvatar: false, orbit: true, caption: true,
+      pixelRatio: null, preserveDrawingBuffer: false, camera: 'front', fov: 30, ...options };
+    this.avatarRig = null; // the custom avatar's node tree for the server (avatar.js avatarRig)
+    this.warnings = [];
     this.container = container;
     this.duration = 0;
     this.rows = [];
@@ -75,8 +80,16 @@ export class MmsPlayer extends EventTarget {
   }
 
   async _loadAvatar() {
-    this.avatar = await instantiateAvatar(this.options.avatarUrl);
+    const { avatarUrl, customAvatar } = this.options;
+    const avatar = await instantiateAvatar(avatarUrl);
     if (this._disposed) return this;
+    this.avatarRig = customAvatar ? avatarRig(await loadAvatarGltf(avatarUrl)) : null;
+    if (this.avatar) { // a swap: the old instance goes (its geometry stays shared in the cache)
+      this.scene.remove(this.avatar, this.skeletonHelper);
+      this.mixer?.stopAllAction();
+      this.action = null;
+    }
+    this.avatar = avatar;
     this.scene.add(this.avatar);
     this.avatar.updateMatrixWorld(true);
     this.nodes = nodesByName(this.avatar);
@@ -95,23 +108,49 @@ export class MmsPlayer extends EventTarget {
 
   // ---- animation ----
 
-  /** Realises an MMS on the server (POST /api/realize?format=glb; options.api) and loads it. */
+  /** Another avatar (a GLB URL): loaded, then the current animation is bound to it. custom: a user's
+   * avatar (realisations are then retargeted onto it by the server; the caller realises again). */
+  async setAvatar(url, { custom = true } = {}) {
+    this.options.avatarUrl = url;
+    this.options.customAvatar = custom;
+    this.ready = this._loadAvatar();
+    await this.ready;
+    if (this.animation) this.setAnimation(this.animation, { keepTime: true });
+    return this;
+  }
+
+  /** Realises an MMS on the server (POST /api/realize?format=glb; options.api) and loads it; on a
+   * custom avatar the server retargets onto it. */
   async loadMms(mms, { params = {}, keepTime = false } = {}) {
     if (!this.options.api) throw new Error('MmsPlayer: loadMms needs options.api (an MmsApi)');
-    const glb = await this.options.api.realize(mms, 'glb', params);
-    return this.loadGlb(glb, { keepTime });
+    await this.ready;
+    const { glb, avatarWarnings } = await this.options.api.realizeGlb(mms, params, this.avatarRig);
+    return this.loadGlb(glb, { keepTime, avatarWarnings });
   }
 
-  /** Loads an animation GLB (ArrayBuffer). keepTime: keep the playhead (clamped) and play state. */
-  async loadGlb(arrayBuffer, { keepTime = false } = {}) {
+  /** Loads an animation GLB (ArrayBuffer). keepTime: keep the playhead (clamped) and play state.
+   * avatarWarnings: what the server said the avatar cannot show (realizeGlb). */
+  async loadGlb(arrayBuffer, { keepTime = false, avatarWarnings = [] } = {}) {
     const animation = readAnimationGlb(arrayBuffer);
     await this.ready;
-    return this.setAnimation(animation, { keepTime });
+    return this.setAnimation(animation, { keepTime, avatarWarnings });
   }
 
-  setAnimation(animation, { keepTime = false } = {}) {
+  setAnimation(animation, { keepTime = false, avatarWarnings = [] } = {}) {
     if (this._disposed) return { duration: 0, rows: [] };
-    const { clip, missing } = bindAnimation(animation, this.avatar);
+    const { clip, missing, faceChannel, faceTargets } = bindAnimation(animation, this.avatar);
+    const warnings = [...avatarWarnings];
+    if (this.options.customAvatar && faceChannel && !faceTargets) {
+      warnings.push('the avatar has no ARKit face blendshapes: facial expressions are not shown');
+    }
+    if (this.options.customAvatar && missing.length) {
+      warnings.push(`the avatar lacks ${missing.length} animated joint(s): ${missing.slice(0, 5).join(', ')}`);
+    }
+    this.warnings = warnings;
+    if (warnings.length) {
+      for (const w of warnings) console.warn(`mms-player: ${w}`);
+      this.dispatchEvent(new CustomEvent('warning', { detail: { warnings } }));
+    }
     if (this.action) {
       this.action.stop();
       this.mixer.uncacheClip(this.action.getClip());

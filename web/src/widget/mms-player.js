@@ -1,12 +1,13 @@
 // <mms-player>: an embeddable, media-element-like sign-language player (one ES module, three bundled).
 //   <script type="module" src="https://host/mms-player.js"></script>
 //   <mms-player src="hello.mms.csv" controls autoplay loop speed="1" camera="front"></mms-player>
+//   <mms-player src="hello.mms.csv" avatar="my-avatar.vrm"></mms-player>   (a VRM 1.0 or Mixamo GLB)
 // The renderer (a WebGL context) exists only while the element is in the document.
-import { MmsApi, MmsPlayer, readAnimationGlb } from '../player/index.js';
+import { avatarRig, loadAvatarGltf, MmsApi, MmsPlayer, readAnimationGlb } from '../player/index.js';
 import { WIDGET_CSS } from './widget-css.js';
 
 const DEFAULT_SERVER = new URL(import.meta.url).origin;
-const FORWARDED = ['play', 'pause', 'ended', 'glossstart', 'glossend'];
+const FORWARDED = ['play', 'pause', 'ended', 'glossstart', 'glossend', 'warning'];
 const MAX_LIVE = 8; // renderers per page; browsers drop the oldest WebGL context beyond about 16
 
 /** Elements of this page that own a renderer, oldest first. */
@@ -20,7 +21,7 @@ function evictIdle(keep) {
 }
 
 export class MmsPlayerElement extends HTMLElement {
-  static get observedAttributes() { return ['mms', 'src', 'server', 'loop', 'speed', 'controls', 'camera']; }
+  static get observedAttributes() { return ['mms', 'src', 'server', 'avatar', 'loop', 'speed', 'controls', 'camera']; }
 
   constructor() {
     super();
@@ -61,8 +62,12 @@ export class MmsPlayerElement extends HTMLElement {
 
   attributeChangedCallback(name, oldValue, value) {
     if (oldValue === value) return;
-    if (name === 'mms' || name === 'src' || name === 'server') {
+    if (name === 'mms' || name === 'src' || name === 'server' || name === 'avatar') {
       this._animation = null;
+      if (name === 'avatar' && this._player) { // a new player for the new avatar
+        this._releasePlayer();
+        this._ensurePlayer({ announce: false });
+      }
       if (this._started && this.isConnected) this._load(); // before the first connect, connect loads
     } else if (this._player) this._applyAttributes();
     if (name === 'controls') this._controls.hidden = !this.hasAttribute('controls');
@@ -101,7 +106,9 @@ export class MmsPlayerElement extends HTMLElement {
 
   _createPlayer() {
     const api = this._api();
-    this._player = new MmsPlayer(this._view, { api, avatarUrl: api.avatarUrl, camera: this.getAttribute('camera') || 'front' });
+    const custom = this._avatarUrl();
+    this._player = new MmsPlayer(this._view, { api, avatarUrl: custom || api.avatarUrl, customAvatar: Boolean(custom),
+      camera: this.getAttribute('camera') || 'front' });
     for (const type of FORWARDED) {
       this._player.addEventListener(type, (e) => {
         this.dispatchEvent(new CustomEvent(type, { detail: e.detail ?? null }));
@@ -118,6 +125,12 @@ export class MmsPlayerElement extends HTMLElement {
   }
 
   _api() { return new MmsApi(this.getAttribute('server') || DEFAULT_SERVER); }
+
+  /** The `avatar` attribute as an absolute URL (relative to the page), or null for the built-in one. */
+  _avatarUrl() {
+    const a = this.getAttribute('avatar');
+    return a ? new URL(a, document.baseURI).href : null;
+  }
 
   _applyAttributes() {
     const p = this._player;
@@ -141,9 +154,13 @@ export class MmsPlayerElement extends HTMLElement {
         if (!res.ok) throw new Error(`could not fetch ${src}: ${res.status} ${res.statusText}`);
         mms = await res.text();
       }
-      const glb = await api.realize(mms, 'glb');
+      const avatar = this._avatarUrl();
+      // a user's avatar: the server retargets onto its skeleton (the page sends its node tree)
+      const rig = avatar ? avatarRig(await loadAvatarGltf(avatar)) : null;
+      const { glb, avatarWarnings } = await api.realizeGlb(mms, {}, rig);
       if (seq !== this._loadSeq) return;
       this._animation = readAnimationGlb(glb);
+      this._avatarWarnings = avatarWarnings;
       this._time = 0;
       this._error.hidden = true;
       const autoplay = this.hasAttribute('autoplay') && !window.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
@@ -159,7 +176,7 @@ export class MmsPlayerElement extends HTMLElement {
     const p = this._player;
     await p.ready;
     if (p !== this._player || animation !== this._animation) return;
-    p.setAnimation(animation);
+    p.setAnimation(animation, { avatarWarnings: this._avatarWarnings || [] });
     p.seek(keepTime ? this._time : 0);
     this._syncTime();
     if (announce) this._announce();
@@ -171,6 +188,9 @@ export class MmsPlayerElement extends HTMLElement {
   }
 
   _fail(errors) {
+    const text = errors.map((e) => e.message).join('\n');
+    if (!this._error.hidden && this._lastFailure === text) return; // the same failure seen twice (load + ready)
+    this._lastFailure = text;
     this._error.textContent = errors.map((e) => (e.row ? `row ${e.row}: ` : '') + (e.message || 'error')).join('\n');
     this._error.hidden = false;
     this.dispatchEvent(new CustomEvent('error', { detail: { errors } }));
@@ -206,6 +226,10 @@ export class MmsPlayerElement extends HTMLElement {
   set mms(text) { this.setAttribute('mms', text); }
   get src() { return this.getAttribute('src'); }
   set src(url) { this.setAttribute('src', url); }
+  get avatar() { return this.getAttribute('avatar'); }
+  set avatar(url) { if (url) this.setAttribute('avatar', url); else this.removeAttribute('avatar'); }
+  /** What the avatar cannot show (no fingers, no face blendshapes...), as of the last load. */
+  get warnings() { return this._player ? [...this._player.warnings] : []; }
 
   // ---- controls ----
 
