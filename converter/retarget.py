@@ -123,6 +123,14 @@ def hip_height(skeleton: Skeleton) -> float:
     return float(p[j, 1] - min(p[:, 1].min(), 0.0))
 
 
+def onto(motion: Motion, skeleton: Skeleton) -> Motion:
+    """`motion` on `skeleton`: as it is when made on the same rig (names and offsets), else retargeted."""
+    same = motion.skeleton.names == skeleton.names
+    if same and np.allclose(motion.skeleton.offsets, skeleton.offsets, atol=1e-6):
+        return motion.with_(skeleton=skeleton)
+    return retarget(motion, skeleton)
+
+
 def retarget(motion: Motion, target: Skeleton) -> Motion:
     """`motion` played on `target` (see the module docstring). Both skeletons need roles."""
     source = motion.skeleton

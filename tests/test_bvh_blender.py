@@ -1,15 +1,12 @@
 """Our BVH files imported by Blender's own BVH importer (bpy) give our FK joint positions (0.1 mm).
 
-bpy is not a project dependency (a 520 MB wheel): point MMS_BPY_PYTHON at a Python that has it, e.g.
-    python3.11 -m venv /tmp/bpyenv && /tmp/bpyenv/bin/pip install bpy==4.2.0
-    MMS_BPY_PYTHON=/tmp/bpyenv/bin/python pytest tests/test_bvh_blender.py
-Skipped otherwise.
+bpy comes with the optional extra `[blender]` (a 520 MB wheel, CPython 3.11; `make setup` installs
+it), or from a Python named by MMS_BPY_PYTHON (converter/blender/runner.py). Skipped otherwise.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
@@ -18,6 +15,7 @@ import pytest
 
 from converter.bvh import read_bvh, write_bvh
 from converter.skeleton import Skeleton
+from tests.blender_support import bpy_exe  # noqa: F401  (fixture)
 from tests.test_bvh_browser import ours_in_file_units, random_motion
 from tests.test_bvh_io import synthetic_bvh
 
@@ -38,11 +36,8 @@ print("JSON" + json.dumps(out))
 
 
 @pytest.fixture(scope="module")
-def bpy_python() -> str:
-    exe = os.environ.get("MMS_BPY_PYTHON")
-    if not exe or not Path(exe).exists():
-        pytest.skip("set MMS_BPY_PYTHON to a Python with bpy 4.2 to run the Blender import check")
-    return exe
+def bpy_python(bpy_exe: str) -> str:  # noqa: F811
+    return bpy_exe
 
 
 def blender_positions(exe: str, jobs: list[tuple[Path, int]]) -> list[dict]:

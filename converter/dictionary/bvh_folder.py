@@ -1,4 +1,5 @@
-"""A dictionary that is a folder of BVH files: `<class>/<GLOSS>.bvh` (the upstream layout), or any
+"""A dictionary that is a folder of BVH files: `<class>/<GLOSS>.bvh` (the upstream layout,
+converter/dictionary/layout.py), or any
 layout described by a mapping file (CSV or JSON: gloss, class -> file relative to the folder).
 
 The index is built once from the listing (or the mapping) and holds the file of every gloss: gloss
@@ -12,15 +13,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from ..bvh import BvhError, BvhFormat, peek_bvh, read_bvh
-from ..gloss import DEFAULT_CLASS, GlossRef
+from ..gloss import GlossRef
 from ..motion import Motion
 from ..rigs import RigProfile
 from ..skeleton import Skeleton
 from .base import Dictionary, Entry
+from .layout import list_clip_files
 from .store import DictionaryError
 
 
@@ -37,7 +38,10 @@ def load_bvh_folder(
     folder = Path(path)
     if not folder.is_dir():
         raise DictionaryError(f"{folder}: not a folder")
-    files = _from_mapping(folder, Path(mapping)) if mapping is not None else _from_listing(folder)
+    if mapping is not None:
+        files = _from_mapping(folder, Path(mapping))
+    else:  # <class>/<GLOSS>.bvh (or <class>/trimmed/...), files directly in the folder are `signs`
+        files = list_clip_files(folder, (".bvh",))
     if not files:
         raise DictionaryError(f"{folder}: no BVH files (expected <class>/<GLOSS>.bvh)")
     root = folder.resolve()
@@ -82,31 +86,9 @@ class _ClipLoader:
                             profile=self._profile)
         except BvhError as e:
             raise DictionaryError(str(e)) from None
-        same = clip.skeleton.names == self._skeleton.names
-        if same and np.allclose(clip.skeleton.offsets, self._skeleton.offsets, atol=1e-6):
-            return clip.motion.with_(skeleton=self._skeleton)
-        from ..retarget import retarget  # another rig, or other proportions: bring it onto the dictionary's
+        from ..retarget import onto  # another rig, or other proportions: bring it onto the dictionary's
 
-        return retarget(clip.motion, self._skeleton)
-
-
-def _from_listing(folder: Path) -> dict[GlossRef, Path]:
-    """`<class>/<GLOSS>.bvh`; files directly in the folder are class `signs`."""
-    root = folder.resolve()
-    out: dict[GlossRef, Path] = {}
-    candidates = [(DEFAULT_CLASS, f) for f in root.iterdir() if _is_bvh(f)]
-    for sub in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        candidates += [(sub.name, f) for f in sub.iterdir() if _is_bvh(f)]
-    for cls, f in sorted(candidates, key=lambda cf: (cf[0], cf[1].name)):
-        gloss = GlossRef(cls, f.stem)
-        if gloss in out:
-            raise DictionaryError(f"{folder}: gloss {gloss} has two files: {out[gloss].name} and {f.name}")
-        out[gloss] = f
-    return out
-
-
-def _is_bvh(p: Path) -> bool:
-    return p.suffix.lower() == ".bvh" and p.is_file() and not p.name.startswith(".")
+        return onto(clip.motion, self._skeleton)
 
 
 def _from_mapping(folder: Path, mapping: Path) -> dict[GlossRef, Path]:

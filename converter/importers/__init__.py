@@ -13,15 +13,15 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..dictionary.layout import list_clip_files
 from ..dictionary.store import ClipRecord, DictionaryError
-from ..gloss import DEFAULT_CLASS, GlossRef
-from ..motion import Motion
+from ..gloss import GlossRef
+from ..retarget import onto
 from ..rigs import Rig, RigProfile
 from ..skeleton import Skeleton
 
 BLEND_SUFFIXES = (".blend",)
 GLTF_SUFFIXES = (".glb", ".gltf", ".vrma")
-TRIMMED = "trimmed"  # upstream keeps the cut clips of a class in <class>/trimmed/
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,47 +33,14 @@ class ImportedDictionary:
     warnings: tuple[str, ...] = field(default=())
 
 
-def list_sources(root: Path, suffixes: tuple[str, ...]) -> dict[GlossRef, Path]:
-    """gloss -> file for a folder in one of the layouts above (or one file: class `signs`)."""
-    def ok(p: Path) -> bool:
-        return p.is_file() and p.suffix.lower() in suffixes and not p.name.startswith(".")
-
-    if root.is_file():
-        return {GlossRef(DEFAULT_CLASS, root.stem): root} if ok(root) else {}
-    found = [(DEFAULT_CLASS, f) for f in root.iterdir() if ok(f)]
-    for sub in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        found += [(sub.name, f) for f in sub.iterdir() if ok(f)]
-        if (sub / TRIMMED).is_dir():
-            found += [(sub.name, f) for f in (sub / TRIMMED).iterdir() if ok(f)]
-    out: dict[GlossRef, Path] = {}
-    for cls, f in sorted(found, key=lambda cf: (cf[0], cf[1].name)):
-        gloss = GlossRef(cls, f.stem)
-        if gloss in out:
-            raise DictionaryError(f"{root}: gloss {gloss} has two files: {out[gloss]} and {f}")
-        out[gloss] = f
-    return out
-
-
 def find_importer(source: Path) -> Callable[..., ImportedDictionary] | None:
     """The importer for `source` when it holds .blend or glTF clips; None (a BVH folder, or another
     importer's) otherwise."""
-    if list_sources(source, BLEND_SUFFIXES):
+    if list_clip_files(source, BLEND_SUFFIXES):
         return import_blend
-    if list_sources(source, GLTF_SUFFIXES):
+    if list_clip_files(source, GLTF_SUFFIXES):
         return import_gltf
     return None
-
-
-def _onto(skeleton: Skeleton, motion: Motion) -> Motion:
-    """A clip on the dictionary's skeleton (retargeted when made on another rig or proportions)."""
-    import numpy as np
-
-    if motion.skeleton.names == skeleton.names and np.allclose(motion.skeleton.offsets, skeleton.offsets,
-                                                               atol=1e-6):
-        return motion.with_(skeleton=skeleton)
-    from ..retarget import retarget
-
-    return retarget(motion, skeleton)
 
 
 def _need_roles(skeleton: Skeleton, where: Path) -> None:
@@ -87,14 +54,14 @@ def import_blend(source: Path, profile: RigProfile | None = None, **_: object) -
     from ..blender import BlenderError
     from .blend import read_blend_files
 
-    files = list_sources(source, BLEND_SUFFIXES)
+    files = list_clip_files(source, BLEND_SUFFIXES)
     try:
         clips = read_blend_files(list(files.values()), profile, what=str(source))
     except BlenderError as e:
         raise DictionaryError(str(e)) from None
     first = clips[0]
     _need_roles(first.skeleton, first.source)
-    records = [ClipRecord(g, _onto(first.skeleton, c.motion), source=_rel(c.source, source))
+    records = [ClipRecord(g, onto(c.motion, first.skeleton), source=_rel(c.source, source))
                for g, c in zip(files, clips, strict=True)]
     warnings = tuple(w for c in clips for w in c.warnings)
     return ImportedDictionary(first.skeleton, records, "blend", first.rig, warnings)
@@ -106,7 +73,7 @@ def import_gltf(source: Path, profile: RigProfile | None = None, fps: float = 60
     from .gltf_clips import clips_from_gltf
     from .gltf_nodes import GltfError
 
-    files = list_sources(source, GLTF_SUFFIXES)
+    files = list_clip_files(source, GLTF_SUFFIXES)
     records: list[ClipRecord] = []
     skeleton = None
     warnings: list[str] = []
@@ -124,7 +91,7 @@ def import_gltf(source: Path, profile: RigProfile | None = None, fps: float = 60
             if skeleton is None:
                 skeleton = c.motion.skeleton
                 _need_roles(skeleton, f)
-            records.append(ClipRecord(g, _onto(skeleton, c.motion), source=_rel(f, source)))
+            records.append(ClipRecord(g, onto(c.motion, skeleton), source=_rel(f, source)))
             warnings += c.warnings
     assert skeleton is not None  # files is not empty: find_importer chose this importer
     return ImportedDictionary(skeleton, records, "gltf", None, tuple(warnings))

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import cache
 from importlib import resources
@@ -123,27 +123,37 @@ def _compiled(pattern: str) -> re.Pattern:
 NO_PROFILE = RigProfile(name="none", roles={}, description="No known rig: no roles.")
 
 
-def load_profile(path: str | Path) -> RigProfile:
-    """A user-supplied profile file (JSON)."""
+def read_json_file(path: str | Path, what: str) -> object:
+    """A JSON file's content; RigProfileError naming the file and `what` it should be otherwise."""
     p = Path(path)
     try:
-        data = json.loads(p.read_text(encoding="utf-8"))
+        return json.loads(p.read_text(encoding="utf-8"))
     except OSError as e:
-        raise RigProfileError(f"{p}: cannot read rig profile ({e.strerror})") from None
+        raise RigProfileError(f"{p}: cannot read {what} ({e.strerror})") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise RigProfileError(f"{p}: not a JSON rig profile ({e})") from None
-    return RigProfile.from_dict(data, where=str(p))
+        raise RigProfileError(f"{p}: not a JSON {what} ({e})") from None
+
+
+def load_profile(path: str | Path) -> RigProfile:
+    """A user-supplied profile file (JSON)."""
+    return RigProfile.from_dict(read_json_file(path, "rig profile"), where=str(path))
 
 
 @cache  # package data, read once; profiles are immutable
 def builtin_profiles() -> tuple[RigProfile, ...]:
     """The profiles shipped in converter/rigs/profiles/*.json, sorted by name."""
+    return tuple(RigProfile.from_dict(data, where=name) for name, data in package_files(_is_profile))
+
+
+def _is_profile(name: str) -> bool:
+    return name.endswith(".json") and not name.endswith(".rig.json")  # rig files: converter/rigs/rig.py
+
+
+def package_files(keep: Callable[[str], bool]) -> list[tuple[str, object]]:
+    """(file name, parsed JSON) of the files in converter/rigs/profiles/ whose name `keep` accepts."""
     folder = resources.files(__package__) / "profiles"
-    out = []
-    for f in sorted(folder.iterdir(), key=lambda f: f.name):
-        if f.name.endswith(".json") and not f.name.endswith(".rig.json"):  # rig files: converter/rigs/rig.py
-            out.append(RigProfile.from_dict(json.loads(f.read_text(encoding="utf-8")), where=f.name))
-    return tuple(out)
+    return [(f.name, json.loads(f.read_text(encoding="utf-8")))
+            for f in sorted(folder.iterdir(), key=lambda f: f.name) if keep(f.name)]
 
 
 def builtin_profile(name: str) -> RigProfile:

@@ -20,11 +20,9 @@ Built-in rig files sit beside the profiles: `converter/rigs/profiles/<name>.rig.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +31,7 @@ from scipy.spatial.transform import Rotation
 from ..motion import Motion
 from ..quat import quat_inv, quat_mul
 from ..skeleton import Skeleton
-from .profile import RigProfileError, builtin_profile, detect_profile
+from .profile import RigProfileError, builtin_profile, detect_profile, package_files, read_json_file
 
 RIG_FORMAT = "mms-player-rig"
 RIG_SUFFIX = ".rig.json"
@@ -166,21 +164,13 @@ class Rig:
 
 
 def load_rig(path: str | Path) -> Rig:
-    p = Path(path)
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except OSError as e:
-        raise RigProfileError(f"{p}: cannot read rig file ({e.strerror})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise RigProfileError(f"{p}: not a JSON rig file ({e})") from None
-    return Rig.from_dict(data, where=str(p))
+    return Rig.from_dict(read_json_file(path, "rig file"), where=str(path))
 
 
 @cache  # package data, read once; rigs are immutable
 def builtin_rigs() -> tuple[Rig, ...]:
-    folder = resources.files(__package__) / "profiles"
-    return tuple(Rig.from_dict(json.loads(f.read_text(encoding="utf-8")), where=f.name)
-                 for f in sorted(folder.iterdir(), key=lambda f: f.name) if f.name.endswith(RIG_SUFFIX))
+    return tuple(Rig.from_dict(data, where=name)
+                 for name, data in package_files(lambda name: name.endswith(RIG_SUFFIX)))
 
 
 def builtin_rig(name: str) -> Rig:
