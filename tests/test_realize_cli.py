@@ -52,7 +52,7 @@ def test_unknown_gloss_exits_2_naming_row_and_column(tmp_path, capsys):
 
 
 def test_bad_output_type_and_fps(tmp_path, mms, capsys):
-    assert main(["realize", str(mms), "-o", str(tmp_path / "x.fbx")]) == 2
+    assert main(["realize", str(mms), "-o", str(tmp_path / "x.xyz")]) == 2
     assert main(["realize", str(mms), "-o", str(tmp_path / "x.glb"), "--fps", "0"]) == 2
     assert main(["realize", str(tmp_path / "missing.csv"), "-o", str(tmp_path / "x.glb")]) == 2
     err = capsys.readouterr().err
