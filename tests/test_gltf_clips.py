@@ -96,3 +96,12 @@ def test_not_a_gltf_is_a_clear_error(tmp_path):
     f.write_bytes(b"this is not a GLB at all")
     with pytest.raises(GltfError, match=r"BROKEN\.glb: not a"):
         clips_from_gltf(f)
+
+
+def test_a_folder_mixing_kinds_is_refused(tmp_path):
+    from converter.dictionary.store import DictionaryError
+
+    _mixamo(tmp_path / "WAVE.glb")
+    (tmp_path / "INDEX.bvh").write_text("HIERARCHY\n")
+    with pytest.raises(DictionaryError, match="holds gltf and bvh clips"):
+        find_importer(tmp_path)

@@ -35,12 +35,13 @@ class ImportedDictionary:
 
 def find_importer(source: Path) -> Callable[..., ImportedDictionary] | None:
     """The importer for `source` when it holds .blend or glTF clips; None (a BVH folder, or another
-    importer's) otherwise."""
-    if list_clip_files(source, BLEND_SUFFIXES):
-        return import_blend
-    if list_clip_files(source, GLTF_SUFFIXES):
-        return import_gltf
-    return None
+    importer's) otherwise. A folder mixing kinds is refused: one dictionary is one rig and one kind."""
+    kinds = {name: bool(list_clip_files(source, suffixes)) for name, suffixes in
+             (("blend", BLEND_SUFFIXES), ("gltf", GLTF_SUFFIXES), ("bvh", (".bvh",)))}
+    found = [k for k, present in kinds.items() if present]
+    if len(found) > 1:
+        raise DictionaryError(f"{source}: holds {' and '.join(found)} clips; import one kind at a time")
+    return {"blend": import_blend, "gltf": import_gltf}.get(found[0]) if found else None
 
 
 def _need_roles(skeleton: Skeleton, where: Path) -> None:
