@@ -192,7 +192,7 @@ def rig_for(skeleton: Skeleton, known: Rig | Mapping | None = None) -> Rig | Non
     """The rig whose bone axes apply to motion on `skeleton`: `known` (a dictionary's own rig, as a Rig
     or its JSON) when it fits, else a built-in rig with all its bones in the skeleton, else None."""
     if isinstance(known, Mapping):
-        known = Rig.from_dict(known)
+        known = Rig.from_dict(known, where="the dictionary's rig.json")
     for rig in ([known] if known is not None else []) + list(builtin_rigs()):
         if rig.fits(skeleton):
             return rig
