@@ -39,6 +39,7 @@ def _vrma(path: Path) -> Path:
 @pytest.mark.parametrize("kind", ["mixamo", "vrma"])
 def test_clip_joints_match_the_files_own_node_transforms(tmp_path, kind):
     f = _mixamo(tmp_path / "WAVE.glb") if kind == "mixamo" else _vrma(tmp_path / "NOD.vrma")
+    assert problems(validate(f)) == []  # the test's own files are valid glTF too
     (clip,) = clips_from_gltf(f)
     sk = clip.motion.skeleton
     assert sk.roles["rightHand"] in (mixamo_name("rightHand"), vroid_name("rightHand"))
