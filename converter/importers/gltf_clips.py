@@ -10,6 +10,7 @@ becomes the motion's root translation; other translations and all scales are not
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,7 +50,9 @@ def load_gltf(path: Path) -> gl.GLTF2:
     if not str(gltf.asset.version or "").startswith("2"):
         raise GltfError(f"{path}: glTF version {gltf.asset.version!r}; only glTF 2.0 is read")
     try:
-        gltf.convert_buffers(gl.BufferFormat.BINARYBLOB)
+        with warnings.catch_warnings():  # pygltflib warns that a .bin beside the file is now "orphaned"
+            warnings.simplefilter("ignore")
+            gltf.convert_buffers(gl.BufferFormat.BINARYBLOB)
     except Exception as e:  # noqa: BLE001
         raise GltfError(f"{path}: cannot read its buffers ({e})") from None
     return gltf
