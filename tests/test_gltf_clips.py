@@ -106,3 +106,15 @@ def test_a_folder_mixing_kinds_is_refused(tmp_path):
     (tmp_path / "INDEX.bvh").write_text("HIERARCHY\n")
     with pytest.raises(DictionaryError, match="holds gltf and bvh clips"):
         find_importer(tmp_path)
+
+
+def test_text_gltf_with_a_bin_file_or_data_uri(tmp_path, monkeypatch):
+    import pygltflib as gl
+
+    monkeypatch.chdir(tmp_path)  # pygltflib writes the .bin beside the working directory's file
+    for name, fmt in (("SEP.gltf", gl.BufferFormat.BINFILE), ("URI.gltf", gl.BufferFormat.DATAURI)):
+        doc = build_humanoid(mixamo_name, animations={"a": {"frames": 4, "seed": 9}})
+        doc.convert_buffers(fmt)
+        doc.save_json(name)
+        (clip,) = clips_from_gltf(tmp_path / name)
+        assert clip.name == name[:-5] and clip.motion.frames == 4
