@@ -23,7 +23,7 @@ from ..rigs import RigProfile, builtin_profile, builtin_profiles, detect_profile
 from ..rigs.rig import Rig
 from ..skeleton import Skeleton
 
-BLENDER_AXES = ("+Z", "+X")  # Blender world: Z up; a character faces -Y, its left is +X
+BLENDER_AXES = ("+Z", "+X")  # Blender world: Z up; a character faces -Y, its left is +X (up, left)
 _MOVED = 1e-4  # metres: a bone whose head leaves our FK by more has location or scale keys
 
 
@@ -122,7 +122,8 @@ def clip_from_arrays(arrays: dict, info: dict, source: Path, profile: RigProfile
 
     prof = profile if profile is not None else detect_profile(names, _candidates(None))
     roles = prof.resolve(names)
-    C = axis_matrix(BLENDER_AXES[0], _left_axis(heads_w, names, roles))
+    left = _left_axis(heads_w, names, roles)
+    C = axis_matrix(BLENDER_AXES[0], left)
     heads = heads_w @ C.T
     offsets = heads.copy()
     offsets[1:] -= heads[np.array(parents[1:])]
@@ -157,7 +158,7 @@ def clip_from_arrays(arrays: dict, info: dict, source: Path, profile: RigProfile
                         f"read {info['armature']!r}")
     rig = Rig(name=prof.name if prof.roles else source.stem, names=tuple(names), parents=tuple(parents),
               heads=heads_w, tails=tails_w, rest=Rotation.from_matrix(rest_w).as_quat(),
-              up=BLENDER_AXES[0], left=_left_axis(heads_w, names, roles),
+              up=BLENDER_AXES[0], left=left,
               profile=prof.name if prof.roles and profile is None else None,
               description=f"read from {source.name} (armature {info['armature']!r})")
     return BlendClip(source, rig, skeleton, motion, tuple(warnings))
