@@ -13,11 +13,11 @@ sys.path.insert(0, str(ROOT))
 
 from converter.avatar import load_avatar_skeleton  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
+from converter.gltf import read_glb  # noqa: E402
 from converter.mms import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 from converter.writers import write_motion  # noqa: E402
-from converter.writers.gltf_pack import read_glb  # noqa: E402
 
 CASES = ("FingerAlphabet", "Numbers-0-19", "HandReloc-INDEX-X9", "TorsoRot-HandReloc-INDEX-X6",
          "SimultaneousGlosses")
@@ -35,8 +35,7 @@ def main() -> None:
         motion = realize(result.plan, dictionary).motion
         glb = write_motion(motion, "glb", avatar_skeleton=avatar)
         gltf = write_motion(motion, "gltf", avatar_skeleton=avatar)
-        doc, _ = read_glb(glb)
-        channels = len(doc["animations"][0]["channels"])
+        channels = len(read_glb(glb).json["animations"][0]["channels"])
         per10 = len(glb) / motion.duration * 10 / 1024
         print(f"{name:30} {motion.duration:7.2f} {channels:8d} {len(glb):10d} {per10:9.1f} "
               f"{len(gltf) / motion.duration * 10 / 1024:14.1f}")

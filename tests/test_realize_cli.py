@@ -5,7 +5,7 @@ import json
 import pytest
 
 from converter.bvh import read_bvh
-from converter.writers.gltf_pack import read_glb
+from converter.gltf import read_glb
 from mms_player.cli import main
 
 MMS = "maingloss,duration,transition,headrotx,headroty,headrotz\nINDEX,0.8,0.2,,,\nNICHT,0.6,0.3,0,0.3,0\n"
@@ -21,7 +21,7 @@ def mms(tmp_path):
 def test_glb_by_default_on_the_demo_dictionary(tmp_path, mms, capsys):
     out = tmp_path / "s.glb"
     assert main(["realize", str(mms), "-o", str(out)]) == 0
-    doc, _ = read_glb(out.read_bytes())
+    doc = read_glb(out.read_bytes()).json
     rows = doc["animations"][0]["extras"]["rows"]
     assert [r["gloss"] for r in rows] == ["INDEX", "NICHT"]
     assert rows[1]["inflections"] == ["headrot"]
@@ -38,7 +38,7 @@ def test_json_and_fps_and_mirror(tmp_path, mms):
 def test_embed_avatar_makes_a_file_with_the_mesh(tmp_path, mms):
     out = tmp_path / "s.glb"
     assert main(["realize", str(mms), "-o", str(out), "--embed-avatar"]) == 0
-    doc, _ = read_glb(out.read_bytes())
+    doc = read_glb(out.read_bytes()).json
     assert doc.get("skins") and doc["animations"][0]["name"] == "mms"
 
 

@@ -92,9 +92,9 @@ def test_realize_formats(client, fmt, magic, no_500):
 
 
 def test_realize_glb_carries_rows_and_duration(client):
-    from converter.writers.gltf_pack import read_glb
+    from converter.gltf import read_glb
 
-    doc, _ = read_glb(client.post("/api/realize?format=glb", data=SMALL_MMS).data)
+    doc = read_glb(client.post("/api/realize?format=glb", data=SMALL_MMS).data).json
     extras = doc["animations"][0]["extras"]
     assert [r["gloss"] for r in extras["rows"]] == ["INDEX", "NICHT"]
     assert extras["duration"] == pytest.approx(1.3, abs=0.02)

@@ -3,23 +3,23 @@
 import json
 
 import numpy as np
-import pygltflib
 from gltf_validator import problems, validate
 from scipy.spatial.transform import Rotation
 from test_realize_support import synthetic_dictionary, two_rows
 
 from converter.avatar import avatar_path
+from converter.gltf import read_accessor, read_glb
 from converter.realize import realize
 from converter.writers import write_motion
 from converter.writers.glb import continuous_quats, write_glb
-from converter.writers.gltf_pack import read_glb
 
 D = synthetic_dictionary()
 MOTION = realize(two_rows(), D).motion
 
 
 def _doc(data):
-    return read_glb(data)
+    doc = read_glb(data)
+    return doc.json, doc.buffers[0]
 
 
 def test_animation_targets_joint_nodes_by_name_and_body_weights(tmp_path):
@@ -40,14 +40,12 @@ def test_animation_targets_joint_nodes_by_name_and_body_weights(tmp_path):
 def test_rotations_survive_quantisation(tmp_path):
     path = tmp_path / "a.glb"
     path.write_bytes(write_glb(MOTION, D.skeleton))
-    g = pygltflib.GLTF2().load(str(path))
-    blob = g.binary_blob()
-    anim = g.animations[0]
-    hand = [i for i, n in enumerate(g.nodes) if n.name == "hand_r"][0]
-    ch = [c for c in anim.channels if c.target.node == hand and c.target.path == "rotation"][0]
-    acc = g.accessors[anim.samplers[ch.sampler].output]
-    view = g.bufferViews[acc.bufferView]
-    raw = np.frombuffer(blob, np.int16, acc.count * 4, view.byteOffset + (acc.byteOffset or 0))
+    g = read_glb(path.read_bytes())
+    anim = g.json["animations"][0]
+    hand = [i for i, n in enumerate(g.json["nodes"]) if n["name"] == "hand_r"][0]
+    ch = [c for c in anim["channels"] if c["target"] == {"node": hand, "path": "rotation"}][0]
+    raw = read_accessor(g, anim["samplers"][ch["sampler"]]["output"])
+    assert raw.dtype == np.int16
     q = raw.reshape(-1, 4) / 32767.0
     want = MOTION.rotations[:, D.skeleton.index("hand_r")]
     err = (Rotation.from_quat(q).inv() * Rotation.from_quat(want)).magnitude()
@@ -128,7 +126,7 @@ def test_motion_on_a_bvh_rig_reaches_the_avatar_and_validates(shared_dir, tmp_pa
     avatar = load_avatar_skeleton()
     path = tmp_path / "ref.glb"
     path.write_bytes(write_motion(motion, "glb", avatar_skeleton=avatar))
-    doc, _ = read_glb(path.read_bytes())
+    doc = read_glb(path.read_bytes()).json
     names = {doc["nodes"][c["target"]["node"]]["name"] for c in doc["animations"][0]["channels"]}
     assert {"hand_r", "upperarm_r", "spine_03"} <= names
     assert doc["animations"][0]["extras"]["rows"][0]["gloss"] == "INDEX"

@@ -1,9 +1,11 @@
 """Animation glTF/GLB for the avatar: channels on the joint nodes by name, face weights on "Body".
 
-Compact: rotations are normalized shorts and face weights normalized bytes (both core glTF 2.0
-sampler outputs); joints that never leave their rest pose get no channel, constant ones one key;
-all channels share one time accessor. With `embed_avatar` the avatar GLB's own nodes, meshes and
-textures are kept and the animation added: one self-contained file any glTF viewer plays.
+The animation is built at full precision, one key per frame on every joint, then made compact by the
+passes of converter/gltf/passes: face weights quantised to normalized bytes, channels of joints that
+never leave their rest pose dropped and still ones keyed once, rotations quantised to normalized
+shorts. All channels share one time accessor (held ones its first key). With `embed_avatar` the avatar
+GLB's own nodes, meshes and textures are kept and the animation added: one self-contained file any
+glTF viewer plays.
 """
 
 from __future__ import annotations
@@ -13,13 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from ..face import ARKIT_BLENDSHAPES
+from ..gltf import Document, GltfError, glb, gltf_text, read_glb
+from ..gltf.passes import prune_still_channels, quantise_rotations, quantise_weights
 from ..motion import Motion
 from ..skeleton import Skeleton
-from .gltf_pack import Packer, pack_glb, pack_gltf, read_glb
 
 ANIMATION_NAME = "mms"
 BODY_NODE = "Body"
-_STILL = 1.0 / 32767  # below one quantisation step a joint is not moving
 
 
 def annotation_dicts(motion: Motion) -> list[dict]:
@@ -28,6 +30,11 @@ def annotation_dicts(motion: Motion) -> list[dict]:
          "part_of": a.part_of, "inflections": list(a.inflections)}
         for a in motion.annotations
     ]
+
+
+def animation_extras(motion: Motion) -> dict:
+    """`animations[0].extras`: which row plays when, the duration and the frame rate."""
+    return {"rows": annotation_dicts(motion), "duration": motion.duration, "fps": motion.fps}
 
 
 def on_avatar(motion: Motion, avatar: Skeleton) -> Motion:
@@ -49,59 +56,45 @@ def continuous_quats(q: np.ndarray) -> np.ndarray:
     return q
 
 
-def _quantise_unit(x: np.ndarray) -> np.ndarray:
-    return np.round(np.clip(x, -1, 1) * 32767).astype(np.int16)
-
-
-def _add_animation(doc: dict, packer: Packer, motion: Motion, node_of: dict[str, int],
-                   rest: dict[str, np.ndarray], body: int | None) -> None:
+def add_animation(doc: Document, motion: Motion, node_of: dict[str, int], body: int | None) -> dict:
+    """The motion as an animation of `doc` at full precision: every frame keyed on every joint node
+    (`node_of`: joint name -> node), the root's translation, the face weights on node `body`."""
     T = motion.frames
     times = (np.arange(T) / motion.fps).astype(np.float32)
-    t_all = packer.accessor(times, min_max=True)
-    t_one = packer.accessor(times[:1], min_max=True)
+    t_all = doc.accessor(times, bounds=True)
+    doc.accessor(times[:1], bounds=True)  # the first key, the input of channels held still
     samplers, channels = [], []
 
-    def channel(node: int, path: str, out: int, keys: int) -> None:
-        samplers.append({"input": t_all if keys > 1 else t_one, "output": out, "interpolation": "LINEAR"})
+    def channel(node: int, path: str, values: np.ndarray) -> None:
+        samplers.append({"input": t_all, "output": doc.accessor(values), "interpolation": "LINEAR"})
         channels.append({"sampler": len(samplers) - 1, "target": {"node": node, "path": path}})
 
     quats = continuous_quats(motion.rotations)
     for j, name in enumerate(motion.skeleton.names):
-        if name not in node_of:
-            continue
-        q = quats[:, j]
-        rest_q = rest[name]
-        moving = np.abs(q - q[:1]).max() > _STILL
-        if not moving and min(np.abs(q[0] - rest_q).max(), np.abs(q[0] + rest_q).max()) <= _STILL:
-            continue
-        keys = q if moving else q[:1]
-        channel(node_of[name], "rotation", packer.accessor(_quantise_unit(keys), normalized=True), len(keys))
-    root = motion.root_translation.astype(np.float32)
-    name0 = motion.skeleton.names[0]
-    if name0 in node_of:
-        moving = np.abs(root - root[:1]).max() > 1e-6
-        keys = root if moving else root[:1]
-        channel(node_of[name0], "translation", packer.accessor(keys), len(keys))
+        if name in node_of:
+            channel(node_of[name], "rotation", quats[:, j])
+    if motion.skeleton.names[0] in node_of:
+        channel(node_of[motion.skeleton.names[0]], "translation", motion.root_translation.astype(np.float32))
     if body is not None and T:
-        w = np.round(np.clip(motion.face, 0, 1) * 255).astype(np.uint8)
-        if w.any():
-            moving = bool(np.any(w != w[:1]))
-            keys = w if moving else w[:1]
-            out = packer.accessor(keys.reshape(-1), normalized=True)
-            channel(body, "weights", out, len(keys))
+        channel(body, "weights", motion.face.reshape(-1))
     anim = {"name": ANIMATION_NAME, "samplers": samplers, "channels": channels,
-            "extras": {"rows": annotation_dicts(motion), "duration": motion.duration, "fps": motion.fps}}
-    if not channels:  # glTF needs at least one channel: key the root's rest rotation once
-        anim["samplers"] = [{"input": t_one, "output": packer.accessor(
-            _quantise_unit(np.array([[0.0, 0, 0, 1]])), normalized=True)}]
-        anim["channels"] = [{"sampler": 0, "target": {"node": node_of[name0], "path": "rotation"}}]
-    doc.setdefault("animations", []).append(anim)
+            "extras": animation_extras(motion)}
+    doc.json.setdefault("animations", []).append(anim)
+    return anim
 
 
-def _skeleton_doc(avatar: Skeleton) -> tuple[dict, Packer, dict[str, int], int]:
+def compact(doc: Document, animation: dict) -> None:
+    """The passes that make the animation small (see the module docstring); the weights are quantised
+    first so that stillness is judged on the bytes written."""
+    quantise_weights(doc, animation)
+    prune_still_channels(doc, animation)
+    quantise_rotations(doc, animation)
+
+
+def _skeleton_doc(avatar: Skeleton) -> tuple[Document, dict[str, int], int]:
     """A document holding the avatar's joint hierarchy and a stand-in "Body" carrying the 52 face
     morph targets (one point, no visible geometry), so that every channel has a valid target."""
-    doc: dict = {"asset": {"version": "2.0", "generator": "mms-player realize"}, "nodes": []}
+    nodes = []
     for j, name in enumerate(avatar.names):
         node: dict = {"name": name}
         off = avatar.offsets[j]
@@ -112,52 +105,54 @@ def _skeleton_doc(avatar: Skeleton) -> tuple[dict, Packer, dict[str, int], int]:
         kids = [int(k) for k in avatar.children(j)]
         if kids:
             node["children"] = kids
-        doc["nodes"].append(node)
-    packer = Packer(doc)
-    pos = packer.accessor(np.zeros((1, 3), np.float32), min_max=True)
-    delta = packer.accessor(np.zeros((1, 3), np.float32), min_max=True)
+        nodes.append(node)
+    doc = Document({"asset": {"version": "2.0", "generator": "mms-player realize"}, "nodes": nodes})
+    pos = doc.accessor(np.zeros((1, 3), np.float32), bounds=True)
+    delta = doc.accessor(np.zeros((1, 3), np.float32), bounds=True)
     n = len(ARKIT_BLENDSHAPES)
-    doc["meshes"] = [{"name": BODY_NODE, "primitives": [
+    doc.json["meshes"] = [{"name": BODY_NODE, "primitives": [
         {"attributes": {"POSITION": pos}, "mode": 0, "targets": [{"POSITION": delta}] * n}],
         "weights": [0.0] * n, "extras": {"targetNames": list(ARKIT_BLENDSHAPES)}}]
-    doc["nodes"].append({"name": BODY_NODE, "mesh": 0})
-    body = len(doc["nodes"]) - 1
-    doc["scenes"] = [{"name": "mms", "nodes": [0, body]}]
-    doc["scene"] = 0
-    return doc, packer, {n: i for i, n in enumerate(avatar.names)}, body
+    nodes.append({"name": BODY_NODE, "mesh": 0})
+    body = len(nodes) - 1
+    doc.json["scenes"] = [{"name": "mms", "nodes": [0, body]}]
+    doc.json["scene"] = 0
+    return doc, {n: i for i, n in enumerate(avatar.names)}, body
 
 
-def _embedded_doc(path: Path) -> tuple[dict, Packer, dict[str, int], dict[str, np.ndarray], int | None]:
-    doc, blob = read_glb(Path(path).read_bytes())
-    if len(doc.get("buffers", [])) != 1:
-        raise ValueError(f"{path}: an avatar GLB with exactly one buffer is expected")
-    doc.pop("animations", None)
-    packer = Packer(doc, blob)
-    nodes = doc.get("nodes", [])
+def _embedded_doc(path: Path) -> tuple[Document, dict[str, int], int | None]:
+    try:
+        doc = read_glb(Path(path).read_bytes(), str(path))
+    except OSError as e:
+        raise GltfError(f"{path}: cannot be read ({e.strerror})") from None
+    if len(doc.buffers) != 1:
+        raise GltfError(f"{path}: an avatar GLB with exactly one buffer is expected")
+    doc.json.pop("animations", None)
+    nodes = doc.json.get("nodes", [])
     node_of = {n["name"]: i for i, n in enumerate(nodes) if "name" in n}
-    rest = {n["name"]: np.asarray(n.get("rotation", [0, 0, 0, 1]), float) for n in nodes if "name" in n}
     body = node_of.get(BODY_NODE)
     if body is not None and "mesh" not in nodes[body]:
         body = None
-    return doc, packer, node_of, rest, body
+    return doc, node_of, body
 
 
-def build_gltf(motion: Motion, avatar_skeleton: Skeleton, embed_avatar: Path | str | None = None):
+def build_document(motion: Motion, avatar_skeleton: Skeleton, embed_avatar: Path | str | None = None
+                   ) -> Document:
+    """The animation document for the avatar (see the module docstring)."""
     motion = on_avatar(motion, avatar_skeleton)
     if embed_avatar is not None:
-        doc, packer, node_of, rest, body = _embedded_doc(Path(embed_avatar))
+        doc, node_of, body = _embedded_doc(Path(embed_avatar))
     else:
-        doc, packer, node_of, body = _skeleton_doc(avatar_skeleton)
-        rest = {n: avatar_skeleton.rest_rotations[j] for j, n in enumerate(avatar_skeleton.names)}
-    _add_animation(doc, packer, motion, node_of, rest, body)
-    return doc, packer.blob()
+        doc, node_of, body = _skeleton_doc(avatar_skeleton)
+    compact(doc, add_animation(doc, motion, node_of, body))
+    return doc
 
 
 def write_glb(motion: Motion, avatar_skeleton: Skeleton, embed_avatar: Path | str | None = None) -> bytes:
     """Binary glTF (GLB) bytes: the animation "mms" for the avatar (see the module docstring)."""
-    return pack_glb(*build_gltf(motion, avatar_skeleton, embed_avatar))
+    return glb(build_document(motion, avatar_skeleton, embed_avatar))
 
 
 def write_gltf(motion: Motion, avatar_skeleton: Skeleton, embed_avatar: Path | str | None = None) -> bytes:
     """The same as text glTF (JSON, the buffer as a data URI)."""
-    return pack_gltf(*build_gltf(motion, avatar_skeleton, embed_avatar))
+    return gltf_text(build_document(motion, avatar_skeleton, embed_avatar))
