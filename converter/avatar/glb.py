@@ -1,13 +1,16 @@
-"""Write the avatar model as a GLB: joint nodes = skeleton joints, skinned "Body" (face morphs) and "Suit"."""
+"""Write the avatar model as a GLB: joint nodes = skeleton joints, skinned "Body" (face morphs) and "Suit".
+
+Built as a converter/gltf Document; the morph targets are stored sparse (converter/gltf/passes/sparse.py).
+"""
 
 from __future__ import annotations
 
 import numpy as np
-import pygltflib as gl
 
+from ..gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Document, glb
+from ..gltf.passes import sparse_morph_targets
 from .credits import COPYRIGHT, CREDITS
 from .eye_texture import eye_image
-from .glb_builder import GlbBuilder
 from .model import AvatarModel, Part
 from .png import encode_png
 
@@ -20,6 +23,11 @@ MATERIALS: dict[str, tuple[tuple[int, int, int], float, bool]] = {
     "tongue": ((176, 92, 96), 0.5, False),
     "eyelashes": ((46, 34, 28), 0.9, True),
 }
+LINEAR, LINEAR_MIPMAP_LINEAR, CLAMP_TO_EDGE = 9729, 9987, 33071  # sampler enums
+TRIANGLES = 4
+# Every target sparse, even the few that move every vertex of a small part (the eyes): an unmoved part
+# then costs nothing, and tests/test_avatar_glb.py holds the file to it.
+SPARSE_RATIO = 1.0
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -27,76 +35,77 @@ def srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def _materials(gltf: gl.GLTF2, builder: GlbBuilder) -> dict[str, int]:
+def _materials(doc: Document) -> dict[str, int]:
     index = {}
-    eye_tex = None
     for name, (srgb, rough, double) in MATERIALS.items():
-        pbr = gl.PbrMetallicRoughness(
-            baseColorFactor=[round(float(x), 6) for x in srgb_to_linear(srgb)] + [1.0],
-            metallicFactor=0.0, roughnessFactor=rough,
-        )
+        pbr: dict = {"baseColorFactor": [round(float(x), 6) for x in srgb_to_linear(srgb)] + [1.0],
+                     "metallicFactor": 0.0, "roughnessFactor": rough}
         if name == "eyes":
-            image = builder.image_png(encode_png(eye_image()))
-            gltf.samplers.append(gl.Sampler(magFilter=gl.LINEAR, minFilter=gl.LINEAR_MIPMAP_LINEAR,
-                                            wrapS=gl.CLAMP_TO_EDGE, wrapT=gl.CLAMP_TO_EDGE))
-            gltf.textures.append(gl.Texture(sampler=len(gltf.samplers) - 1, source=image))
-            eye_tex = len(gltf.textures) - 1
-            pbr.baseColorTexture = gl.TextureInfo(index=eye_tex)
-        gltf.materials.append(gl.Material(name=name, pbrMetallicRoughness=pbr, doubleSided=double or None))
-        index[name] = len(gltf.materials) - 1
+            doc.json["samplers"].append({"magFilter": LINEAR, "minFilter": LINEAR_MIPMAP_LINEAR,
+                                         "wrapS": CLAMP_TO_EDGE, "wrapT": CLAMP_TO_EDGE})
+            image = doc.image(encode_png(eye_image()), "image/png")
+            doc.json["textures"].append({"sampler": len(doc.json["samplers"]) - 1, "source": image})
+            pbr["baseColorTexture"] = {"index": len(doc.json["textures"]) - 1}
+        material: dict = {"name": name, "pbrMetallicRoughness": pbr}
+        if double:
+            material["doubleSided"] = True
+        doc.json["materials"].append(material)
+        index[name] = len(doc.json["materials"]) - 1
     return index
 
 
-def _primitive(builder: GlbBuilder, part: Part, material: int) -> gl.Primitive:
-    count = len(part.positions)
-    attrs = gl.Attributes(
-        POSITION=builder.accessor(part.positions, gl.ARRAY_BUFFER, min_max=True),
-        NORMAL=builder.accessor(part.normals, gl.ARRAY_BUFFER),
-        TEXCOORD_0=builder.accessor(part.uvs, gl.ARRAY_BUFFER),
-        JOINTS_0=builder.accessor(part.joints, gl.ARRAY_BUFFER),
-        WEIGHTS_0=builder.accessor(part.weights, gl.ARRAY_BUFFER),
-    )
-    targets = [
-        {"POSITION": builder.sparse_vec3(count, pi, pd, min_max=True),
-         "NORMAL": builder.sparse_vec3(count, ni, nd)}
-        for (pi, pd), (ni, nd) in part.morphs
-    ]
-    return gl.Primitive(
-        attributes=attrs, indices=builder.accessor(part.triangles.ravel(), gl.ELEMENT_ARRAY_BUFFER),
-        material=material, mode=gl.TRIANGLES, targets=targets or None,
-    )
+def _primitive(doc: Document, part: Part, material: int) -> dict:
+    attributes = {
+        "POSITION": doc.accessor(part.positions, target=ARRAY_BUFFER, bounds=True),
+        "NORMAL": doc.accessor(part.normals, target=ARRAY_BUFFER),
+        "TEXCOORD_0": doc.accessor(part.uvs, target=ARRAY_BUFFER),
+        "JOINTS_0": doc.accessor(part.joints, target=ARRAY_BUFFER),
+        "WEIGHTS_0": doc.accessor(part.weights, target=ARRAY_BUFFER),
+    }
+    targets = [{"POSITION": doc.accessor(dp, bounds=True), "NORMAL": doc.accessor(dn)}
+               for dp, dn in part.morphs]
+    prim = {"attributes": attributes,
+            "indices": doc.accessor(part.triangles.ravel(), target=ELEMENT_ARRAY_BUFFER),
+            "material": material, "mode": TRIANGLES}
+    if targets:
+        prim["targets"] = targets
+    return prim
 
 
 def write_avatar_glb(model: AvatarModel) -> bytes:
     skel = model.skeleton
-    gltf = gl.GLTF2(
-        asset=gl.Asset(version="2.0", generator="mms-player avatar build", copyright=COPYRIGHT,
-                       extras=CREDITS),
-        scene=0,
-    )
-    builder = GlbBuilder(gltf)
+    doc = Document({
+        "asset": {"version": "2.0", "generator": "mms-player avatar build", "copyright": COPYRIGHT,
+                  "extras": CREDITS},
+        "scene": 0, "scenes": [], "nodes": [], "meshes": [], "skins": [], "materials": [], "textures": [],
+        "samplers": [], "images": [],
+    })
+    nodes = doc.json["nodes"]
     # Joint j is node j: translation = rest offset, no rotation (world-aligned identity rests).
     for j, name in enumerate(skel.names):
+        node: dict = {"name": name, "translation": [float(x) for x in skel.offsets[j]]}
         children = [int(c) for c in skel.children(j)]
-        gltf.nodes.append(gl.Node(name=name, translation=[float(x) for x in skel.offsets[j]],
-                                  children=children or None))
+        if children:
+            node["children"] = children
+        nodes.append(node)
     _, world = skel.rest_world()
     ibm = np.tile(np.eye(4), (skel.joint_count, 1, 1))
     ibm[:, :3, 3] = -world
     # glTF matrices are column-major: write each matrix transposed.
-    ibm_acc = builder.accessor(ibm.transpose(0, 2, 1).reshape(-1, 16).astype(np.float32))
-    gltf.skins.append(gl.Skin(name="avatar", joints=list(range(skel.joint_count)), skeleton=0,
-                              inverseBindMatrices=ibm_acc))
-    materials = _materials(gltf, builder)
+    ibm_acc = doc.accessor(ibm.transpose(0, 2, 1).reshape(-1, 16).astype(np.float32))
+    doc.json["skins"].append({"name": "avatar", "joints": list(range(skel.joint_count)), "skeleton": 0,
+                              "inverseBindMatrices": ibm_acc})
+    materials = _materials(doc)
     scene_nodes = [0]
     for node_name in dict.fromkeys(p.node for p in model.parts):
         parts = [p for p in model.parts if p.node == node_name]
-        mesh = gl.Mesh(name=node_name, primitives=[_primitive(builder, p, materials[p.name]) for p in parts])
+        mesh: dict = {"name": node_name, "primitives": [_primitive(doc, p, materials[p.name]) for p in parts]}
         if parts[0].morphs:
-            mesh.weights = [0.0] * len(model.target_names)
-            mesh.extras = {"targetNames": list(model.target_names)}
-        gltf.meshes.append(mesh)
-        gltf.nodes.append(gl.Node(name=node_name, mesh=len(gltf.meshes) - 1, skin=0))
-        scene_nodes.append(len(gltf.nodes) - 1)
-    gltf.scenes.append(gl.Scene(name="avatar", nodes=scene_nodes))
-    return builder.glb()
+            mesh["weights"] = [0.0] * len(model.target_names)
+            mesh["extras"] = {"targetNames": list(model.target_names)}
+        doc.json["meshes"].append(mesh)
+        nodes.append({"name": node_name, "mesh": len(doc.json["meshes"]) - 1, "skin": 0})
+        scene_nodes.append(len(nodes) - 1)
+    doc.json["scenes"].append({"name": "avatar", "nodes": scene_nodes})
+    sparse_morph_targets(doc, SPARSE_RATIO)
+    return glb(doc)

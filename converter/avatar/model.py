@@ -23,7 +23,7 @@ from .skin_weights import dense_weights, top_influences
 
 OBJ_TO_METRES = 0.1  # MakeHuman OBJ units are decimetres; axes are already glTF's (Y up, faces +Z)
 FACEUNITS = "anny/data/faceunits01/targets/faceunits"
-MORPH_NORMAL_EPS = 1e-4  # normal deltas below this are dropped from the sparse targets
+MORPH_NORMAL_EPS = 1e-4  # normal deltas below this are zeroed (so the sparse targets leave them out)
 
 
 @dataclass(frozen=True)
@@ -56,8 +56,8 @@ class Part:
     joints: np.ndarray  # (V, 4) uint16
     weights: np.ndarray  # (V, 4) float32
     triangles: np.ndarray  # (T, 3) uint16/uint32
-    # per morph target: (indices, position deltas), (indices, normal deltas); empty for "Suit"
-    morphs: tuple[tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]], ...]
+    # per morph target: (position deltas (V, 3), normal deltas (V, 3)) float32; empty for "Suit"
+    morphs: tuple[tuple[np.ndarray, np.ndarray], ...]
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,14 +99,12 @@ def _morphs(positions: np.ndarray, normal_tris: np.ndarray, base_normals: np.nda
     out = []
     for delta in targets:
         d = delta[source]
-        pidx = np.flatnonzero(np.any(d != 0.0, axis=1))
-        if len(pidx) == 0:
-            out.append(((pidx, d[pidx]), (pidx, d[pidx])))
-            continue
-        moved = vertex_normals(positions + delta, normal_tris)
-        dn = (moved - base_normals)[source]
-        nidx = np.flatnonzero(np.linalg.norm(dn, axis=1) > MORPH_NORMAL_EPS)
-        out.append(((pidx, d[pidx]), (nidx, dn[nidx])))
+        dn = np.zeros_like(d)
+        if np.any(d != 0.0):
+            moved = vertex_normals(positions + delta, normal_tris)
+            dn = (moved - base_normals)[source]
+            dn[np.linalg.norm(dn, axis=1) <= MORPH_NORMAL_EPS] = 0.0
+        out.append((d.astype(np.float32), dn.astype(np.float32)))
     return tuple(out)
 
 
