@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import functools
 import json
-import warnings
 from dataclasses import dataclass
 
 from flask import Request
 
-from converter.importers.gltf_nodes import GltfError, gltf_skeleton, missing_role_warnings
+from converter.gltf import Document, GltfError, check_structure
+from converter.importers.gltf_nodes import gltf_skeleton, missing_role_warnings
 from converter.skeleton import Skeleton
 
 from .errors import ApiError
@@ -65,13 +65,8 @@ def parse_rig(text: str) -> AvatarRig:
         raise _bad(f"{WHAT}'s rig is not JSON ({e.msg} at character {e.pos})") from None
     if not isinstance(doc, dict) or not isinstance(doc.get("nodes"), list) or not doc["nodes"]:
         raise _bad(f"{WHAT}'s rig is not a glTF document with nodes")
-    import pygltflib as gl
-
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # pygltflib warns about every field a reduced document lacks
-            gltf = gl.GLTF2.from_dict(doc)
-        found = gltf_skeleton(gltf, WHAT)
+        found = gltf_skeleton(Document(check_structure(doc, WHAT)), WHAT)
     except GltfError as e:
         raise _bad(str(e)) from None
     except (AttributeError, KeyError, TypeError, ValueError) as e:

@@ -1,4 +1,4 @@
-"""Small humanoid glTF files for tests, built with pygltflib: a Mixamo-named or VRM-named skeleton
+"""Small humanoid glTF files for tests, as converter/gltf Documents: a Mixamo-named or VRM-named skeleton
 (optionally under a scaled "Armature" node, with arbitrary rest rotations), an optional skinned box
 mesh, optional VRM 1.0 / VRM Animation humanoid extensions, and animations keyed at frame times.
 
@@ -8,8 +8,9 @@ matrices composed along the node tree), to check what the importers make of it."
 from __future__ import annotations
 
 import numpy as np
-import pygltflib as gl
 from scipy.spatial.transform import Rotation
+
+from converter.gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Document, accessor_values, glb
 
 # role, parent role, rest world position (metres, Y up, facing +Z, left +X)
 BODY = [
@@ -94,7 +95,7 @@ def build_humanoid(
     mesh: bool = False,
     extension: str | None = None,
     animations: dict[str, dict] | None = None,
-) -> gl.GLTF2:
+) -> Document:
     """A humanoid document. animations: name -> {"frames": K, "fps": f, "seed": s, "amplitude": rad,
     "interpolation": ...}: rotation keys on every joint at k / fps, a hips translation."""
     spec = BODY + (FINGERS if fingers else [])
@@ -107,7 +108,7 @@ def build_humanoid(
         for r in roles
     }
     scale = root_scale or 1.0
-    nodes: list[gl.Node] = []
+    nodes: list[dict] = []
     index = {}
     offset = 1 if root_scale else 0
     world_rot = {}
@@ -119,47 +120,20 @@ def build_humanoid(
             t = world_rot[p].inv().apply(pos[r] - pos[p]) / scale
         else:
             t = pos[r] / scale
-        nodes.append(
-            gl.Node(
-                name=naming(r),
-                translation=[float(v) for v in t],
-                rotation=[float(v) for v in rest[r].as_quat()],
-            )
-        )
+        nodes.append({"name": naming(r), "translation": [float(v) for v in t],
+                      "rotation": [float(v) for v in rest[r].as_quat()]})
         index[r] = k + offset
     for r in roles:
         kids = [index[c] for c in roles if parent[c] == r]
         if kids:
-            nodes[index[r] - offset].children = kids
+            nodes[index[r] - offset]["children"] = kids
     if root_scale:
-        nodes.insert(0, gl.Node(name="Armature", scale=[root_scale] * 3, children=[index["hips"]]))
-    doc = gl.GLTF2(asset=gl.Asset(version="2.0", generator="mms-player tests"), nodes=nodes, scene=0)
+        nodes.insert(0, {"name": "Armature", "scale": [root_scale] * 3, "children": [index["hips"]]})
+    doc = Document({"asset": {"version": "2.0", "generator": "mms-player tests"}, "nodes": nodes, "scene": 0})
     scene_nodes = [0]
-    blob = bytearray()
 
-    def add(arr: np.ndarray, target: int | None = None, min_max: bool = False) -> int:
-        arr = np.ascontiguousarray(arr)
-        while len(blob) % 4:
-            blob.append(0)
-        doc.bufferViews.append(
-            gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=arr.nbytes, target=target)
-        )
-        blob.extend(arr.tobytes())
-        width = 1 if arr.ndim == 1 else arr.shape[1]
-        ctype = {np.float32: gl.FLOAT, np.uint16: gl.UNSIGNED_SHORT, np.uint8: gl.UNSIGNED_BYTE}[
-            arr.dtype.type
-        ]
-        acc = gl.Accessor(
-            bufferView=len(doc.bufferViews) - 1,
-            componentType=ctype,
-            count=len(arr),
-            type={1: gl.SCALAR, 3: gl.VEC3, 4: gl.VEC4, 16: gl.MAT4}[width],
-        )
-        if min_max:
-            acc.min = arr.reshape(len(arr), -1).min(axis=0).tolist()
-            acc.max = arr.reshape(len(arr), -1).max(axis=0).tolist()
-        doc.accessors.append(acc)
-        return len(doc.accessors) - 1
+    def add(arr: np.ndarray, target: int | None = None, min_max: bool = False):
+        return doc.accessor(np.ascontiguousarray(arr), target=target, bounds=min_max)
 
     if mesh:  # one small box per joint, rigidly skinned to it
         joints = [index[r] for r in roles]
@@ -191,35 +165,23 @@ def build_humanoid(
             m[:3, 3] = pos[r]
             world[r] = m
         ibm = np.array([np.linalg.inv(world[r]).T.reshape(-1) for r in roles], np.float32)
-        pos_acc = add(np.array(verts, np.float32), gl.ARRAY_BUFFER, min_max=True)
-        j_acc = add(np.array([[j, 0, 0, 0] for j in jidx], np.uint16), gl.ARRAY_BUFFER)
-        w_acc = add(np.tile(np.array([1, 0, 0, 0], np.float32), (len(verts), 1)), gl.ARRAY_BUFFER)
-        i_acc = add(np.array(tris, np.uint16).reshape(-1), gl.ELEMENT_ARRAY_BUFFER)
-        doc.skins = [gl.Skin(joints=joints, inverseBindMatrices=add(ibm))]
-        doc.materials = [
-            gl.Material(
-                name="skin",
-                pbrMetallicRoughness=gl.PbrMetallicRoughness(baseColorFactor=[0.2, 0.6, 0.9, 1.0]),
-            )
+        pos_acc = add(np.array(verts, np.float32), ARRAY_BUFFER, min_max=True)
+        j_acc = add(np.array([[j, 0, 0, 0] for j in jidx], np.uint16), ARRAY_BUFFER)
+        w_acc = add(np.tile(np.array([1, 0, 0, 0], np.float32), (len(verts), 1)), ARRAY_BUFFER)
+        i_acc = add(np.array(tris, np.uint16).reshape(-1), ELEMENT_ARRAY_BUFFER)
+        doc.json["skins"] = [{"joints": joints, "inverseBindMatrices": add(ibm)}]
+        doc.json["materials"] = [{"name": "skin",
+                                  "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.6, 0.9, 1.0]}}]
+        attributes = {"POSITION": pos_acc, "JOINTS_0": j_acc, "WEIGHTS_0": w_acc}
+        doc.json["meshes"] = [
+            {"name": "Boxes", "primitives": [{"attributes": attributes, "indices": i_acc, "material": 0}]}
         ]
-        doc.meshes = [
-            gl.Mesh(
-                name="Boxes",
-                primitives=[
-                    gl.Primitive(
-                        attributes=gl.Attributes(POSITION=pos_acc, JOINTS_0=j_acc, WEIGHTS_0=w_acc),
-                        indices=i_acc,
-                        material=0,
-                    )
-                ],
-            )
-        ]
-        doc.nodes.append(gl.Node(name="BoxesMesh", mesh=0, skin=0))
-        scene_nodes.append(len(doc.nodes) - 1)
-    doc.scenes = [gl.Scene(nodes=scene_nodes)]
+        nodes.append({"name": "BoxesMesh", "mesh": 0, "skin": 0})
+        scene_nodes.append(len(nodes) - 1)
+    doc.json["scenes"] = [{"nodes": scene_nodes}]
     if extension == "VRMC_vrm":
-        doc.extensionsUsed = ["VRMC_vrm"]
-        doc.extensions = {
+        doc.json["extensionsUsed"] = ["VRMC_vrm"]
+        doc.json["extensions"] = {
             "VRMC_vrm": {
                 "specVersion": "1.0",
                 "meta": {
@@ -232,8 +194,8 @@ def build_humanoid(
             }
         }
     elif extension == "VRMC_vrm_animation":
-        doc.extensionsUsed = ["VRMC_vrm_animation"]
-        doc.extensions = {
+        doc.json["extensionsUsed"] = ["VRMC_vrm_animation"]
+        doc.json["extensions"] = {
             "VRMC_vrm_animation": {
                 "specVersion": "1.0",
                 "humanoid": {"humanBones": {r: {"node": index[r]} for r in roles}},
@@ -241,8 +203,6 @@ def build_humanoid(
         }
     for name, a in (animations or {}).items():
         _animation(doc, add, name, a, roles, index, rest, scale)
-    doc.buffers = [gl.Buffer(byteLength=len(blob))]
-    doc.set_binary_blob(bytes(blob))
     return doc
 
 
@@ -257,58 +217,40 @@ def _animation(doc, add, name, a, roles, index, rest, scale) -> None:
         q = keys.as_quat().astype(np.float32)
         if interp == "CUBICSPLINE":
             q = np.stack([np.zeros_like(q), q, np.zeros_like(q)], axis=1).reshape(-1, 4)
-        samplers.append(gl.AnimationSampler(input=times, output=add(q), interpolation=interp))
-        channels.append(
-            gl.AnimationChannel(
-                sampler=len(samplers) - 1, target=gl.AnimationChannelTarget(node=index[r], path="rotation")
-            )
-        )
-    hips = doc.nodes[index["hips"]]
-    t = np.array(hips.translation) + rng.uniform(-0.05, 0.05, (K, 3)) / scale
-    samplers.append(
-        gl.AnimationSampler(input=times, output=add(t.astype(np.float32)), interpolation="LINEAR")
-    )
-    channels.append(
-        gl.AnimationChannel(
-            sampler=len(samplers) - 1,
-            target=gl.AnimationChannelTarget(node=index["hips"], path="translation"),
-        )
-    )
-    doc.animations.append(gl.Animation(name=name, samplers=samplers, channels=channels))
+        samplers.append({"input": times, "output": add(q), "interpolation": interp})
+        channels.append({"sampler": len(samplers) - 1, "target": {"node": index[r], "path": "rotation"}})
+    hips = doc.json["nodes"][index["hips"]]
+    t = np.array(hips["translation"]) + rng.uniform(-0.05, 0.05, (K, 3)) / scale
+    samplers.append({"input": times, "output": add(t.astype(np.float32)), "interpolation": "LINEAR"})
+    channels.append({"sampler": len(samplers) - 1, "target": {"node": index["hips"], "path": "translation"}})
+    doc.json.setdefault("animations", []).append({"name": name, "samplers": samplers, "channels": channels})
 
 
-def glb_bytes(doc: gl.GLTF2) -> bytes:
-    return b"".join(doc.save_to_bytes())
+def glb_bytes(doc: Document) -> bytes:
+    return glb(doc)
 
 
-def world_positions(doc: gl.GLTF2, animation: int, key: int) -> dict[str, np.ndarray]:
+def world_positions(doc: Document, animation: int, key: int) -> dict[str, np.ndarray]:
     """Node name -> world position at key `key` of an animation (rest where not animated)."""
-    blob = doc.binary_blob()
-
-    def acc(i):
-        a = doc.accessors[i]
-        v = doc.bufferViews[a.bufferView]
-        w = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[a.type]
-        return np.frombuffer(blob, np.float32, a.count * w, v.byteOffset).reshape(a.count, w)
-
+    nodes = doc.json["nodes"]
     trs = {
         i: [
-            np.array(n.translation or [0, 0, 0], float),
-            np.array(n.rotation or [0, 0, 0, 1], float),
-            np.array(n.scale or [1, 1, 1], float),
+            np.array(n.get("translation", [0, 0, 0]), float),
+            np.array(n.get("rotation", [0, 0, 0, 1]), float),
+            np.array(n.get("scale", [1, 1, 1]), float),
         ]
-        for i, n in enumerate(doc.nodes)
+        for i, n in enumerate(nodes)
     }
-    anim = doc.animations[animation]
-    for ch in anim.channels:
-        s = anim.samplers[ch.sampler]
-        out = acc(s.output)
-        if s.interpolation == "CUBICSPLINE":
+    anim = doc.json["animations"][animation]
+    for ch in anim["channels"]:
+        s = anim["samplers"][ch["sampler"]]
+        out = accessor_values(doc, s["output"])
+        if s.get("interpolation") == "CUBICSPLINE":
             out = out[1::3]
-        trs[ch.target.node][0 if ch.target.path == "translation" else 1] = out[key].astype(float)
-    parent = {c: i for i, n in enumerate(doc.nodes) for c in (n.children or [])}
+        trs[ch["target"]["node"]][0 if ch["target"]["path"] == "translation" else 1] = out[key]
+    parent = {c: i for i, n in enumerate(nodes) for c in n.get("children", [])}
     result = {}
-    for i, n in enumerate(doc.nodes):
+    for i, n in enumerate(nodes):
         m, j = np.eye(4), i
         while j is not None:
             t, q, s = trs[j]
@@ -317,5 +259,5 @@ def world_positions(doc: gl.GLTF2, animation: int, key: int) -> dict[str, np.nda
             local[:3, 3] = t
             m = local @ m
             j = parent.get(j)
-        result[n.name] = m[:3, 3]
+        result[n["name"]] = m[:3, 3]
     return result

@@ -21,6 +21,7 @@ from converter.avatar.png import encode_png
 from converter.avatar.skin_weights import dense_weights, top_influences
 from converter.avatar.source import anny_wheel
 from converter.avatar.targets import read_target
+from converter.gltf import read_glb
 
 
 @pytest.fixture(scope="module")
@@ -36,12 +37,9 @@ def wheel():
 
 def _glb_chunks(data: bytes) -> tuple[dict, bytes]:
     """The JSON and BIN chunks of a GLB."""
-    length, kind = struct.unpack_from("<I4s", data, 12)
-    assert kind == b"JSON"
-    doc = json.loads(data[20:20 + length])
-    bin_length, bin_kind = struct.unpack_from("<I4s", data, 20 + length)
-    assert bin_kind == b"BIN\0"
-    return doc, data[28 + length: 28 + length + bin_length]
+    doc = read_glb(data)
+    assert len(doc.buffers) == 1
+    return doc.json, doc.buffers[0]
 
 
 def _close(x, y) -> bool:

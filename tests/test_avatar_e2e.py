@@ -9,11 +9,11 @@ from __future__ import annotations
 import base64
 
 import numpy as np
-import pygltflib as gl
 import pytest
 
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.avatar.poses import fist
+from converter.gltf import read_accessor, read_gltf
 
 pytestmark = pytest.mark.e2e
 
@@ -63,11 +63,10 @@ def share_near(mask: np.ndarray, centre: np.ndarray, radius: float) -> float:
 
 def eye_centres() -> tuple[np.ndarray, np.ndarray]:
     """World centres of the signer's left (+X) and right eyeballs, from the GLB's eyes primitive."""
-    gltf = gl.GLTF2.load(str(avatar_path()))
-    eyes = next(p for p in gltf.meshes[0].primitives if gltf.materials[p.material].name == "eyes")
-    acc = gltf.accessors[eyes.attributes.POSITION]
-    view = gltf.bufferViews[acc.bufferView]
-    pos = np.frombuffer(gltf.binary_blob(), np.float32, acc.count * 3, view.byteOffset).reshape(-1, 3)
+    gltf = read_gltf(avatar_path())
+    js = gltf.json
+    eyes = next(p for p in js["meshes"][0]["primitives"] if js["materials"][p["material"]]["name"] == "eyes")
+    pos = read_accessor(gltf, eyes["attributes"]["POSITION"])
     return pos[pos[:, 0] > 0].mean(axis=0), pos[pos[:, 0] < 0].mean(axis=0)
 
 

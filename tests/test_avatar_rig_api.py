@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 
+from converter.gltf import pack
 from converter.importers.gltf_clips import clips_from_gltf
 from server import close_app, create_app
 from tests.gltf_build import build_humanoid, glb_bytes, mixamo_name
@@ -26,7 +27,7 @@ def client(tmp_path_factory):
 
 def _rig_json(doc) -> bytes:
     """What the page sends: the avatar's glTF JSON without buffers."""
-    data = json.loads(doc.to_json())
+    data, _ = pack(doc)
     data.pop("buffers", None)
     return json.dumps(data).encode()
 
@@ -100,6 +101,10 @@ def test_sign_preview_on_a_users_avatar(client, tmp_path):
         {"name": "a", "children": [1]}, {"name": "b", "children": [2]}, {"name": "c"}]}).encode(),
      "not recognised"),
     (json.dumps({"asset": {"version": "2.0"}, "nodes": [{"name": "a", "children": [7]}]}).encode(), "bad"),
+    (json.dumps({"asset": {"version": "2.0"}, "nodes": [{"name": "a"}, 3]}).encode(),
+     "not a list of objects"),
+    (json.dumps({"asset": {"version": "2.0"}, "nodes": [{"name": "a", "translation": [1, "x"]}]}).encode(),
+     "transform is not numbers"),
 ])
 def test_bad_avatar_rig_is_a_400_naming_the_field(client, rig, message):
     resp = _post(client, rig)

@@ -1,8 +1,9 @@
-"""glTF/GLB and VRM Animation clips as dictionary sources (pygltflib): a Mixamo-named GLB (scaled
+"""glTF/GLB and VRM Animation clips as dictionary sources: a Mixamo-named GLB (scaled
 armature, arbitrary rests) and a .vrma (roles from its humanoid extension) import and play."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 
 from converter.dictionary import load_dictionary
+from converter.gltf import gltf_text, pack, read_gltf
 from converter.importers import find_importer, import_gltf
 from converter.importers.gltf_clips import clips_from_gltf
 from converter.importers.gltf_nodes import GltfError
@@ -44,9 +46,7 @@ def test_clip_joints_match_the_files_own_node_transforms(tmp_path, kind):
     sk = clip.motion.skeleton
     assert sk.roles["rightHand"] in (mixamo_name("rightHand"), vroid_name("rightHand"))
     assert sk.name == ("mixamo" if kind == "mixamo" else "VRMC_vrm_animation")
-    import pygltflib as gl
-
-    doc = gl.GLTF2().load_binary(str(f))
+    doc = read_gltf(f)
     _, p = clip.motion.world()
     for key in range(clip.motion.frames):
         want = world_positions(doc, 0, key)
@@ -99,6 +99,20 @@ def test_not_a_gltf_is_a_clear_error(tmp_path):
         clips_from_gltf(f)
 
 
+@pytest.mark.parametrize(("spoil", "message"), [
+    (lambda a: a["channels"][0].update(sampler=99), "a channel names sampler 99, which does not exist"),
+    (lambda a: a["samplers"][0].update(output=999), "accessor 999 does not exist"),
+    (lambda a: a.update(channels=[1, 2]), "its channels are not a list of objects"),
+])
+def test_a_broken_animation_is_a_clear_error(tmp_path, spoil, message):
+    doc = build_humanoid(mixamo_name, animations={"a": {"frames": 4, "seed": 9}})
+    spoil(doc.json["animations"][0])
+    f = tmp_path / "BAD.glb"
+    f.write_bytes(glb_bytes(doc))
+    with pytest.raises(GltfError, match=r"BAD\.glb, animation a: " + message):
+        clips_from_gltf(f)
+
+
 def test_a_folder_mixing_kinds_is_refused(tmp_path):
     from converter.dictionary.store import DictionaryError
 
@@ -108,13 +122,15 @@ def test_a_folder_mixing_kinds_is_refused(tmp_path):
         find_importer(tmp_path)
 
 
-def test_text_gltf_with_a_bin_file_or_data_uri(tmp_path, monkeypatch):
-    import pygltflib as gl
-
-    monkeypatch.chdir(tmp_path)  # pygltflib writes the .bin beside the working directory's file
-    for name, fmt in (("SEP.gltf", gl.BufferFormat.BINFILE), ("URI.gltf", gl.BufferFormat.DATAURI)):
+def test_text_gltf_with_a_bin_file_or_data_uri(tmp_path):
+    for name in ("SEP.gltf", "URI.gltf"):
         doc = build_humanoid(mixamo_name, animations={"a": {"frames": 4, "seed": 9}})
-        doc.convert_buffers(fmt)
-        doc.save_json(name)
+        if name == "SEP.gltf":  # the buffer in a .bin file beside it
+            js, blob = pack(doc)
+            js["buffers"][0]["uri"] = "SEP.bin"
+            (tmp_path / "SEP.bin").write_bytes(blob)
+            (tmp_path / name).write_text(json.dumps(js))
+        else:
+            (tmp_path / name).write_bytes(gltf_text(doc))
         (clip,) = clips_from_gltf(tmp_path / name)
         assert clip.name == name[:-5] and clip.motion.frames == 4

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pygltflib as gl
-
+from ..gltf import read_gltf
 from ..skeleton import Skeleton
 from . import load_avatar_skeleton
 
@@ -15,34 +14,35 @@ def avatar_info(path: str | Path, skeleton: Skeleton | None = None) -> dict:
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"{p}: no such avatar file (build it with `mms-player avatar build`)")
-    try:
-        gltf = gl.GLTF2.load(str(p))
-    except Exception as exc:  # pygltflib raises assorted errors on non-glTF input
-        raise ValueError(f"{p}: not a glTF/GLB file ({exc})") from None
-    if gltf is None or not gltf.skins:
+    js = read_gltf(p).json  # a GltfError (a ValueError) names the file when it is not glTF
+    if not js.get("skins"):
         raise ValueError(f"{p}: no skin: not a rigged avatar")
     role_of = (skeleton or load_avatar_skeleton()).role_of
-    joint_names = [gltf.nodes[j].name for j in gltf.skins[0].joints]
-    body = next((n for n in gltf.nodes if n.name == "Body" and n.mesh is not None), None)
-    morphs: list[str] = []
-    if body is not None:
-        extras = gltf.meshes[body.mesh].extras or {}
-        morphs = list(extras.get("targetNames", []))
-    vertices = triangles = 0
-    for mesh in gltf.meshes:
-        for prim in mesh.primitives:
-            vertices += gltf.accessors[prim.attributes.POSITION].count
-            triangles += gltf.accessors[prim.indices].count // 3
+    nodes, meshes, accessors = js.get("nodes", []), js.get("meshes", []), js["accessors"]
+    try:
+        joint_names = [nodes[j].get("name") for j in js["skins"][0].get("joints", [])]
+        body = next((n for n in nodes if n.get("name") == "Body" and n.get("mesh") is not None), None)
+        morphs: list[str] = []
+        if body is not None:
+            morphs = list((meshes[body["mesh"]].get("extras") or {}).get("targetNames", []))
+        vertices = triangles = 0
+        for mesh in meshes:
+            for prim in mesh.get("primitives", []):
+                vertices += accessors[prim["attributes"]["POSITION"]]["count"]
+                triangles += accessors[prim["indices"]]["count"] // 3
+    except (IndexError, KeyError, TypeError) as exc:
+        raise ValueError(f"{p}: its meshes or skin cannot be read ({type(exc).__name__}: {exc})") from None
+    asset = js.get("asset", {})
     return {
         "path": str(p.resolve()),
         "size_bytes": p.stat().st_size,
         "joints": [{"name": n, "role": role_of.get(n)} for n in joint_names],
-        "morph_node": body.name if body is not None else None,
+        "morph_node": body["name"] if body is not None else None,
         "morph_targets": morphs,
-        "meshes": [m.name for m in gltf.meshes],
-        "materials": [m.name for m in gltf.materials],
+        "meshes": [m.get("name") for m in meshes],
+        "materials": [m.get("name") for m in js.get("materials", [])],
         "vertices": vertices,
         "triangles": triangles,
-        "copyright": gltf.asset.copyright,
-        "credits": gltf.asset.extras or {},
+        "copyright": asset.get("copyright"),
+        "credits": asset.get("extras") or {},
     }

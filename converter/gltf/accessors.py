@@ -83,5 +83,6 @@ def accessor_values(doc: Document, ref: int | Accessor, where: str = "glTF") -> 
     `ref` is a file accessor's index or an accessor added in memory."""
     if isinstance(ref, Accessor):
         return ref.values()
+    stored = read_accessor(doc, ref, where)  # checks that the accessor exists
     acc = doc.json["accessors"][ref]
-    return as_float(read_accessor(doc, ref, where), acc["componentType"], bool(acc.get("normalized")))
+    return as_float(stored, acc["componentType"], bool(acc.get("normalized")))

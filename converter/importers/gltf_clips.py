@@ -1,4 +1,4 @@
-"""glTF / GLB / VRM Animation (.vrma) files as sign clips, read with pygltflib.
+"""glTF / GLB / VRM Animation (.vrma) files as sign clips, read with converter/gltf.
 
 One clip per animation of a file (a file with one animation is one clip named after the file; with
 several, each is named by its animation's name). Channels are sampled at a fixed rate (60 fps unless
@@ -10,23 +10,19 @@ becomes the motion's root translation; other translations and all scales are not
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pygltflib as gl
 
 from ..face import ARKIT_BLENDSHAPES
+from ..gltf import Document, accessor_values, read_gltf
 from ..motion import Motion
 from ..quat import quat_rotate, slerp
 from ..rigs import RigProfile
 from .gltf_nodes import GltfError, GltfSkeleton, gltf_skeleton
 
 SUFFIXES = (".glb", ".gltf", ".vrma")
-_DTYPES = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32, 5126: np.float32}
-_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
-_NORM = {5120: 127.0, 5121: 255.0, 5122: 32767.0, 5123: 65535.0}
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,60 +31,6 @@ class GltfClip:
     source: Path
     motion: Motion
     warnings: tuple[str, ...] = ()
-
-
-def load_gltf(path: Path) -> gl.GLTF2:
-    """A parsed glTF with its buffers in memory (GLB chunk, data URIs or .bin files beside it)."""
-    try:  # by content, not suffix: .vrma files are GLB
-        with open(path, "rb") as f:
-            binary = f.read(4) == b"glTF"
-        gltf = gl.GLTF2().load_binary(str(path)) if binary else gl.GLTF2().load_json(str(path))
-    except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds on bad input
-        raise GltfError(f"{path}: not a readable glTF/GLB file ({type(e).__name__}: {e})") from None
-    if gltf is None or gltf.asset is None:
-        raise GltfError(f"{path}: not a glTF/GLB file")
-    if not str(gltf.asset.version or "").startswith("2"):
-        raise GltfError(f"{path}: glTF version {gltf.asset.version!r}; only glTF 2.0 is read")
-    try:
-        with warnings.catch_warnings():  # pygltflib warns that a .bin beside the file is now "orphaned"
-            warnings.simplefilter("ignore")
-            gltf.convert_buffers(gl.BufferFormat.BINARYBLOB)
-    except Exception as e:  # noqa: BLE001
-        raise GltfError(f"{path}: cannot read its buffers ({e})") from None
-    return gltf
-
-
-def read_accessor(gltf: gl.GLTF2, index: int, where: str) -> np.ndarray:
-    """An accessor as float64 (count, width), normalised integers scaled, strides and sparse applied."""
-    try:
-        acc = gltf.accessors[index]
-    except (IndexError, TypeError):
-        raise GltfError(f"{where}: accessor {index} does not exist") from None
-    width, dtype = _WIDTH[acc.type], np.dtype(_DTYPES[acc.componentType])
-    out = np.zeros((acc.count, width))
-    blob = gltf.binary_blob() or b""
-    if acc.bufferView is not None:
-        view = gltf.bufferViews[acc.bufferView]
-        start = (view.byteOffset or 0) + (acc.byteOffset or 0)
-        stride = view.byteStride or width * dtype.itemsize
-        need = start + stride * (acc.count - 1) + width * dtype.itemsize if acc.count else start
-        if need > len(blob):
-            raise GltfError(f"{where}: accessor {index} reaches past the end of its buffer")
-        raw = np.lib.stride_tricks.as_strided(
-            np.frombuffer(blob, dtype=np.uint8, count=need - start, offset=start),
-            shape=(acc.count, width * dtype.itemsize), strides=(stride, 1))
-        out = np.ascontiguousarray(raw).view(dtype).reshape(acc.count, width).astype(np.float64)
-    if acc.sparse is not None and acc.sparse.count:
-        sp = acc.sparse
-        iview, vview = gltf.bufferViews[sp.indices.bufferView], gltf.bufferViews[sp.values.bufferView]
-        idx = np.frombuffer(blob, _DTYPES[sp.indices.componentType], sp.count,
-                            (iview.byteOffset or 0) + (sp.indices.byteOffset or 0))
-        vals = np.frombuffer(blob, dtype, sp.count * width,
-                             (vview.byteOffset or 0) + (sp.values.byteOffset or 0))
-        out[idx.astype(np.int64)] = vals.reshape(sp.count, width)
-    if acc.normalized and acc.componentType in _NORM:
-        out = np.maximum(out / _NORM[acc.componentType], -1.0)
-    return out
 
 
 def _sample(times: np.ndarray, values: np.ndarray, mode: str, at: np.ndarray, rotation: bool) -> np.ndarray:
@@ -119,36 +61,55 @@ def clips_from_gltf(path: Path, fps: float = 60.0, profile: RigProfile | None = 
     """Every animation of the file as a clip on the file's skeleton. GltfError naming the file when it
     has no animation, or one that cannot be read."""
     path = Path(path)
-    gltf = load_gltf(path)
-    anims = gltf.animations or []
+    doc = read_gltf(path)
+    anims = doc.json.get("animations", [])
     if not anims:
         raise GltfError(f"{path}: the glTF has no animations (nothing to import as a clip)")
-    targets = {ch.target.node for a in anims for ch in a.channels or []
-               if ch.target and ch.target.node is not None and ch.target.path in ("rotation", "translation")}
-    gs = gltf_skeleton(gltf, str(path), targets, profile)
+    for k, anim in enumerate(anims):
+        _check_animation(anim, f"{path}, animation {anim.get('name') or k}")
+    moved = {t.get("node") for a in anims for t in _targets(a)
+             if t.get("path") in ("rotation", "translation")}
+    gs = gltf_skeleton(doc, str(path), {n for n in moved if isinstance(n, int)}, profile)
     out = []
     for k, anim in enumerate(anims):
-        name = path.stem if len(anims) == 1 else (anim.name or f"{path.stem}-{k + 1}")
-        where = f"{path}, animation {anim.name or k}"
-        out.append(GltfClip(name, path, *_motion(gltf, anim, gs, fps, where)))
+        name = path.stem if len(anims) == 1 else (anim.get("name") or f"{path.stem}-{k + 1}")
+        where = f"{path}, animation {anim.get('name') or k}"
+        out.append(GltfClip(name, path, *_motion(doc, anim, gs, fps, where)))
     return out
 
 
-def _motion(gltf: gl.GLTF2, anim: gl.Animation, gs: GltfSkeleton, fps: float,
+def _targets(anim: dict) -> list[dict]:
+    return [ch.get("target") or {} for ch in anim.get("channels") or []]
+
+
+def _check_animation(anim: dict, where: str) -> None:
+    for key in ("channels", "samplers"):
+        items = anim.get(key) or []
+        if not isinstance(items, list) or not all(isinstance(x, dict) for x in items):
+            raise GltfError(f"{where}: its {key} are not a list of objects")
+    if not all(isinstance(t, dict) for t in _targets(anim)):
+        raise GltfError(f"{where}: a channel's target is not an object")
+
+
+def _motion(doc: Document, anim: dict, gs: GltfSkeleton, fps: float,
             where: str) -> tuple[Motion, tuple[str, ...]]:
     sk = gs.skeleton
     joint_of = gs.joint_of_node()
     channels = []
-    for ch in anim.channels or []:
-        if ch.target is None or ch.target.node is None or ch.target.path not in ("rotation", "translation"):
+    samplers = anim.get("samplers") or []
+    for ch, target in zip(anim.get("channels") or [], _targets(anim), strict=True):
+        if target.get("node") is None or target.get("path") not in ("rotation", "translation"):
             continue  # weights, scale, pointer extensions: not part of a skeleton's motion
-        sampler = anim.samplers[ch.sampler]
-        times = read_accessor(gltf, sampler.input, where)[:, 0]
+        k = ch.get("sampler")
+        if not isinstance(k, int) or not 0 <= k < len(samplers):
+            raise GltfError(f"{where}: a channel names sampler {k!r}, which does not exist")
+        sampler = samplers[k]
+        times = accessor_values(doc, sampler.get("input"), where)[:, 0]
         if len(times) and np.any(np.diff(times) < 0):
             raise GltfError(f"{where}: key times of a channel are not increasing")
-        values = read_accessor(gltf, sampler.output, where)
-        channels.append((joint_of.get(ch.target.node), ch.target.path, times, values,
-                         sampler.interpolation or "LINEAR"))
+        values = accessor_values(doc, sampler.get("output"), where)
+        channels.append((joint_of.get(target["node"]), target["path"], times, values,
+                         sampler.get("interpolation") or "LINEAR"))
     channels = [c for c in channels if c[0] is not None and len(c[2])]
     if not channels:
         raise GltfError(f"{where}: the animation moves no joint (no rotation or translation channels)")

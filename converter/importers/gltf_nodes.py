@@ -1,7 +1,8 @@
 """A glTF document's skeleton: the joint nodes as one of our Skeletons, with the roles the file declares.
 
 Used for glTF/GLB/VRMA clips (converter/importers/gltf_clips.py) and for a user's avatar (the server
-retargets the animation onto it). Read with pygltflib.
+retargets the animation onto it). The document comes from converter/gltf (read_gltf, or the JSON the
+page sends).
 
 Which nodes: every skin joint, every node a VRM humanoid names, every node an animation moves, and
 their ancestors up to the scene root, so joint 0 is a scene root whose transform is its world
@@ -20,19 +21,15 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import pygltflib as gl
 from scipy.spatial.transform import Rotation
 
+from ..gltf import Document, GltfError
 from ..rigs import RigProfile, detect_profile
 from ..roles import ROLES
 from ..skeleton import Skeleton
 
 # VRM 0.x thumbs: proximal/intermediate/distal = 1.0's metacarpal/proximal/distal
 _VRM0_THUMB = {"ThumbProximal": "ThumbMetacarpal", "ThumbIntermediate": "ThumbProximal"}
-
-
-class GltfError(ValueError):
-    """A glTF file or document that cannot be used (the message names it)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,25 +44,26 @@ class GltfSkeleton:
         return {n: j for j, n in enumerate(self.nodes)}
 
 
-def node_trs(node: gl.Node) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(translation, rotation xyzw, scale) of a node, from its TRS or its matrix."""
-    if node.matrix is not None and len(node.matrix) == 16 and not np.allclose(node.matrix, np.eye(4).ravel()):
-        m = np.array(node.matrix, float).reshape(4, 4).T  # glTF matrices are column-major
+def node_trs(node: Mapping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(translation, rotation xyzw, scale) of a node (its JSON), from its TRS or its matrix."""
+    matrix = node.get("matrix")
+    if matrix is not None and len(matrix) == 16 and not np.allclose(matrix, np.eye(4).ravel()):
+        m = np.array(matrix, float).reshape(4, 4).T  # glTF matrices are column-major
         s = np.linalg.norm(m[:3, :3], axis=0)
         r = m[:3, :3] / np.where(s > 0, s, 1)
         if np.linalg.det(r) < 0:
             s[0], r[:, 0] = -s[0], -r[:, 0]
         return m[:3, 3].copy(), Rotation.from_matrix(r).as_quat(), s
-    t = np.array(node.translation if node.translation is not None else [0, 0, 0], float)
-    q = np.array(node.rotation if node.rotation is not None else [0, 0, 0, 1], float)
-    s = np.array(node.scale if node.scale is not None else [1, 1, 1], float)
+    t = np.array(node.get("translation", [0, 0, 0]), float).reshape(3)
+    q = np.array(node.get("rotation", [0, 0, 0, 1]), float).reshape(4)
+    s = np.array(node.get("scale", [1, 1, 1]), float).reshape(3)
     n = np.linalg.norm(q)
     return t, (q / n if n > 0 else np.array([0, 0, 0, 1.0])), s
 
 
-def declared_roles(gltf: gl.GLTF2) -> tuple[dict[str, int], str]:
+def declared_roles(js: Mapping) -> tuple[dict[str, int], str]:
     """role -> node index from a VRM 1.0, VRM Animation or VRM 0.x humanoid; ({}, "") without one."""
-    ext = gltf.extensions or {}
+    ext = js.get("extensions") or {}
     for key in ("VRMC_vrm", "VRMC_vrm_animation"):
         bones = ((ext.get(key) or {}).get("humanoid") or {}).get("humanBones")
         if isinstance(bones, Mapping):
@@ -88,32 +86,37 @@ def declared_roles(gltf: gl.GLTF2) -> tuple[dict[str, int], str]:
     return {}, ""
 
 
-def _parents(gltf: gl.GLTF2, where: str) -> list[int]:
-    parent = [-1] * len(gltf.nodes)
-    for i, node in enumerate(gltf.nodes):
-        for c in node.children or []:
-            if not 0 <= c < len(gltf.nodes) or parent[c] != -1 or c == i:
+def _parents(nodes: list[dict], where: str) -> list[int]:
+    parent = [-1] * len(nodes)
+    for i, node in enumerate(nodes):
+        children = node.get("children") or []
+        if not isinstance(children, list):
+            raise GltfError(f"{where}: node {i}'s children are not a list")
+        for c in children:
+            if not isinstance(c, int) or not 0 <= c < len(nodes) or parent[c] != -1 or c == i:
                 raise GltfError(f"{where}: node {i} has a bad or shared child {c}")
             parent[c] = i
     return parent
 
 
-def _node_name(gltf: gl.GLTF2, i: int) -> str:
-    return gltf.nodes[i].name or f"node{i}"
+def _node_name(nodes: list[dict], i: int) -> str:
+    return str(nodes[i].get("name") or f"node{i}")
 
 
-def gltf_skeleton(gltf: gl.GLTF2, where: str, extra_nodes: set[int] | frozenset[int] = frozenset(),
+def gltf_skeleton(doc: Document, where: str, extra_nodes: set[int] | frozenset[int] = frozenset(),
                   profile: RigProfile | None = None) -> GltfSkeleton:
-    """The skeleton of a parsed glTF (see the module docstring). `extra_nodes`: nodes that must be joints
-    (e.g. the targets of the animation channels being read)."""
-    if not gltf.nodes:
+    """The skeleton of a glTF document (see the module docstring). `extra_nodes`: nodes that must be
+    joints (e.g. the targets of the animation channels being read)."""
+    nodes = doc.json.get("nodes") or []
+    if not nodes:
         raise GltfError(f"{where}: the glTF has no nodes (no skeleton)")
-    parent = _parents(gltf, where)
-    declared, source = declared_roles(gltf)
-    wanted = {j for s in gltf.skins or [] for j in s.joints or []} | set(declared.values()) | set(extra_nodes)
-    wanted = {n for n in wanted if 0 <= n < len(gltf.nodes)}
+    parent = _parents(nodes, where)
+    declared, source = declared_roles(doc.json)
+    skin_joints = {j for s in doc.json.get("skins", []) for j in s.get("joints") or []}
+    wanted = skin_joints | set(declared.values()) | set(extra_nodes)
+    wanted = {n for n in wanted if isinstance(n, int) and 0 <= n < len(nodes)}
     if not wanted:  # no skin, no humanoid: every node without a mesh or camera
-        wanted = {i for i, n in enumerate(gltf.nodes) if n.mesh is None and n.camera is None}
+        wanted = {i for i, n in enumerate(nodes) if n.get("mesh") is None and n.get("camera") is None}
     keep = set()
     for n in wanted:
         while n >= 0 and n not in keep:
@@ -121,7 +124,7 @@ def gltf_skeleton(gltf: gl.GLTF2, where: str, extra_nodes: set[int] | frozenset[
             n = parent[n]
     roots = sorted(n for n in keep if parent[n] < 0)
     if len(roots) != 1:
-        names = ", ".join(_node_name(gltf, r) for r in roots)
+        names = ", ".join(_node_name(nodes, r) for r in roots)
         raise GltfError(f"{where}: the joints hang under {len(roots)} scene roots ({names}); one skeleton "
                         "root is needed")
     order: list[int] = []
@@ -129,7 +132,7 @@ def gltf_skeleton(gltf: gl.GLTF2, where: str, extra_nodes: set[int] | frozenset[
     while stack:  # depth first, parents before children
         n = stack.pop()
         order.append(n)
-        stack.extend(reversed([c for c in gltf.nodes[n].children or [] if c in keep]))
+        stack.extend(reversed([c for c in nodes[n].get("children") or [] if c in keep]))
     index = {n: j for j, n in enumerate(order)}
     J = len(order)
     offsets, rests, parent_scale = np.zeros((J, 3)), np.zeros((J, 4)), np.ones(J)
@@ -138,16 +141,19 @@ def gltf_skeleton(gltf: gl.GLTF2, where: str, extra_nodes: set[int] | frozenset[
     names = []
     seen: dict[str, int] = {}
     for j, n in enumerate(order):
-        t, q, s = node_trs(gltf.nodes[n])
+        try:
+            t, q, s = node_trs(nodes[n])
+        except (TypeError, ValueError):
+            raise GltfError(f"{where}: node {n}'s transform is not numbers of the right count") from None
         if np.ptp(s) > 1e-4 * max(np.abs(s).max(), 1e-9):
-            warnings.append(f"{where}: node {_node_name(gltf, n)!r} has a non-uniform scale {s.tolist()}; "
+            warnings.append(f"{where}: node {_node_name(nodes, n)!r} has a non-uniform scale {s.tolist()}; "
                             "its mean is used")
         p = index[parent[n]] if j else -1
         parent_scale[j] = world_scale[p] if j else 1.0
         offsets[j] = t * parent_scale[j]
         rests[j] = q
         world_scale[j] = parent_scale[j] * float(np.mean(s))
-        name = _node_name(gltf, n)
+        name = _node_name(nodes, n)
         if name in seen:  # three.js binds by name too: a duplicate cannot be told apart
             warnings.append(f"{where}: two nodes are named {name!r}; the second is called {name}#{n}")
             name = f"{name}#{n}"
