@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import zipfile
-from pathlib import Path
 
 from ..skeleton import Skeleton
 from . import skeleton_path
@@ -19,10 +18,3 @@ def build_avatar(wheel: zipfile.ZipFile | None = None, skeleton: Skeleton | None
         with open_anny() as z:
             return write_avatar_glb(build_model(z, skel))
     return write_avatar_glb(build_model(wheel, skel))
-
-
-def build_avatar_file(path: str | Path) -> Path:
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_bytes(build_avatar())
-    return out

@@ -73,7 +73,3 @@ def skeleton_from_mpfb_rig(rig: Mapping, name: str = "mpfb-game-engine") -> tupl
     )
     return skel, shift
 
-
-def tails_from_mpfb_rig(rig: Mapping, skeleton: Skeleton, shift: np.ndarray) -> np.ndarray:
-    """(J, 3) world rest positions of each bone's tail (for leaf-bone lengths and drawing)."""
-    return blender_to_gltf(np.array([rig[n]["tail"]["default_position"] for n in skeleton.names])) + shift

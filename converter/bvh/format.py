@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..skeleton import Skeleton
 
@@ -99,10 +98,6 @@ class BvhFormat:
     @property
     def axis_matrix(self) -> np.ndarray:
         return axis_matrix(self.up, self.left)
-
-    @property
-    def axis_rotation(self) -> Rotation:
-        return Rotation.from_matrix(self.axis_matrix)
 
     @property
     def joint_count(self) -> int:
