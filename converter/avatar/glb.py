@@ -72,7 +72,8 @@ def _primitive(doc: Document, part: Part, material: int) -> dict:
     return prim
 
 
-def write_avatar_glb(model: AvatarModel) -> bytes:
+def avatar_document(model: AvatarModel) -> Document:
+    """The avatar as a glTF document (see the module docstring)."""
     skel = model.skeleton
     doc = Document({
         "asset": {"version": "2.0", "generator": "mms-player avatar build", "copyright": COPYRIGHT,
@@ -108,4 +109,8 @@ def write_avatar_glb(model: AvatarModel) -> bytes:
         scene_nodes.append(len(nodes) - 1)
     doc.json["scenes"].append({"name": "avatar", "nodes": scene_nodes})
     sparse_morph_targets(doc, SPARSE_RATIO)
-    return glb(doc)
+    return doc
+
+
+def write_avatar_glb(model: AvatarModel) -> bytes:
+    return glb(avatar_document(model))

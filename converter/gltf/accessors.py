@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import meshopt
 from .document import Accessor, Document, GltfError, as_float
 from .spec import COMPONENT_DTYPES, TYPE_WIDTHS
 
@@ -17,6 +18,9 @@ def _get(items: list, index: object, what: str, where: str) -> dict:
 
 def _view_bytes(doc: Document, view_index: object, where: str) -> tuple[bytes, dict]:
     view = _get(doc.json["bufferViews"], view_index, "bufferView", where)
+    compressed = (view.get("extensions") or {}).get(meshopt.EXTENSION)
+    if compressed is not None:
+        return _meshopt_view(doc, view_index, view, compressed, where), view
     buffer = view.get("buffer", 0)
     if not isinstance(buffer, int) or not 0 <= buffer < len(doc.buffers):
         raise GltfError(f"{where}: bufferView {view_index} names buffer {buffer}, which has no data")
@@ -25,6 +29,29 @@ def _view_bytes(doc: Document, view_index: object, where: str) -> tuple[bytes, d
     if start + length > len(data):
         raise GltfError(f"{where}: bufferView {view_index} reaches past the end of its buffer")
     return data[start:start + length], view
+
+
+def _meshopt_view(doc: Document, index: object, view: dict, ext: dict, where: str) -> bytes:
+    what = f"{where}: bufferView {index} ({meshopt.EXTENSION})"
+    buffer = ext.get("buffer")
+    if not isinstance(buffer, int) or not 0 <= buffer < len(doc.buffers):
+        raise GltfError(f"{what} names buffer {buffer}, which has no data")
+    start, length = ext.get("byteOffset", 0), ext.get("byteLength", 0)
+    stream = doc.buffers[buffer][start:start + length]
+    mode, count, stride = ext.get("mode"), ext.get("count", 0), ext.get("byteStride", 0)
+    if ext.get("filter", "NONE") != "NONE" or mode not in ("ATTRIBUTES", "INDICES"):
+        raise GltfError(f"{what}: mode {mode} with filter {ext.get('filter', 'NONE')} is not supported "
+                        "(ATTRIBUTES and INDICES without a filter are)")
+    if len(stream) != length or stride * count != view.get("byteLength"):
+        raise GltfError(f"{what}: its sizes do not fit its buffers")
+    try:
+        if mode == "ATTRIBUTES":
+            return meshopt.decode_attributes(stream, count, stride).tobytes()
+        if stride not in (2, 4):
+            raise meshopt.MeshoptError(f"INDICES with byteStride {stride}")
+        return meshopt.decode_indices(stream, count).astype(np.uint16 if stride == 2 else np.uint32).tobytes()
+    except meshopt.MeshoptError as e:
+        raise GltfError(f"{what} cannot be decoded: {e}") from None
 
 
 def _element(acc: dict, index: int, where: str) -> tuple[int, np.dtype, int]:

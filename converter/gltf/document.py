@@ -12,6 +12,7 @@ or drop them freely without renumbering anything.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -43,6 +44,27 @@ def as_float(stored: np.ndarray, component_type: int, normalized: bool) -> np.nd
     return out
 
 
+def fallback_extension(buffer: dict) -> str | None:
+    """The extension a data-less fallback buffer belongs to ({"extensions": {X: {"fallback": true}}})."""
+    for name, ext in (buffer.get("extensions") or {}).items():
+        if isinstance(ext, dict) and ext.get("fallback") is True and "uri" not in buffer:
+            return name
+    return None
+
+
+class ViewCodec(Protocol):
+    """Compresses the bufferViews of an accessor into a bufferView extension (converter/gltf/write.py
+    stores the result; e.g. converter/gltf/passes/meshopt.py)."""
+
+    extension: str
+
+    def encode(self, elements: np.ndarray, indices: bool) -> tuple[bytes, dict] | None:
+        """(count, element size) uint8 elements of one view (`indices`: an index buffer or sparse
+        indices) -> the compressed bytes and the extension's fields besides buffer, byteOffset and
+        byteLength; None to store the view as it is."""
+        ...
+
+
 @dataclass(eq=False)
 class Accessor:
     """A typed array added to a document. `array` (count, width) keeps the precision it was computed in
@@ -55,6 +77,7 @@ class Accessor:
     bounds: bool = False  # write min/max (glTF needs them on POSITION and animation inputs)
     target: int | None = None  # its bufferView's target (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER)
     sparse: bool = False  # store only the non-zero rows (converter/gltf/passes/sparse.py decides)
+    codec: ViewCodec | None = None  # compress its views (converter/gltf/passes/meshopt.py)
 
     @property
     def count(self) -> int:

@@ -13,7 +13,7 @@ import struct
 from pathlib import Path
 from urllib.parse import unquote
 
-from .document import Document, GltfError
+from .document import Document, GltfError, fallback_extension
 from .spec import BIN_CHUNK, GLB_MAGIC, JSON_CHUNK
 
 # Top-level properties that are arrays of objects (glTF 2.0 schema).
@@ -71,6 +71,8 @@ def _glb_chunks(data: bytes, where: str) -> tuple[dict, bytes | None]:
 
 def _buffer(buf: dict, k: int, blob: bytes | None, folder: Path | None, where: str) -> bytes:
     uri = buf.get("uri")
+    if uri is None and (k != 0 or blob is None) and fallback_extension(buf):
+        return b""  # a compression extension's placeholder: its views decode from another buffer
     if uri is None:
         if k != 0 or blob is None:
             raise GltfError(f"{where}: buffer {k} has no uri and there is no GLB binary chunk for it")

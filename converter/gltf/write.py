@@ -6,6 +6,11 @@ memory in `Document.added` order, each bufferView 4-byte aligned: one view per d
 an accessor without a bufferView as zeros), one per image. The JSON keeps the document's key order;
 keys the writer adds ("buffers", "images") go last; empty top-level lists are left out (glTF forbids
 them).
+
+An accessor with a `codec` (a `ViewCodec`, e.g. EXT_meshopt_compression) has its views compressed:
+the compressed bytes go into buffer 0 and the view's extension points at them, while the view itself
+lies in a fallback buffer that holds no data (the extension is then required), as the extension
+defines. Fallback buffers a read file already has are kept (and extended).
 """
 
 from __future__ import annotations
@@ -16,28 +21,63 @@ import struct
 
 import numpy as np
 
-from .document import Accessor, Document, GltfError, Image
-from .spec import BIN_CHUNK, GLB_MAGIC, JSON_CHUNK, UNSIGNED_INT, UNSIGNED_SHORT
+from .document import Accessor, Document, GltfError, Image, ViewCodec, fallback_extension
+from .spec import BIN_CHUNK, ELEMENT_ARRAY_BUFFER, GLB_MAGIC, JSON_CHUNK, UNSIGNED_INT, UNSIGNED_SHORT
 
 
 class _Buffer:
-    """The one output buffer: appends aligned bufferViews to a view list."""
+    """Buffer 0 of the output (appends aligned bufferViews) and the fallback buffers after it."""
 
-    def __init__(self, base: bytes, views: list[dict]) -> None:
+    def __init__(self, base: bytes, views: list[dict], buffers: list[dict]) -> None:
         self.parts = [base] if base else []
         self.size = len(base)
         self.views = views
+        self.buffers = [dict(b) for b in buffers]  # the JSON of buffers 1.. (fallbacks)
+        self.extensions: list[str] = []  # extensions the added views use
 
-    def view(self, data: bytes, target: int | None = None) -> int:
+    def _append(self, data: bytes) -> int:
         pad = (-self.size) % 4
         if pad:
             self.parts.append(b"\0" * pad)
             self.size += pad
-        view: dict = {"buffer": 0, "byteOffset": self.size, "byteLength": len(data)}
-        if target is not None:
-            view["target"] = target
+        offset = self.size
         self.parts.append(data)
         self.size += len(data)
+        return offset
+
+    def _fallback(self, extension: str, length: int) -> tuple[int, int]:
+        """(buffer index, byteOffset) of `length` bytes reserved in the extension's fallback buffer."""
+        index = next((k for k, b in enumerate(self.buffers, 1) if fallback_extension(b) == extension), None)
+        if index is None:
+            self.buffers.append({"byteLength": 0, "extensions": {extension: {"fallback": True}}})
+            index = len(self.buffers)
+        buf = self.buffers[index - 1]
+        offset = buf["byteLength"] + (-buf["byteLength"]) % 4
+        buf["byteLength"] = offset + length
+        return index, offset
+
+    def view(self, elements: np.ndarray, target: int | None = None, codec: ViewCodec | None = None,
+             indices: bool = False) -> int:
+        """A view of (count, width) elements as stored; compressed when a codec takes it."""
+        raw = np.ascontiguousarray(elements)
+        encoded = None
+        if codec is not None and raw.size:
+            encoded = codec.encode(raw.view(np.uint8).reshape(len(raw), -1), indices)
+        view: dict
+        if encoded is None:
+            view = {"buffer": 0, "byteOffset": self._append(raw.tobytes()), "byteLength": raw.nbytes}
+            if target is not None:
+                view["target"] = target
+        else:
+            data, fields = encoded
+            index, offset = self._fallback(codec.extension, raw.nbytes)
+            view = {"buffer": index, "byteOffset": offset, "byteLength": raw.nbytes}
+            if target is not None:
+                view["target"] = target
+            view["extensions"] = {codec.extension: {"buffer": 0, "byteOffset": self._append(data),
+                                                    "byteLength": len(data), **fields}}
+            if codec.extension not in self.extensions:
+                self.extensions.append(codec.extension)
         self.views.append(view)
         return len(self.views) - 1
 
@@ -56,7 +96,7 @@ def _accessor_json(acc: Accessor, buf: _Buffer) -> dict:
     data = acc.stored
     out: dict = {}
     if not acc.sparse:
-        out["bufferView"] = buf.view(data.tobytes(), acc.target)
+        out["bufferView"] = buf.view(data, acc.target, acc.codec, acc.target == ELEMENT_ARRAY_BUFFER)
     out.update(componentType=acc.component_type, count=acc.count, type=acc.type)
     if acc.normalized:
         out["normalized"] = True
@@ -64,8 +104,9 @@ def _accessor_json(acc: Accessor, buf: _Buffer) -> dict:
         rows = np.flatnonzero(np.any(data != 0, axis=1))
         if len(rows):
             short = acc.count <= 65535
-            indices = buf.view(rows.astype(np.uint16 if short else np.uint32).tobytes())
-            values = buf.view(np.ascontiguousarray(data[rows]).tobytes())
+            indices = buf.view(rows.astype(np.uint16 if short else np.uint32)[:, None], codec=acc.codec,
+                               indices=True)
+            values = buf.view(data[rows], codec=acc.codec)
             itype = UNSIGNED_SHORT if short else UNSIGNED_INT
             out["sparse"] = {"count": len(rows), "indices": {"bufferView": indices, "componentType": itype},
                              "values": {"bufferView": values}}
@@ -89,14 +130,31 @@ def _resolve(value, index: dict[int, int]):
     return value
 
 
+def _declare(js: dict, extensions: list[str]) -> dict:
+    """`js` with the extensions in extensionsUsed and extensionsRequired (after "asset" when new)."""
+    if not extensions:
+        return js
+    out: dict = {}
+    for key, value in js.items():
+        out[key] = value
+        if key == "asset":
+            for new in ("extensionsUsed", "extensionsRequired"):
+                if new not in js:
+                    out[new] = []
+    for key in ("extensionsUsed", "extensionsRequired"):
+        out[key] = list(js.get(key, [])) + [e for e in extensions if e not in js.get(key, [])]
+    return out
+
+
 def pack(doc: Document) -> tuple[dict, bytes]:
-    """The JSON (indices resolved, "buffers" set without a uri) and the binary buffer."""
-    if len(doc.buffers) > 1:
-        raise GltfError(f"a document with {len(doc.buffers)} buffers cannot be written; one is expected")
+    """The JSON (indices resolved, "buffers" set without a uri) and the binary buffer 0."""
+    extra = doc.json.get("buffers", [])[1:]
+    if any(fallback_extension(b) is None for b in extra) or len(doc.buffers) > 1 + len(extra):
+        raise GltfError("a document with more than one buffer of data cannot be written; one is expected")
     views = list(doc.json.get("bufferViews", []))
     accessors = list(doc.json.get("accessors", []))
     images = list(doc.json.get("images", []))
-    buf = _Buffer(doc.buffers[0] if doc.buffers else b"", views)
+    buf = _Buffer(doc.buffers[0] if doc.buffers else b"", views, extra)
     index: dict[int, int] = {}
     for item in doc.added:
         if isinstance(item, Accessor):
@@ -104,10 +162,12 @@ def pack(doc: Document) -> tuple[dict, bytes]:
             accessors.append(_accessor_json(item, buf))
         else:
             index[id(item)] = len(images)
-            images.append({"bufferView": buf.view(item.data), "mimeType": item.mime_type})
+            images.append({"bufferView": buf.view(np.frombuffer(item.data, np.uint8)[:, None]),
+                           "mimeType": item.mime_type})
     out = _resolve({**doc.json, "bufferViews": views, "accessors": accessors, "images": images}, index)
     blob = buf.bytes()
-    out["buffers"] = [{"byteLength": len(blob)}] if blob else []
+    out["buffers"] = ([{"byteLength": len(blob)}] if blob or buf.buffers else []) + buf.buffers
+    out = _declare(out, buf.extensions)
     return {k: v for k, v in out.items() if not (isinstance(v, list) and not v)}, blob
 
 
@@ -141,6 +201,5 @@ def gltf_text(doc: Document) -> bytes:
     js, blob = pack(doc)
     if blob:
         uri = "data:application/octet-stream;base64," + base64.b64encode(blob).decode("ascii")
-        js["buffers"] = [{"byteLength": len(blob), "uri": uri}]
+        js["buffers"][0] = {"byteLength": len(blob), "uri": uri}
     return _dumps(js)
-

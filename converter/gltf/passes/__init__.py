@@ -3,14 +3,17 @@
 - `prune_still.prune_still_channels`: no channel for a node that stays at rest, one key for a still one.
 - `quantise.quantise_rotations` / `quantise_weights`: animation outputs as normalized integers.
 - `sparse.sparse_morph_targets`: morph target deltas stored as sparse accessors.
+- `meshopt.meshopt_compress`: added data compressed with EXT_meshopt_compression when written.
 
 They only touch data added in memory (`Accessor` objects); what a read file holds stays as it is.
 """
 
 from __future__ import annotations
 
+from .meshopt import meshopt_compress
 from .prune_still import prune_still_channels
 from .quantise import quantise_rotations, quantise_weights
 from .sparse import sparse_morph_targets
 
-__all__ = ["prune_still_channels", "quantise_rotations", "quantise_weights", "sparse_morph_targets"]
+__all__ = ["meshopt_compress", "prune_still_channels", "quantise_rotations", "quantise_weights",
+           "sparse_morph_targets"]
