@@ -15,10 +15,12 @@ from . import columns as cols
 from .collect import Collector, RowContext
 from .decode import load_source
 from .diagnostics import error, warning
+from .nonmanual import NONMANUAL_COLUMNS, parse_nonmanuals
 from .table import MmsRow, MmsTable, is_hold
 from .values import TIMING_BOUNDS, durations, inflection_groups, numbers
 
 _DELIMITERS = (",", ";", "\t")
+KNOWN_COLUMNS = cols.ALL_COLUMNS + NONMANUAL_COLUMNS  # upstream's 46 + this project's extension
 
 def read_mms(source: str | bytes | os.PathLike, *, inflections: bool = True) -> MmsTable:
     """Read an MMS. `source`: a path (os.PathLike, or a one-line str naming a file), CSV text, or bytes.
@@ -143,8 +145,10 @@ def _read_text(text: str, name: str, out: Collector, inflections: bool) -> MmsTa
     if inflections:
         groups, used = inflection_groups(col, n, ctx)
         comma |= used
+    nonmanuals, used = parse_nonmanuals(col, n, ctx, inflections)
+    comma |= used
 
-    rows = _build_rows(n, lines, gloss, arms, timing, dur, pct, col.get("duration"), groups)
+    rows = _build_rows(n, lines, gloss, arms, timing, dur, pct, col.get("duration"), groups, nonmanuals)
     ordered = tuple(sorted(col_of, key=col_of.get))
     return MmsTable(rows, ordered, out.result(), delimiter=sep, decimal_comma=comma, source=name)
 
@@ -167,7 +171,7 @@ def _map_header(header: list[str], data: np.ndarray, out: Collector, hl: int) ->
                 out.add(warning("unnamed-column", f"column {j + 1} has no name; its cells are ignored",
                                 line=hl, hint="give the column a name from the MMS column list"))
             continue
-        if key in cols.ALL_COLUMNS:
+        if key in KNOWN_COLUMNS:
             if key in col_of:
                 first = header[col_of[key]]
                 out.add(error("duplicate-column", f"column {key} appears twice ({first!r} and {raw!r})",
@@ -185,7 +189,7 @@ def _map_header(header: list[str], data: np.ndarray, out: Collector, hl: int) ->
                         "read as maingloss", line=hl, column="maingloss", value=header[0],
                         hint=f"rename the first column {header[0]!r} to maingloss"))
     for j in unknown:
-        near = difflib.get_close_matches(cols.canonical(header[j]), cols.ALL_COLUMNS, n=1, cutoff=0.75)
+        near = difflib.get_close_matches(cols.canonical(header[j]), KNOWN_COLUMNS, n=1, cutoff=0.75)
         out.add(warning("unknown-column", f"unknown column {header[j]!r} is ignored", line=hl,
                         column=header[j], value=header[j],
                         hint=f"did you mean {near[0]}?" if near else "see docs/mms-format.md"))
@@ -213,8 +217,8 @@ def _none_if_empty(s: np.ndarray) -> list[str | None]:
 
 def _build_rows(n: int, lines: list[int], gloss: np.ndarray, arms: dict[str, list[str | None]],
                 timing: dict[str, np.ndarray], dur: np.ndarray, pct: np.ndarray,
-                dur_text: np.ndarray | None, groups: dict[str, tuple[np.ndarray, np.ndarray]]
-                ) -> tuple[MmsRow, ...]:
+                dur_text: np.ndarray | None, groups: dict[str, tuple[np.ndarray, np.ndarray]],
+                nonmanuals: list[dict[str, object]]) -> tuple[MmsRow, ...]:
     def column(c: str) -> list[float | None]:
         if c not in timing:
             return [None] * n
@@ -230,6 +234,6 @@ def _build_rows(n: int, lines: list[int], gloss: np.ndarray, arms: dict[str, lis
         for i in np.flatnonzero(ok):
             infl[i][group] = tuple(vals[i].tolist())
     return tuple(
-        MmsRow(i + 1, lines[i], g, a, b, fs[i], fe[i], du[i], pc[i], dt[i], tr[i], infl[i])
+        MmsRow(i + 1, lines[i], g, a, b, fs[i], fe[i], du[i], pc[i], dt[i], tr[i], infl[i], nonmanuals[i])
         for i, (g, a, b) in enumerate(zip(gloss.tolist(), arms["domarm"], arms["ndomarm"], strict=True))
     )

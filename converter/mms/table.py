@@ -30,6 +30,7 @@ class MmsRow:
     duration_text: str | None = None  # as written
     transition: float | None = None  # seconds
     inflections: Mapping[str, tuple[float, ...]] = field(default_factory=dict)  # filled groups only
+    nonmanuals: Mapping[str, object] = field(default_factory=dict)  # converter/mms/nonmanual.py; filled only
 
     @cached_property  # asked for often by the planner; a frozen dataclass still has a __dict__
     def hold(self) -> bool:

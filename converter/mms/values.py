@@ -3,6 +3,8 @@ against the bounds of converter/mms/columns.py, vectorised over a column."""
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
+
 import numpy as np
 import pandas as pd
 
@@ -59,7 +61,9 @@ def _range_hint(unit: str) -> str:
     return {"s": "timings are in seconds (not frames or milliseconds)",
             "rad": "angles are in radians (45 degrees = 0.785)",
             "cm": "offsets are in centimetres",
-            "factor": "scales are factors (1 = unchanged)"}.get(unit, "")
+            "factor": "scales are factors (1 = unchanged)",
+            "Hz": "rates are in Hz (cycles per second)",
+            "fraction": "intensities go from 0 (none) to 1 (full)"}.get(unit, "")
 
 
 TIMING_BOUNDS = {
@@ -91,13 +95,17 @@ def durations(s: np.ndarray, ctx: RowContext) -> tuple[np.ndarray, np.ndarray, b
     return v, pct, used
 
 
-def inflection_groups(col: dict[str, np.ndarray], n: int,
-                 ctx: RowContext) -> tuple[dict[str, tuple[np.ndarray, np.ndarray]], bool]:
-    """group -> (values (n, k), complete-and-valid mask (n,)). Partly filled rows are errors."""
-    groups: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+def inflection_groups(col: dict[str, np.ndarray], n: int, ctx: RowContext,
+                      groups: Mapping[str, tuple[str, ...]] = INFLECTION_GROUPS,
+                      bounds: Callable[[str], tuple[float, float, str]] = cols.value_bounds,
+                      ) -> tuple[dict[str, tuple[np.ndarray, np.ndarray]], bool]:
+    """group -> (values (n, k), complete-and-valid mask (n,)). Partly filled rows are errors.
+    `groups` (name -> column suffixes) and `bounds` (column -> low, high, unit): upstream's groups
+    by default; the non-manual extension passes its own (converter/mms/nonmanual.py)."""
+    found: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     used = False
-    for group in INFLECTION_GROUPS:
-        names = cols.group_columns(group)
+    for group, suffixes in groups.items():
+        names = tuple(group + s for s in suffixes)
         present = [c for c in names if c in col]
         if not present:
             continue
@@ -117,7 +125,7 @@ def inflection_groups(col: dict[str, np.ndarray], n: int,
         vals = np.empty((n, len(names)))
         empties = np.empty((n, len(names)), dtype=bool)
         for k, c in enumerate(names):
-            lo, hi, unit = cols.value_bounds(c)
+            lo, hi, unit = bounds(c)
             v, empty, u = to_float(col[c])
             used |= u
             _report_bad(col[c], v, empty, c, ctx, unit)
@@ -134,5 +142,5 @@ def inflection_groups(col: dict[str, np.ndarray], n: int,
                     f"fill all {len(names)} {group} columns (identity: 0 for offsets and angles, "
                     "1 for scales) or leave them all empty")
         ok = (count == len(names)) & np.isfinite(vals).all(axis=1)
-        groups[group] = (vals, ok)
-    return groups, used
+        found[group] = (vals, ok)
+    return found, used

@@ -50,6 +50,7 @@ class PlannedRow:
     line: int = 0  # the MMS line as a spreadsheet shows it (header = 1)
     nominal: float | None = None  # seconds: the recording's length (None for holds / no dictionary)
     span: tuple[float, float] | None = None  # compound parts: the whole row's (start, end)
+    nonmanuals: Mapping[str, object] = field(default_factory=dict)  # converter/mms/nonmanual.py values
 
     @property
     def duration(self) -> float:

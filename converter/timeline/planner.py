@@ -332,7 +332,7 @@ class _Planner:
                 self._too_fast(r, f"{side}arm", text, speed, anom, d)
             overrides.append(ArmOverride(side, ares.parts[0] if ares else None, hold, text, s, e, speed))
         arms_t = tuple(overrides)
-        common = dict(row=r.row, text=r.maingloss, line=r.line, inflections=infl)
+        common = dict(row=r.row, text=r.maingloss, line=r.line, inflections=infl, nonmanuals=r.nonmanuals)
         if r.hold or res is None:
             return [PlannedRow(gloss=None, start=s, end=e, speed=0.0, hold=True, transition=gap, arms=arms_t,
                                **common)]

@@ -59,6 +59,7 @@ def _entry(p: PlannedRow, gloss: str, cls: str | None, start: float, end: float,
         "speed": _num(speed), "hold": p.hold,
         "inflections": [g for g in INFLECTION_GROUPS if g in p.inflections], "part_of": part_of,
         "arms": [{"side": a.side, "gloss": a.text, "hold": a.hold} for a in p.arms],
+        "nonmanuals": dict(p.nonmanuals),
     }
 
 

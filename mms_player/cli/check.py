@@ -62,6 +62,12 @@ def _fmt(x: object) -> str:
     return f"{x:.3f}" if isinstance(x, float) else str(x)
 
 
+def _nonmanuals(r: dict) -> list[str]:
+    """`head=shake`, `headrate=3`; a vector (hiprot) by its name."""
+    return [k if isinstance(v, (tuple, list)) else f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+            for k, v in r["nonmanuals"].items()]
+
+
 def print_result(result: PlanResult, out: TextIO) -> None:
     if result.plan is not None:
         head = ("row", "line", "gloss", "class", "start", "end", "speed", "inflections")
@@ -72,7 +78,7 @@ def print_result(result: PlanResult, out: TextIO) -> None:
                 gloss += " [" + ", ".join(f"{a['side']}arm={a['gloss']}" for a in r["arms"]) + "]"
             speed = "hold" if r["hold"] else _fmt(r["speed"])
             table.append((str(r["row"]), str(r["line"]), gloss, _fmt(r["class"]), _fmt(r["start"]),
-                          _fmt(r["end"]), speed, ",".join(r["inflections"]) or "-"))
+                          _fmt(r["end"]), speed, ",".join(r["inflections"] + _nonmanuals(r)) or "-"))
         widths = [max(len(row[k]) for row in table) for k in range(len(head))]
         for row in table:
             out.write("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() + "\n")
