@@ -21,6 +21,7 @@ class Annotation:
     hold: bool = False
     part_of: int | None = None  # compound parts: the row they belong to
     inflections: tuple[str, ...] = ()
+    nonmanuals: tuple[tuple[str, object], ...] = ()  # the row's non-manual cells (converter/mms/nonmanual.py)
 
 
 @dataclass(frozen=True, eq=False)

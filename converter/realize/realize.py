@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from .pose import Pose
 from .resample import clip_times, sample_many
 from .rig import Rig
 from .transitions import blend_windows, fill_gaps
+
+if TYPE_CHECKING:
+    from ..nonmanual.spans import Span
 
 MIN_BLEND = 0.05  # s: the shortest transition; rows that meet are blended over their first frames
 
@@ -56,6 +60,7 @@ class RealizeResult:
     inflected_paths: tuple[HandPath, ...] = ()  # rows whose wrists an inflection moved
     mirrored: bool = False
     spans: tuple[tuple[int, int], ...] = ()  # output frames (first, last) of each annotation
+    nonmanuals: tuple[Span, ...] = ()  # the non-manual spans realised (converter/nonmanual)
 
     @cached_property
     def hand_paths(self) -> list[HandPath]:
@@ -201,7 +206,7 @@ def _annotation(row: PlannedRow) -> Annotation:
     return Annotation(
         row=row.row, gloss=row.text, start=row.start, end=row.end, hold=row.hold,
         part_of=row.row if row.part is not None else None,
-        inflections=tuple(g for g in row.inflections),
+        inflections=tuple(g for g in row.inflections), nonmanuals=tuple(row.nonmanuals.items()),
     )
 
 
@@ -236,6 +241,11 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     lead, trail = blend_windows(rot, ends, starts, spans[:-1, 0], spans[1:, 1], fps)
     fill_gaps(rot, root, face, ends, starts, spans[:-1, 1] > spans[:-1, 0], starts < spans[1:, 1], fps,
               lead, trail)
+    # Non-manuals on the joined body: a span runs on through the gaps between its rows (a shake keeps
+    # shaking, the eyes keep following the hand), so it is layered once the gaps are filled.
+    from ..nonmanual.layer import layer_nonmanuals  # it builds on this package's Pose and Rig
+
+    layered = layer_nonmanuals(rows, rig, fps, rot, root, face, warnings)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
@@ -245,4 +255,4 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
         paths = [HandPath(p.row, p.side, p.times, mirror_points(p.before), mirror_points(p.after))
                  for p in paths]
     spans_t = tuple((int(a), int(b)) for a, b in spans)
-    return RealizeResult(motion, warnings, tuple(paths), options.mirror, spans_t)
+    return RealizeResult(motion, warnings, tuple(paths), options.mirror, spans_t, layered)

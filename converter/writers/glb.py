@@ -14,6 +14,7 @@ import numpy as np
 
 from ..face import ARKIT_BLENDSHAPES
 from ..motion import Motion
+from ..nonmanual.spans import build_spans
 from ..skeleton import Skeleton
 from .gltf_pack import Packer, pack_glb, pack_gltf, read_glb
 
@@ -91,6 +92,9 @@ def _add_animation(doc: dict, packer: Packer, motion: Motion, node_of: dict[str,
             channel(body, "weights", out, len(keys))
     anim = {"name": ANIMATION_NAME, "samplers": samplers, "channels": channels,
             "extras": {"rows": annotation_dicts(motion), "duration": motion.duration, "fps": motion.fps}}
+    spans = build_spans(motion.annotations)
+    if spans:  # the non-manual extension's spans (the editor's lane); absent without them
+        anim["extras"]["nonmanuals"] = [s.to_dict() for s in spans]
     if not channels:  # glTF needs at least one channel: key the root's rest rotation once
         anim["samplers"] = [{"input": t_one, "output": packer.accessor(
             _quantise_unit(np.array([[0.0, 0, 0, 1]])), normalized=True)}]
