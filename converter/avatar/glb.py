@@ -12,6 +12,7 @@ from .model import AvatarModel, Part
 from .png import encode_png
 
 # name -> (sRGB colour, roughness, double-sided); baseColorFactor is linear, converted below.
+BROW_SRGB = (46, 32, 24)  # the eyebrows painted on the skin (converter/avatar/brows.py)
 MATERIALS: dict[str, tuple[tuple[int, int, int], float, bool]] = {
     "skin": ((214, 163, 136), 0.62, False),
     "suit": ((52, 60, 78), 0.85, False),
@@ -56,6 +57,11 @@ def _primitive(builder: GlbBuilder, part: Part, material: int) -> gl.Primitive:
         JOINTS_0=builder.accessor(part.joints, gl.ARRAY_BUFFER),
         WEIGHTS_0=builder.accessor(part.weights, gl.ARRAY_BUFFER),
     )
+    if part.brows is not None:  # vertex colours multiply the base colour: skin -> brow colour
+        ratio = np.clip(srgb_to_linear(BROW_SRGB) / srgb_to_linear(MATERIALS[part.name][0]), 0.0, 1.0)
+        rgb = 1.0 - part.brows[:, None] * (1.0 - ratio[None, :])
+        rgba = np.round(np.concatenate([rgb, np.ones((count, 1))], axis=1) * 255).astype(np.uint8)
+        attrs.COLOR_0 = builder.accessor(rgba, gl.ARRAY_BUFFER, normalized=True)
     targets = [
         {"POSITION": builder.sparse_vec3(count, pi, pd, min_max=True),
          "NORMAL": builder.sparse_vec3(count, ni, nd)}

@@ -14,9 +14,10 @@ import numpy as np
 
 from ..face import ARKIT_BLENDSHAPES
 from ..skeleton import Skeleton
+from .brows import brow_alpha
 from .default_body import DATA, default_body_positions, read_zip_target
-from .eye_targets import EYE_GROUPS, rotational_eye_targets
 from .eye_texture import eye_uvs
+from .face_targets import EYE_GROUPS, TONGUE_GROUP, rotational_eye_targets, stronger_brows, tongue_out
 from .geometry import hidden_triangles, split_vertices, vertex_normals
 from .mpfb_rig import skeleton_from_mpfb_rig
 from .obj import ObjMesh, read_obj
@@ -59,6 +60,7 @@ class Part:
     triangles: np.ndarray  # (T, 3) uint16/uint32
     # per morph target: (indices, position deltas), (indices, normal deltas); empty for "Suit"
     morphs: tuple[tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]], ...]
+    brows: np.ndarray | None = None  # (V,) 0..1 eyebrow paint on the skin (converter/avatar/brows.py)
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,12 +125,16 @@ def build_part(mesh: ObjMesh, spec: PartSpec, positions: np.ndarray, joints: np.
     else:
         uvs = mesh.uvs[source_uv] * [1.0, -1.0] + [0.0, 1.0]  # OBJ v is up, glTF's down
     morphs = _morphs(positions, all_tv, normals_full, source, targets) if spec.node == "Body" else ()
+    brows = None
+    if spec.name == "skin":
+        eyes = {s: positions[np.unique(mesh.face_vertices[g])].mean(axis=0) for s, g in EYE_GROUPS.items()}
+        brows = brow_alpha(pos, normals_full[source], tris, eyes)
     itype = np.uint16 if len(source) <= 65535 else np.uint32
     return Part(
         name=spec.name, node=spec.node,
         positions=pos.astype(np.float32), normals=normals_full[source].astype(np.float32),
         uvs=uvs.astype(np.float32), joints=joints[source], weights=weights[source],
-        triangles=tris.astype(itype), morphs=morphs,
+        triangles=tris.astype(itype), morphs=morphs, brows=brows,
     )
 
 
@@ -155,5 +161,6 @@ def build_model(wheel: zipfile.ZipFile, committed: Skeleton) -> AvatarModel:
     targets = load_face_targets(wheel, len(positions))
     eyes = {side: np.unique(mesh.face_vertices[group]) for side, group in EYE_GROUPS.items()}
     targets = rotational_eye_targets(targets, positions, eyes)
+    targets = tongue_out(stronger_brows(targets), positions, np.unique(mesh.face_vertices[TONGUE_GROUP]))
     parts = tuple(build_part(mesh, spec, positions, joints, weights, targets) for spec in PARTS)
     return AvatarModel(skeleton=committed, parts=parts, target_names=ARKIT_BLENDSHAPES)

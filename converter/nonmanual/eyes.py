@@ -2,7 +2,7 @@
 
 The default avatar has no eye joints: the eyeLook* morph targets turn its eyeballs. In each target
 an eyeball's vertices move to where a rotation about its centre puts them (converter/avatar/
-eye_targets.py: EYE_RANGE, 30 deg out, in and down, 20 deg up, at weight 1), so with weights w_k
+face_targets.py: EYE_RANGE, 30 deg out, in and down, 20 deg up, at weight 1), so with weights w_k
 the pupil (the eyeball's front pole, where the eye texture centres the iris) is at
 p = z + sum_k w_k (R_k z - z) from the centre, z the rest gaze. The gaze is the direction of p;
 one horizontal and one vertical target reach any direction in the range, and the weights that
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..avatar.eye_targets import EYE_RANGE, eye_turn
+from ..avatar.face_targets import EYE_RANGE, eye_turn
 from ..face import FACE_INDEX
 
 POLE = np.array([0.0, 0.0, 1.0])
