@@ -10,6 +10,7 @@ from mms_lexicon import EXAMPLES
 from converter.gloss import GlossRef
 from converter.mms import read_mms
 from converter.mms.columns import ALL_COLUMNS
+from converter.mms.nonmanual import NONMANUAL_COLUMNS
 
 
 def one(table, code: str):
@@ -37,7 +38,7 @@ def test_project_examples_read_clean_and_cover_every_column() -> None:
         table = read_mms(f)
         assert table.diagnostics == (), (f.name, [str(d) for d in table.diagnostics])
         seen.update(table.columns)
-    assert seen == set(ALL_COLUMNS)
+    assert seen == set(ALL_COLUMNS) | set(NONMANUAL_COLUMNS)  # upstream's 46 and the extension's
 
 
 def test_first_column_without_a_known_name_is_maingloss(shared_dir: Path) -> None:

@@ -335,3 +335,21 @@ def test_the_writers_carry_the_layer() -> None:
     assert json.loads(json.dumps(spans)) == spans
     for fmt in ("bvh", "json"):  # no face in these formats, but the head shakes
         assert write_motion(res.motion, fmt) != write_motion(plain.motion, fmt), fmt
+
+
+# -- examples -------------------------------------------------------------------------------------
+@pytest.mark.parametrize(("name", "want"), [
+    ("negation", {("head", "shake 0.2 rad 2.5 Hz", (3, 4)), ("brows", "furrow", (3, 4)),
+                  ("mouth", "pressed", (3, 4))}),
+    ("yes-no-question", {("brows", "raise", (2, 3, 4)), ("eyes", "wide", (2, 3, 4)),
+                         ("gaze", "addressee", (2, 3, 4))}),
+    ("role-shift", {("gaze", "domhand", (2,)), ("gaze", "x 0.45 y 0.05 rad", (3, 4)),
+                    ("hips", "reloc 0, 0, 2 cm; rot 0, 0.3, 0 rad", (3, 4)), ("emotion", "angry 0.7", (3, 4)),
+                    ("eyes", "squint", (3, 4))}),
+])
+def test_the_examples_realise_their_spans_without_warnings(name: str, want: set) -> None:
+    from mms_lexicon import EXAMPLES
+
+    res = realise((EXAMPLES / f"{name}.mms.csv").read_text(encoding="utf-8"))
+    assert {(s.channel, s.label, s.rows) for s in res.nonmanuals} == want
+    assert res.warnings == []
