@@ -34,7 +34,7 @@ class Span:
 
     def to_dict(self) -> dict[str, object]:
         return {"channel": self.channel, "value": self.label, "start": round(self.start, 6),
-                "end": round(self.end, 6), "rows": list(self.rows)}
+                "end": round(self.end, 6), "ramp": RAMP, "rows": list(self.rows)}
 
     def envelope(self, times: np.ndarray, ramp: float = RAMP) -> np.ndarray:
         """0..1 at `times` (s): minimum-jerk rise on [start - ramp, start], 1 to end, fall by end + ramp."""

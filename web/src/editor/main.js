@@ -72,6 +72,7 @@ async function refresh({ keepTime = false } = {}) {
     if (seq !== state.seq) return;
     state.realized++;
     timeline.setRows(info.rows, info.duration);
+    timeline.setNonmanuals(info.nonmanuals);
     timeline.setTime(player.currentTime);
     const warn = diags.length - errors.length;
     setStatus('ok', `${info.rows.filter(isMainRow).length} rows · ${info.duration.toFixed(2)} s${warn ? ` · ${warn} warning${warn === 1 ? '' : 's'}` : ''}`);
@@ -148,6 +149,11 @@ function selectRow(index) {
 table.addEventListener('select', (e) => selectRow(e.detail.index));
 timeline.addEventListener('select', (e) => { selectRow(e.detail.row - 1); switchSide('tuning'); });
 timeline.addEventListener('seek', (e) => player.seek(e.detail.time));
+timeline.addEventListener('selectspan', (e) => {
+  selectRow(e.detail.first - 1);
+  tuning.setRange(e.detail.first - 1, e.detail.last - 1);
+  switchSide('tuning');
+});
 
 // ---- player wiring ----
 const playBtn = $('play');
@@ -202,6 +208,7 @@ dictionary.addEventListener('preview', async (e) => {
     state.seq++; // a pending realisation must not replace the preview
     const info = await player.loadGlb(glb);
     timeline.setRows(info.rows, info.duration);
+    timeline.setNonmanuals(info.nonmanuals);
     setStatus('ok', `Preview: ${e.detail.gloss} · ${info.duration.toFixed(2)} s`);
     player.play();
   } catch (err) {

@@ -1,6 +1,8 @@
-// Per-row inflection tuning: sliders for each group of the selected row, written back into the MMS.
+// Per-row inflection tuning: sliders for each group of the selected row, written back into the MMS;
+// below them the non-manual controls (nonmanuals.js), for the selected row or a range of rows.
 import { el } from './dom.js';
 import { INFLECTION_GROUPS } from './inflections.js';
+import { NonmanualControls } from './nonmanuals.js';
 
 export class TuningPanel {
   constructor(container, doc) {
@@ -10,10 +12,19 @@ export class TuningPanel {
     this.body = el('div', { class: 'tuning-groups' });
     container.append(this.title, this.body);
     this.open = new Set(['domhandreloc']);
+    this.nonmanual = new NonmanualControls(doc);
     doc.addEventListener('change', (e) => { if (e.detail.source !== 'tuning') this.render(); else this._refreshBadges(); });
   }
 
-  setRow(index) { this.index = index; this.render(); }
+  setRow(index) { this.setRange(index, index); }
+
+  /** Rows first..last (0-based): the inflection sliders tune the first, the non-manual controls all. */
+  setRange(first, last) {
+    this.index = first;
+    this.nonmanual.first = first;
+    this.nonmanual.last = last;
+    this.render();
+  }
 
   _filled(group) {
     return group.params.every((p) => this.doc.get(this.index, p.column).trim() !== '');
@@ -27,7 +38,8 @@ export class TuningPanel {
       return;
     }
     this.title.textContent = `Row ${this.index + 1} · ${this.doc.get(this.index, 'maingloss') || '(no gloss)'}`;
-    this.body.replaceChildren(...INFLECTION_GROUPS.map((g) => this._group(g)));
+    this.nonmanual.setRange(this.nonmanual.first, this.nonmanual.last);
+    this.body.replaceChildren(...INFLECTION_GROUPS.map((g) => this._group(g)), this.nonmanual.element);
   }
 
   _group(group) {

@@ -9,7 +9,7 @@ const FACE_NODE = 'Body';
 
 /**
  * Reads animations[0] of a GLB: channels as {node, path, times, values, interpolation} (node = glTF node
- * name), plus the extras (rows, duration, fps). Cubic-spline samplers are reduced to their values.
+ * name), plus the extras (rows, duration, fps, nonmanuals). Cubic-spline samplers are reduced to their values.
  */
 export function readAnimationGlb(arrayBuffer) {
   const gltf = parseGlb(arrayBuffer);
@@ -34,7 +34,8 @@ export function readAnimationGlb(arrayBuffer) {
   const extras = anim.extras || {};
   const rows = Array.isArray(extras.rows) ? extras.rows.map(normaliseRow) : [];
   const duration = Number.isFinite(extras.duration) ? extras.duration : end;
-  return { name: anim.name || 'mms', channels, rows, duration, fps: extras.fps || 60 };
+  const nonmanuals = Array.isArray(extras.nonmanuals) ? extras.nonmanuals : []; // MMS extension spans
+  return { name: anim.name || 'mms', channels, rows, duration, fps: extras.fps || 60, nonmanuals };
 }
 
 function dropTangents(values, count) {

@@ -129,7 +129,7 @@ export class MmsPlayer extends EventTarget {
     const t = keepTime ? Math.min(this._time, this.duration) : 0;
     if (!keepTime) this.pause();
     this.seek(t);
-    const info = { duration: this.duration, rows: this.rows };
+    const info = { duration: this.duration, rows: this.rows, nonmanuals: animation.nonmanuals || [] };
     this.dispatchEvent(new CustomEvent('load', { detail: info }));
     return info;
   }
