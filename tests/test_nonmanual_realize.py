@@ -14,7 +14,8 @@ from converter.mms import check
 from converter.mms.nonmanual import BY_NAME, Choice
 from converter.nonmanual import RAMP, build_spans, layer_nonmanuals
 from converter.nonmanual import eyes as model
-from converter.nonmanual.gaze import Eyes, palm
+from converter.nonmanual.gaze import Eyes
+from converter.nonmanual.metrics import feet_drift, gaze_error, head_turn, span_frames, spectrum_peak
 from converter.nonmanual.recipes import recipe
 from converter.quat import quat_inv, quat_log, quat_mul, quat_rotate
 from converter.realize import RealizeOptions, realize
@@ -45,11 +46,6 @@ def realise(text: str, mirror: bool = False):
     r = check(text, D)
     assert r.ok, [str(e) for e in r.errors]
     return realize(r.plan, D, RealizeOptions(fps=FPS, mirror=mirror))
-
-
-def frames_of(span, motion, inner: float = 0.0) -> np.ndarray:
-    t = motion.times
-    return np.flatnonzero((t >= span.start + inner - 1e-9) & (t <= span.end - inner + 1e-9))
 
 
 def glb_weights(data: bytes) -> np.ndarray:
@@ -130,7 +126,7 @@ def test_no_dip_between_the_rows_of_a_span_and_smooth_onsets() -> None:
     span = res.nonmanuals[0]
     col = int(np.argmax(recipe("eyes", "wide")))
     w = res.motion.face[:, col]
-    assert np.all(w[frames_of(span, res.motion)] == 1.0)  # rows and the gaps between them
+    assert np.all(w[span_frames(span, res.motion)] == 1.0)  # rows and the gaps between them
     dt = 1 / FPS
     # minimum-jerk: slope at most 1.875 / RAMP, curvature at most 5.78 / RAMP^2 (per unit weight)
     assert np.abs(np.diff(w)).max() <= 1.875 / RAMP * dt + 1e-9
@@ -140,45 +136,29 @@ def test_no_dip_between_the_rows_of_a_span_and_smooth_onsets() -> None:
 
 
 # -- head -----------------------------------------------------------------------------------------
-def head_delta(res, plain) -> np.ndarray:
-    """(T, 3) rotation vectors of the head's turn against the realisation without the marker, in the
-    head's own rest-aligned frame (y: its up axis, x: its left)."""
-    h = res.motion.skeleton.index("head")
-    qa, _ = res.motion.world()
-    qb, _ = plain.motion.world()
-    return quat_log(quat_mul(quat_inv(qb[:, h]), qa[:, h]))
-
-
-def spectrum_peak(x: np.ndarray) -> float:
-    n = 16 * len(x)
-    f = np.fft.rfftfreq(n, 1 / FPS)
-    mag = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(len(x)), n))
-    return float(f[np.argmax(mag)])
-
-
 @pytest.mark.parametrize(("rate", "amplitude"), [(1.5, 0.15), (2.5, 0.2), (4.0, 0.3)])
 def test_a_shake_turns_the_head_at_the_asked_rate_and_amplitude(rate: float, amplitude: float) -> None:
     res = realise(mms("head,headrate,headamplitude", span3(f"shake,{rate},{amplitude}", 3)))
     plain = realise(mms())
     span = res.nonmanuals[0]
-    inside = frames_of(span, res.motion)
-    yaw = head_delta(res, plain)[:, 1]
-    assert abs(spectrum_peak(yaw[inside]) - rate) <= 0.1 * rate
+    inside = span_frames(span, res.motion)
+    yaw = head_turn(res.motion, plain.motion)[:, 1]
+    assert abs(spectrum_peak(yaw[inside], FPS) - rate) <= 0.1 * rate
     assert np.abs(yaw[inside]).max() == pytest.approx(amplitude, rel=0.02)
     # and in the head's world yaw, recorded motion included
     h = res.motion.skeleton.index("head")
     q, _ = res.motion.world()
     fwd = quat_rotate(q[:, h], np.broadcast_to([0.0, 0.0, 1.0], (res.motion.frames, 3)))
     world_yaw = np.arctan2(fwd[:, 0], fwd[:, 2])
-    assert abs(spectrum_peak(world_yaw[inside]) - rate) <= 0.1 * rate
+    assert abs(spectrum_peak(world_yaw[inside], FPS) - rate) <= 0.1 * rate
 
 
 def test_a_nod_dips_the_head_by_its_amplitude_at_its_rate() -> None:
     res = realise(mms("head,headrate,headamplitude", span3("nod,2,0.15", 3)))
-    pitch = head_delta(res, realise(mms()))[:, 0]  # about the head's left axis: chin down > 0
-    inside = frames_of(res.nonmanuals[0], res.motion)
+    pitch = head_turn(res.motion, realise(mms()).motion)[:, 0]  # about the head's left axis: chin down > 0
+    inside = span_frames(res.nonmanuals[0], res.motion)
     assert pitch[inside].max() == pytest.approx(0.15, rel=0.02) and pitch[inside].min() > -1e-6
-    assert abs(spectrum_peak(pitch[inside]) - 2.0) <= 0.2
+    assert abs(spectrum_peak(pitch[inside], FPS) - 2.0) <= 0.2
 
 
 def test_a_shake_starts_and_ends_without_a_step_in_angular_velocity() -> None:
@@ -200,34 +180,11 @@ def test_a_shake_starts_and_ends_without_a_step_in_angular_velocity() -> None:
 
 
 # -- gaze -----------------------------------------------------------------------------------------
-def gaze_errors(res, hand_side: str) -> np.ndarray:
-    """Degrees between each eye's gaze (the eye model on the written weights and head) and the
-    direction from that eye to the palm, per frame of the span (worse eye)."""
-    m = res.motion
-    rig = Rig(m.skeleton)
-    pose = Pose(m.skeleton, m.rotations, m.root_translation)
-    eyes = Eyes(rig)
-    span = next(s for s in res.nonmanuals if s.channel == "gaze")
-    k = frames_of(span, m)
-    side = hand_side
-    if res.mirrored:  # the dominant hand is now the left one: Rig's "ndom" side
-        side = "ndom" if hand_side == "dom" else "dom"
-    target = palm(pose, rig, side)[k]
-    head = pose.world_quat(eyes.head)[k]
-    worst = np.zeros(len(k))
-    for eye in ("left", "right"):
-        d = quat_rotate(head, model.pupil(eye, m.face[k]))
-        to = target - eyes.position(pose, eye)[k]
-        to /= np.linalg.norm(to, axis=1, keepdims=True)
-        worst = np.maximum(worst, np.degrees(np.arccos(np.clip(np.sum(d * to, axis=1), -1, 1))))
-    return worst
-
-
 @pytest.mark.parametrize("mirror", [False, True])
 @pytest.mark.parametrize("target", ["domhand", "ndomhand"])
 def test_gaze_follows_the_hand_within_10_degrees_on_every_frame(target: str, mirror: bool) -> None:
     res = realise(mms("gaze", span3(target)), mirror=mirror)
-    err = gaze_errors(res, target[:-4])
+    err = gaze_error(res.motion, res.nonmanuals[0], res.mirrored)
     assert len(err) > 150 and err.max() < 10.0
 
 
@@ -237,7 +194,7 @@ def test_gaze_at_the_addressee_and_in_a_direction() -> None:
     rig = Rig(m.skeleton)
     pose = Pose(m.skeleton, m.rotations, m.root_translation)
     eyes = Eyes(rig)
-    k = frames_of(res.nonmanuals[0], m)
+    k = span_frames(res.nonmanuals[0], m)
     d = quat_rotate(pose.world_quat(eyes.head)[k], model.pupil("left", m.face[k]))
     to = eyes.addressee - eyes.position(pose, "left")[k]
     cos = np.sum(d * to, axis=1) / np.linalg.norm(to, axis=1)
@@ -255,16 +212,13 @@ def chest_gaze_yaw(res) -> np.ndarray:
     m = res.motion
     rig = Rig(m.skeleton)
     pose = Pose(m.skeleton, m.rotations, m.root_translation)
-    k = frames_of(res.nonmanuals[0], m)
+    k = span_frames(res.nonmanuals[0], m)
     d = quat_rotate(pose.world_quat(rig.joint("head"))[k], model.pupil("left", m.face[k]))
     local = quat_rotate(quat_inv(pose.world_quat(rig.joint("upperChest"))[k]), d)
     return np.arctan2(local[:, 0], local[:, 2])
 
 
 # -- hips -----------------------------------------------------------------------------------------
-FEET = ("foot_l", "foot_r", "ball_l", "ball_r")
-
-
 @pytest.mark.parametrize("mirror", [False, True])
 @pytest.mark.parametrize("values", ["0,0,0,0,0.3,0", "0,0,0,0,-0.5,0", "0,0,0,0.15,0,0", "0,0,0,0,0,0.12",
                                     "4,0,0,0,0,0", "0,-6,0,0,0,0", "0,0,5,0,0.3,0"])
@@ -272,12 +226,10 @@ def test_a_hip_inflection_keeps_the_feet_within_a_centimetre(values: str, mirror
     cols = "hiprelocx,hiprelocy,hiprelocz,hiprotx,hiproty,hiprotz"
     res = realise(mms(cols, span3(values, 6)), mirror=mirror)
     plain = realise(mms(), mirror=mirror)
+    assert feet_drift(res.motion, plain.motion) < 0.01
     _, p = res.motion.world()
     _, p0 = plain.motion.world()
-    sk = res.motion.skeleton
-    feet = [sk.index(n) for n in FEET]
-    assert np.linalg.norm(p[:, feet] - p0[:, feet], axis=2).max() < 0.01
-    head = sk.index("head")
+    head = res.motion.skeleton.index("head")
     assert np.linalg.norm(p[:, head] - p0[:, head], axis=1).max() > 0.01  # the upper body follows
     assert res.warnings == []
 
@@ -291,7 +243,7 @@ def test_a_hip_turn_turns_the_upper_body_to_the_asked_side() -> None:
     for mirror, sign in ((False, 1), (True, -1)):
         res = realise(mms("hiprotx,hiproty,hiprotz", span3("0,0.3,0", 3)), mirror=mirror)
         q, _ = res.motion.world()
-        k = frames_of(res.nonmanuals[0], res.motion)
+        k = span_frames(res.nonmanuals[0], res.motion)
         chest = res.motion.skeleton.index("spine_03")
         fwd = quat_rotate(q[k, chest], np.broadcast_to([0.0, 0.0, 1.0], (len(k), 3)))
         assert np.all(np.sign(fwd[:, 0]) == sign)  # + = towards the signer's left (+X)

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .recipes import recipe
-from .spans import Span
+from .spans import Envelope, Span
 
 
 def span_weights(span: Span) -> np.ndarray:
@@ -24,9 +24,9 @@ def span_weights(span: Span) -> np.ndarray:
     return recipe(span.channel, span.value[0])
 
 
-def layer_face(face: np.ndarray, spans: Sequence[Span], envelopes: Sequence[np.ndarray]) -> None:
+def layer_face(face: np.ndarray, spans: Sequence[Span], envelopes: Sequence[Envelope]) -> None:
     """In place: face (T, 52) with the spans' expressions layered on."""
     keep = np.ones_like(face)
     for span, e in zip(spans, envelopes, strict=True):
-        keep *= 1.0 - e[:, None] * span_weights(span)[None, :]
+        keep[e.at] *= 1.0 - e.weight[:, None] * span_weights(span)[None, :]
     face[:] = 1.0 - (1.0 - face) * keep

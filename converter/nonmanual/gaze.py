@@ -22,7 +22,7 @@ from ..quat import quat_exp, quat_inv, quat_mul, quat_rotate
 from ..realize.pose import Pose
 from ..realize.rig import SIDES, Rig
 from . import eyes as model
-from .spans import Span
+from .spans import Envelope, Span
 
 ADDRESSEE_DISTANCE = 2.0  # m
 COMFORT = 0.75  # of the eyes' range, used before the head helps (leaves room for convergence)
@@ -77,29 +77,37 @@ def palm(pose: Pose, rig: Rig, side: str) -> np.ndarray:
     return p if knuckle is None else 0.5 * (p + pose.position(knuckle))
 
 
-def _target(span: Span, pose: Pose, rig: Rig, eyes: Eyes, origin: np.ndarray) -> np.ndarray:
-    """(T, 3) world unit directions from `origin` (T, 3) to the span's target."""
+def _target(span: Span, pose: Pose, rig: Rig, eyes: Eyes, origin: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """(n, 3) world unit directions from `origin` (n, 3) to the span's target, at frames `at`."""
     what = span.value[0]
     if what == "addressee":
         return _unit(eyes.addressee - origin)
     if what in ("domhand", "ndomhand"):
-        return _unit(palm(pose, rig, what[:-4]) - origin)
+        return _unit(palm(pose, rig, what[:-4])[at] - origin)
     yaw, pitch = (span.value[1], span.value[2]) if what == "angles" else DIRECTIONS[what]
     chest = rig.joint("upperChest")
     local = np.broadcast_to(model.direction(np.float64(yaw), np.float64(pitch)), origin.shape)
-    return local if chest is None else quat_rotate(pose.world_quat(chest), local)
+    return local if chest is None else quat_rotate(pose.world_quat(chest)[at], local)
 
 
-def blended(spans: Sequence[Span], envelopes: Sequence[np.ndarray], pose: Pose, rig: Rig, eyes: Eyes,
+def _total(envelopes: Sequence[Envelope], frames: int) -> np.ndarray:
+    total = np.zeros(frames)
+    for e in envelopes:
+        total[e.at] += e.weight
+    return total
+
+
+def blended(spans: Sequence[Span], envelopes: Sequence[Envelope], pose: Pose, rig: Rig, eyes: Eyes,
             origin: np.ndarray, head_q: np.ndarray, base: np.ndarray) -> np.ndarray:
     """Gaze directions (T, 3) in the head's frame `head_q` (T, 4): the spans' targets weighted by
     their envelopes, the recorded gaze `base` (T, 3, head frame) for what is left."""
-    total = np.sum(envelopes, axis=0)
+    total = _total(envelopes, len(base))
     norm = np.maximum(total, 1.0)
     inv = quat_inv(head_q)
     d = base * np.maximum(1.0 - total, 0.0)[:, None]
     for span, e in zip(spans, envelopes, strict=True):
-        d = d + (e / norm)[:, None] * quat_rotate(inv, _target(span, pose, rig, eyes, origin))
+        seen = quat_rotate(inv[e.at], _target(span, pose, rig, eyes, origin[e.at], e.at))
+        d[e.at] += (e.weight / norm[e.at])[:, None] * seen
     return _unit(d)
 
 
@@ -109,7 +117,7 @@ def _share(a: np.ndarray, eye: tuple[float, float], head: tuple[float, float]) -
     return np.clip(a - e * np.tanh(a / e), -head[1], head[0])
 
 
-def head_share(spans: Sequence[Span], envelopes: Sequence[np.ndarray], pose: Pose, rig: Rig, eyes: Eyes,
+def head_share(spans: Sequence[Span], envelopes: Sequence[Envelope], pose: Pose, rig: Rig, eyes: Eyes,
                face: np.ndarray) -> np.ndarray:
     """(T, 4): the turn of the head (its rest-aligned frame) that brings the gaze targets within the
     eyes' comfortable range, seen from between the eyes."""
@@ -131,13 +139,13 @@ def head_share(spans: Sequence[Span], envelopes: Sequence[np.ndarray], pose: Pos
     return quat_mul(turn_yaw, turn_pitch)
 
 
-def aim_eyes(spans: Sequence[Span], envelopes: Sequence[np.ndarray], pose: Pose, rig: Rig, eyes: Eyes,
+def aim_eyes(spans: Sequence[Span], envelopes: Sequence[Envelope], pose: Pose, rig: Rig, eyes: Eyes,
              face: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Each eye aimed at the targets from its own centre in the (final) head: eyeLook* weights
     written into `face` (T, 52), or the eye joints turned on a rig that has them. Returns the
     eye angles (yaw, pitch) by side."""
     head_q = pose.world_quat(eyes.head)
-    on = np.sum(envelopes, axis=0) > 0
+    on = _total(envelopes, len(face)) > 0
     out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for side in ("left", "right"):
         base = model.pupil(side, face)

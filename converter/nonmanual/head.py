@@ -18,23 +18,23 @@ import numpy as np
 from ..quat import quat_exp, quat_inv, quat_log, quat_mul
 from ..realize.pose import Pose
 from ..realize.rig import Rig
-from .spans import RAMP, Span
+from .spans import RAMP, Envelope, Span
 
 NECK_SHARE = 0.35
 UP = np.array([0.0, 1.0, 0.0])  # the head's rest-aligned axes: +Y up, +X the signer's left
 LEFT = np.array([1.0, 0.0, 0.0])
 
 
-def oscillation(spans: Sequence[Span], envelopes: Sequence[np.ndarray], times: np.ndarray) -> np.ndarray:
+def oscillation(spans: Sequence[Span], envelopes: Sequence[Envelope], times: np.ndarray) -> np.ndarray:
     """Rotation vectors (T, 3) in the head's rest-aligned frame: the sum of the spans' nods/shakes."""
     out = np.zeros((len(times), 3))
     for span, e in zip(spans, envelopes, strict=True):
         kind, amplitude, rate = span.value
-        phase = 2 * np.pi * rate * (times - (span.start - RAMP))
+        phase = 2 * np.pi * rate * (times[e.at] - (span.start - RAMP))
         if kind == "shake":
-            out += (e * amplitude * np.sin(phase))[:, None] * UP
+            out[e.at] += (e.weight * amplitude * np.sin(phase))[:, None] * UP
         else:  # nod: chin down = rotation about the signer's left axis, positive
-            out += (e * amplitude * 0.5 * (1 - np.cos(phase)))[:, None] * LEFT
+            out[e.at] += (e.weight * amplitude * 0.5 * (1 - np.cos(phase)))[:, None] * LEFT
     return out
 
 

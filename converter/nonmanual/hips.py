@@ -21,7 +21,7 @@ from ..realize.frames import AXES, CM, mms_euler, mms_frame_q, swing_q
 from ..realize.pose import Pose
 from ..realize.report import warning
 from ..realize.rig import Rig
-from .spans import Span
+from .spans import Envelope, Span
 
 MAX_TURN = 0.8  # rad: beyond this the legs cannot twist with both feet planted
 SOFT_REACH = 0.998  # of a leg's length: the IK reaches targets exactly up to here
@@ -39,11 +39,10 @@ def _legs(rig: Rig) -> list[tuple[int, int, int]]:
     return out  # type: ignore[return-value]
 
 
-def hip_delta(spans: Sequence[Span], envelopes: Sequence[np.ndarray], warnings: list[dict]
+def hip_delta(spans: Sequence[Span], envelopes: Sequence[Envelope], frames: int, warnings: list[dict]
               ) -> tuple[np.ndarray, np.ndarray]:
     """(T, 3) offset (m) and (T, 3) rotation vector, both in the pelvis's MMS axes."""
-    T = len(envelopes[0])
-    offset, turn = np.zeros((T, 3)), np.zeros((T, 3))
+    offset, turn = np.zeros((frames, 3)), np.zeros((frames, 3))
     for span, e in zip(spans, envelopes, strict=True):
         reloc, rot = span.value
         rv = mms_euler(*rot).as_rotvec()
@@ -53,12 +52,12 @@ def hip_delta(spans: Sequence[Span], envelopes: Sequence[np.ndarray], warnings: 
             warnings.append(warning("joint-limit", span.rows[0], f"hiprot turns the hips {angle:.2f} rad; "
                                     f"with the feet planted they turn at most {MAX_TURN:g} rad: limited",
                                     column="hiprot", hint="use a smaller hip rotation"))
-        offset += e[:, None] * np.asarray(reloc, float) * CM
-        turn += e[:, None] * rv
+        offset[e.at] += e.weight[:, None] * np.asarray(reloc, float) * CM
+        turn[e.at] += e.weight[:, None] * rv
     return offset, turn
 
 
-def apply_hips(pose: Pose, rig: Rig, spans: Sequence[Span], envelopes: Sequence[np.ndarray],
+def apply_hips(pose: Pose, rig: Rig, spans: Sequence[Span], envelopes: Sequence[Envelope],
                warnings: list[dict]) -> Pose:
     """The hip inflection on `pose` (frames of the spans); returns the edited pose (a new one: the
     root moves)."""
@@ -66,7 +65,7 @@ def apply_hips(pose: Pose, rig: Rig, spans: Sequence[Span], envelopes: Sequence[
     if hips is None:
         warnings.append(warning("unsupported", spans[0].rows[0], "hips: this rig has no hips role", "hiprot"))
         return pose
-    offset, turn = hip_delta(spans, envelopes, warnings)
+    offset, turn = hip_delta(spans, envelopes, pose.frames, warnings)
     legs = _legs(rig)
     recorded = {leg: (pose.position(leg[0]), pose.position(leg[1]), pose.position(leg[2]),
                       pose.world_quat(leg[2])) for leg in legs}

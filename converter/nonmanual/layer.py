@@ -17,7 +17,7 @@ from .face import layer_face
 from .gaze import Eyes, aim_eyes, head_share
 from .head import oscillation, turn_head
 from .hips import apply_hips
-from .spans import Span, build_spans
+from .spans import Envelope, Span, build_spans
 
 FACE_CHANNELS = ("emotion", "brows", "eyes", "mouth")
 
@@ -33,14 +33,16 @@ def layer_nonmanuals(rows: Sequence[object], rig: Rig, fps: float, rot: np.ndarr
     times = np.arange(total) / fps
 
     def on(*channels: str) -> tuple[list[Span], np.ndarray]:
+        """The spans of some channels, and the frames where at least one of them is on."""
         chosen = [s for s in spans if s.channel in channels]
         if not chosen:
             return chosen, np.zeros(0, dtype=np.int64)
-        frames = np.unique(np.concatenate([s.frames(fps, total) for s in chosen]))
-        return chosen, frames[np.sum([s.envelope(times[frames]) for s in chosen], axis=0) > 0]
+        hit = np.concatenate([s.frames(fps, total)[s.envelope_at(times[s.frames(fps, total)]).at]
+                              for s in chosen])
+        return chosen, np.unique(hit)
 
-    def envelopes(chosen: list[Span], frames: np.ndarray) -> list[np.ndarray]:
-        return [s.envelope(times[frames]) for s in chosen]
+    def envelopes(chosen: list[Span], frames: np.ndarray) -> list[Envelope]:
+        return [s.envelope_at(times[frames]) for s in chosen]
 
     hips, at = on("hips")
     if len(at):
@@ -60,7 +62,7 @@ def layer_nonmanuals(rows: Sequence[object], rig: Rig, fps: float, rot: np.ndarr
     return tuple(spans)
 
 
-def _head_and_eyes(spans: list[Span], env: list[np.ndarray], times: np.ndarray, at: np.ndarray, rig: Rig,
+def _head_and_eyes(spans: list[Span], env: list[Envelope], times: np.ndarray, at: np.ndarray, rig: Rig,
                    rot: np.ndarray, root: np.ndarray, face: np.ndarray) -> None:
     pose = Pose(rig.skeleton, rot[at], root[at])
     sub_face = face[at]

@@ -20,6 +20,19 @@ from ..realize.transitions import minimum_jerk
 RAMP = 0.15  # s: onset and offset
 
 
+@dataclass(frozen=True, eq=False)
+class Envelope:
+    """A span's weight where it is on: `weight` (n,) at `at` (n,), indices into the frames edited."""
+
+    at: np.ndarray
+    weight: np.ndarray
+
+    def dense(self, frames: int) -> np.ndarray:
+        out = np.zeros(frames)
+        out[self.at] = self.weight
+        return out
+
+
 @dataclass(frozen=True)
 class Span:
     channel: str  # one of converter.mms.nonmanual.CHANNELS
@@ -41,6 +54,14 @@ class Span:
         up = np.clip((times - (self.start - ramp)) / ramp, 0.0, 1.0)
         down = np.clip(((self.end + ramp) - times) / ramp, 0.0, 1.0)
         return minimum_jerk(np.minimum(up, down))
+
+    def envelope_at(self, times: np.ndarray, ramp: float = RAMP) -> Envelope:
+        """The envelope where it is not 0, at sorted `times`: what the layers loop over."""
+        a, b = np.searchsorted(times, [self.start - ramp, self.end + ramp], side="right")
+        at = np.arange(a, b)
+        e = self.envelope(times[at], ramp)
+        keep = e > 0
+        return Envelope(at[keep], e[keep])
 
     def frames(self, fps: float, total: int, ramp: float = RAMP) -> np.ndarray:
         """Output frames (k / fps) the span touches, within 0..total - 1."""
