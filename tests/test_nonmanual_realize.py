@@ -305,3 +305,36 @@ def test_the_examples_realise_their_spans_without_warnings(name: str, want: set)
     res = realise((EXAMPLES / f"{name}.mms.csv").read_text(encoding="utf-8"))
     assert {(s.channel, s.label, s.rows) for s in res.nonmanuals} == want
     assert res.warnings == []
+
+
+def test_a_rig_with_eye_joints_turns_them_instead_of_the_weights() -> None:
+    """Eye joints (leftEye/rightEye roles) are aimed at the hand; the eyeLook weights stay as recorded."""
+    from converter.avatar.poses import raised_forearm
+    from converter.skeleton import Skeleton
+    from converter.timeline.plan import PlannedRow
+
+    data = D.skeleton.to_dict()
+    for name, side in (("eye_l", "left"), ("eye_r", "right")):
+        data["joints"].append({"name": name, "parent": "head", "offset": model.EYE_OFFSET[side].tolist()})
+        data["roles"][side + "Eye"] = name
+    sk = Skeleton.from_dict(data)
+    T = 120
+    rot = sk.rest_pose(T)
+    for name, q in raised_forearm(sk, "r").items():  # the right hand up in front of the chest
+        rot[:, sk.index(name)] = q
+    root = np.broadcast_to(sk.offsets[0], (T, 3)).copy()
+    face = np.zeros((T, 52))
+    rows = [PlannedRow(row=1, gloss=None, text="X", start=0.5, end=1.5, speed=1.0,
+                       nonmanuals={"gaze": "domhand"})]
+    spans = layer_nonmanuals(rows, Rig(sk), FPS, rot, root, face, [])
+    assert face.max() == 0.0  # no weights: the joints do it
+    pose = Pose(sk, rot, root)
+    k = np.arange(int(0.5 * FPS), int(1.5 * FPS) + 1)
+    palm_at = 0.5 * (pose.position(sk.index("hand_r")) + pose.position(sk.index("middle_01_r")))
+    for eye in ("eye_l", "eye_r"):
+        j = sk.index(eye)
+        gaze = quat_rotate(pose.world_quat(j)[k], np.broadcast_to([0.0, 0.0, 1.0], (len(k), 3)))
+        to = palm_at[k] - pose.position(j)[k]
+        cos = np.sum(gaze * to, axis=1) / np.linalg.norm(to, axis=1)
+        assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() < 1.0
+    assert [s.channel for s in spans] == ["gaze"]

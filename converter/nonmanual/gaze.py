@@ -151,8 +151,10 @@ def aim_eyes(spans: Sequence[Span], envelopes: Sequence[Envelope], pose: Pose, r
         base = model.pupil(side, face)
         d = blended(spans, envelopes, pose, rig, eyes, eyes.position(pose, side), head_q, base)
         out[side] = model.angles(d)
-    if eyes.has_joints:
+    if eyes.has_joints:  # eye joints turn within the same range as the avatar's eyes
         for side, (yaw, pitch) in out.items():
+            rng = model.angle_range(side)
+            yaw, pitch = np.clip(yaw, -rng["right"], rng["left"]), np.clip(pitch, -rng["down"], rng["up"])
             j = eyes.joints[side]
             turn = quat_mul(quat_exp(yaw[:, None] * np.array([0.0, 1.0, 0.0])),
                             quat_exp(-pitch[:, None] * np.array([1.0, 0.0, 0.0])))
