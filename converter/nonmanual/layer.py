@@ -37,9 +37,11 @@ def layer_nonmanuals(rows: Sequence[object], rig: Rig, fps: float, rot: np.ndarr
         chosen = [s for s in spans if s.channel in channels]
         if not chosen:
             return chosen, np.zeros(0, dtype=np.int64)
-        hit = np.concatenate([s.frames(fps, total)[s.envelope_at(times[s.frames(fps, total)]).at]
-                              for s in chosen])
-        return chosen, np.unique(hit)
+        hit = []
+        for s in chosen:
+            near = s.frames(fps, total)
+            hit.append(near[s.envelope_at(times[near]).at])
+        return chosen, np.unique(np.concatenate(hit))
 
     def envelopes(chosen: list[Span], frames: np.ndarray) -> list[Envelope]:
         return [s.envelope_at(times[frames]) for s in chosen]
