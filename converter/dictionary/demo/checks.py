@@ -57,12 +57,15 @@ def hand_points(motion: Motion) -> list[int]:
             if r.endswith("Hand") or any(r.endswith(s) for s in FINGER_SUFFIXES)]
 
 
-def clip_problems(motion: Motion, rest: Motion | None = None) -> list[str]:
-    """What is implausible about a clip (empty list: nothing). `rest`: the rest pose clip to match."""
+def clip_problems(motion: Motion, rest: Motion | None = None,
+                  durations: tuple[float, float] = (MIN_DURATION, MAX_DURATION)) -> list[str]:
+    """What is implausible about a clip (empty list: nothing). `rest`: the rest pose clip to match;
+    `durations`: the plausible length in seconds (a sign with repetitions takes longer)."""
     sk = motion.skeleton
     out: list[str] = []
-    if not (MIN_DURATION <= motion.duration <= MAX_DURATION):
-        out.append(f"duration {motion.duration:.3f} s outside {MIN_DURATION}-{MAX_DURATION} s")
+    lo, hi = durations
+    if not (lo <= motion.duration <= hi):
+        out.append(f"duration {motion.duration:.3f} s outside {lo}-{hi} s")
     arrays = {"rotations": motion.rotations, "root": motion.root_translation, "face": motion.face}
     bad = [k for k, a in arrays.items() if not np.all(np.isfinite(a))]
     if bad:

@@ -22,7 +22,7 @@ from ...motion import Motion
 from ...quat import slerp, twist_angle
 from ...skeleton import Skeleton
 from .hand import PARAM_COUNT, HandGeometry, finger_rotations, shape_params
-from .handshapes import handshape
+from .handshapes import Handshape, handshape
 from .spec import Hand, Key, Sign, direction
 
 FPS = 60.0
@@ -131,15 +131,25 @@ class Rig:
         return out
 
 
+def orientation_matrix(fingers: np.ndarray, palm: np.ndarray) -> np.ndarray:
+    """Columns (fingers, palm, fingers x palm), the palm made perpendicular to the fingers: the hand's
+    orientation in the torso frame, mapping hand-frame coordinates (f, n, f x n) onto it."""
+    f = np.asarray(fingers, float) / np.linalg.norm(fingers)
+    n = np.asarray(palm, float) - np.dot(palm, f) * f
+    if np.linalg.norm(n) < 1e-6:
+        raise ValueError(f"palm {tuple(np.round(palm, 3))} is parallel to fingers {tuple(np.round(f, 3))}")
+    n /= np.linalg.norm(n)
+    return np.stack([f, n, np.cross(f, n)], axis=-1)
+
+
 def _hand_frame(h: Hand, side: str) -> np.ndarray:
     """Torso-frame rotation (as a quaternion) taking (e1, e2) to (fingers, palm) of the key."""
-    f = direction(h.fingers, side)
-    n = direction(h.palm, side)
-    n = n - np.dot(n, f) * f
-    if np.linalg.norm(n) < 1e-6:
-        raise ValueError(f"palm {h.palm!r} is parallel to fingers {h.fingers!r}")
-    n /= np.linalg.norm(n)
-    return Rotation.from_matrix(np.stack([f, n, np.cross(f, n)], axis=-1)).as_quat()
+    m = orientation_matrix(direction(h.fingers, side), direction(h.palm, side))
+    return Rotation.from_matrix(m).as_quat()
+
+
+def _shape(h: Hand) -> Handshape:
+    return handshape(h.shape) if isinstance(h.shape, str) else h.shape
 
 
 def _spine_rotations(rig: Rig, rot: np.ndarray, activity: np.ndarray, head: np.ndarray) -> None:
@@ -158,9 +168,29 @@ def _spine_rotations(rig: Rig, rot: np.ndarray, activity: np.ndarray, head: np.n
     rot[:, rig.idx("head")] = (part.inv() * turn).as_quat()
 
 
+def _clamp_wrist(hand_local: Rotation, lower_local: Rotation, axis: np.ndarray,
+                 limits: tuple[float, float]) -> Rotation:
+    """The nearest hand rotation within (wrist bend, forearm twist) degrees: the twist of forearm and
+    hand together about the forearm bone is limited first, then the swing of the hand off its line."""
+    bend_max, twist_max = np.radians(limits)
+    q = hand_local.as_quat()
+    total = twist_angle(q, axis) + twist_angle(lower_local.as_quat(), axis)
+    excess = total - np.clip(total, -twist_max, twist_max)
+    hand_local = hand_local * Rotation.from_rotvec(-excess[:, None] * axis[None, :])
+    tw = twist_angle(hand_local.as_quat(), axis)
+    twist = Rotation.from_rotvec(tw[:, None] * axis[None, :])
+    swing = (hand_local * twist.inv()).as_rotvec()
+    size = np.linalg.norm(swing, axis=1, keepdims=True)
+    swing *= np.minimum(1.0, bend_max / np.maximum(size, 1e-12))
+    return Rotation.from_rotvec(swing) * twist
+
+
 def _solve_arm(rig: Rig, side: str, rot: np.ndarray, wq: np.ndarray, wp: np.ndarray,
-               target_torso: np.ndarray, orient: Rotation) -> None:
-    """Write upper arm, forearm and hand local rotations reaching the torso-frame targets."""
+               target_torso: np.ndarray, orient: Rotation, limits: tuple[float, float] | None = None) -> None:
+    """Write upper arm, forearm and hand local rotations reaching the torso-frame targets.
+
+    `limits` (wrist bend, forearm twist in degrees): where the hand's orientation would need more, it
+    takes the nearest one within them (the demo's hand-authored keys never need it)."""
     chest = Rotation.from_quat(wq[:, rig.idx("upperChest")])
     basis = Rotation.from_matrix(TORSO_BASIS)
     chest_p = wp[:, rig.idx("upperChest")]
@@ -177,6 +207,8 @@ def _solve_arm(rig: Rig, side: str, rot: np.ndarray, wq: np.ndarray, wp: np.ndar
     hand_local = lower.inv() * hand_world
     # Split the forearm twist: half at the elbow joint (about the forearm bone: the wrist stays put).
     ax = arm["twist_axis"]
+    if limits is not None:
+        hand_local = _clamp_wrist(hand_local, lower_local, ax, limits)
     twist = twist_angle(hand_local.as_quat(), ax)
     half = Rotation.from_rotvec(0.5 * twist[:, None] * ax[None, :])
     rot[:, rig.idx(side + "UpperArm")] = (clav.inv() * upper).as_quat()
@@ -184,8 +216,9 @@ def _solve_arm(rig: Rig, side: str, rot: np.ndarray, wq: np.ndarray, wp: np.ndar
     rot[:, rig.idx(side + "Hand")] = (half.inv() * hand_local).as_quat()
 
 
-def compile_sign(sign: Sign, rig: Rig, fps: float = FPS) -> Motion:
-    """The clip of one sign on `rig.skeleton`: frame k at time k / fps, rest at both ends."""
+def compile_sign(sign: Sign, rig: Rig, fps: float = FPS, limits: tuple[float, float] | None = None) -> Motion:
+    """The clip of one sign on `rig.skeleton`: frame k at time k / fps, rest at both ends.
+    `limits`: keep wrist bend and forearm twist within these degrees (see `_solve_arm`)."""
     sk = rig.skeleton
     keys = _expand(sign)
     T = int(round(sign.duration * fps)) + 1
@@ -215,8 +248,8 @@ def compile_sign(sign: Sign, rig: Rig, fps: float = FPS) -> Motion:
                 pts = np.array([hands[seg].pos, *nxt.via, nxt.pos], float)
                 pos[frames] = _spline(pts, s[frames])
         quats = np.array([_hand_frame(h, side) for h in hands])
-        _solve_arm(rig, side, rot, wq, wp, pos, Rotation.from_quat(slerp(quats[i], quats[i + 1], s)))
-        params = _lerp(np.array([shape_params(handshape(h.shape)) for h in hands]), i, s)
+        _solve_arm(rig, side, rot, wq, wp, pos, Rotation.from_quat(slerp(quats[i], quats[i + 1], s)), limits)
+        params = _lerp(np.array([shape_params(_shape(h)) for h in hands]), i, s)
         assert params.shape[1] == PARAM_COUNT
         for r, q in finger_rotations(rig.hands[side], params).items():
             rot[:, rig.idx(r)] = q

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...gloss import GlossRef
+from .handshapes import Handshape
 
 _WORDS: dict[str, tuple[float, float, float]] = {
     "forward": (-1.0, 0.0, 0.0),
@@ -54,7 +55,7 @@ class Hand:
     pos: Vec
     fingers: str | Vec
     palm: str | Vec
-    shape: str
+    shape: str | Handshape  # a name in handshapes.HANDSHAPES, or the angles themselves
     via: tuple[Vec, ...] = ()  # points the wrist passes through on its way to this key
 
     def moved(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0, **changes) -> Hand:

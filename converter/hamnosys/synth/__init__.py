@@ -1,0 +1,46 @@
+"""Sign descriptions -> clips on the default avatar (see docs/hamnosys.md).
+
+    synth = Synthesiser()                      # the default avatar's skeleton and measured body
+    motion = synth.clip(description, gloss)    # rest -> preparation -> stroke -> retraction -> rest
+
+Key poses come from `plan.plan_sign`; the clip is compiled by the demo dictionary's compiler
+(converter/dictionary/demo/compile.py: minimum-jerk key interpolation, two-bone IK of the arms from
+the shoulders, hand aiming, finger angles), so the arm IK of both dictionaries is in one place:
+`compile._solve_arm`.
+"""
+
+from __future__ import annotations
+
+from ...dictionary.demo.compile import Rig, compile_sign
+from ...dictionary.demo.spec import Sign
+from ...gloss import GlossRef
+from ...motion import Motion
+from ...skeleton import Skeleton
+from ..model import SignDescription
+from .body import BodyModel
+from .handshapes import HandshapeUnsupported
+from .plan import SynthesisUnsupported, plan_sign
+
+FPS = 30.0  # the vocabulary's frame rate: the realiser resamples to any rate
+# Wrist bend and forearm twist (degrees) the hand's orientation is kept within: a little inside the
+# plausibility limits of converter/dictionary/demo/checks.py (95, 115).
+WRIST_LIMITS = (88.0, 108.0)
+
+__all__ = ["FPS", "HandshapeUnsupported", "SynthesisUnsupported", "Synthesiser"]
+
+
+class Synthesiser:
+    def __init__(self, skeleton: Skeleton | None = None, body: BodyModel | None = None) -> None:
+        if skeleton is None:
+            from ...avatar import load_avatar_skeleton
+
+            skeleton = load_avatar_skeleton()
+        self.rig = Rig(skeleton)
+        self.body = body or BodyModel.load()
+
+    def keys(self, desc: SignDescription, gloss: GlossRef, source: str = "") -> Sign:
+        """The key poses (SynthesisUnsupported / HandshapeUnsupported naming what cannot be made)."""
+        return plan_sign(desc, self.rig, self.body, gloss, source)
+
+    def clip(self, desc: SignDescription, gloss: GlossRef, fps: float = FPS) -> Motion:
+        return compile_sign(self.keys(desc, gloss), self.rig, fps, WRIST_LIMITS)
