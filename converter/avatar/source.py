@@ -6,37 +6,20 @@ cache folder, so an avatar build needs the package registry once and then works 
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 import zipfile
 from pathlib import Path
+
+from ..wheels import cache_dir, cached_wheel
 
 ANNY_VERSION = "0.6.2"
 WHEEL_NAME = f"anny-{ANNY_VERSION}-py3-none-any.whl"
 
-
-def cache_dir() -> Path:
-    base = os.environ.get("MMS_PLAYER_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "mms-player"
-    )
-    return Path(base)
+__all__ = ["ANNY_VERSION", "WHEEL_NAME", "anny_wheel", "cache_dir", "open_anny"]
 
 
 def anny_wheel(download: bool = True) -> Path:
     """Path of the cached `anny` wheel, downloading it with pip when missing."""
-    target = cache_dir() / WHEEL_NAME
-    if target.exists():
-        return target
-    if not download:
-        raise FileNotFoundError(f"{target} is missing; run `mms-player avatar build` with network access")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    subprocess.run(
-        [sys.executable, "-m", "pip", "download", "--no-deps", "--quiet",
-         f"anny=={ANNY_VERSION}", "-d", str(target.parent)],
-        check=True,
-    )
-    return target
+    return cached_wheel("anny", ANNY_VERSION, download)
 
 
 def open_anny(download: bool = True) -> zipfile.ZipFile:

@@ -111,7 +111,8 @@ def write_dictionary(
 
     `meta` holds the dictionary-level fields (name, licence, synthetic, notes, description, source).
     The folder must be new, empty or an existing dictionary (never another folder's files); old clip
-    files in clips/ are removed so the folder holds exactly what the index names.
+    files in clips/ are removed so the folder holds exactly what the index names. Records that share
+    one Motion object (glosses that are aliases of one sign) share one clip file.
     """
     root = Path(folder)
     if root.exists() and (not root.is_dir() or (any(root.iterdir()) and not (root / INDEX_FILE).is_file())):
@@ -123,12 +124,16 @@ def write_dictionary(
     skeleton.save(root / SKELETON_FILE)
     entries = []
     fps_seen = set()
+    written: dict[int, str] = {}  # id(motion) -> its clip file
     for rec in sorted(clips, key=lambda c: (c.gloss.cls, c.gloss.name)):
         m = rec.motion
         if m.skeleton is not skeleton and m.skeleton.names != skeleton.names:
             raise DictionaryError(f"clip {rec.gloss}: made on another skeleton than the dictionary's")
-        name = clip_filename(rec.gloss)
-        _write_npz(clip_dir / name, encode_clip(m))
+        if id(m) in written:  # several glosses of one clip (aliases): one file
+            name = written[id(m)]
+        else:
+            name = written[id(m)] = clip_filename(rec.gloss)
+            _write_npz(clip_dir / name, encode_clip(m))
         fps_seen.add(float(m.fps))
         entries.append(
             {

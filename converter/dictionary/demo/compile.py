@@ -142,10 +142,10 @@ def orientation_matrix(fingers: np.ndarray, palm: np.ndarray) -> np.ndarray:
     return np.stack([f, n, np.cross(f, n)], axis=-1)
 
 
-def _hand_frame(h: Hand, side: str) -> np.ndarray:
-    """Torso-frame rotation (as a quaternion) taking (e1, e2) to (fingers, palm) of the key."""
-    m = orientation_matrix(direction(h.fingers, side), direction(h.palm, side))
-    return Rotation.from_matrix(m).as_quat()
+def _hand_frames(hands: list[Hand], side: str) -> np.ndarray:
+    """Torso-frame rotations (quaternions, one per key) taking (e1, e2) to (fingers, palm)."""
+    m = [orientation_matrix(direction(h.fingers, side), direction(h.palm, side)) for h in hands]
+    return Rotation.from_matrix(np.stack(m)).as_quat()
 
 
 def _shape(h: Hand) -> Handshape:
@@ -247,7 +247,7 @@ def compile_sign(sign: Sign, rig: Rig, fps: float = FPS, limits: tuple[float, fl
             if nxt.via and ch.values[seg + 1] is getattr(keys[seg + 1], role) and np.any(frames):
                 pts = np.array([hands[seg].pos, *nxt.via, nxt.pos], float)
                 pos[frames] = _spline(pts, s[frames])
-        quats = np.array([_hand_frame(h, side) for h in hands])
+        quats = _hand_frames(hands, side)
         _solve_arm(rig, side, rot, wq, wp, pos, Rotation.from_quat(slerp(quats[i], quats[i + 1], s)), limits)
         params = _lerp(np.array([shape_params(_shape(h)) for h in hands]), i, s)
         assert params.shape[1] == PARAM_COUNT

@@ -11,6 +11,8 @@ the shoulders, hand aiming, finger angles), so the arm IK of both dictionaries i
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from ...dictionary.demo.compile import Rig, compile_sign
 from ...dictionary.demo.spec import Sign
 from ...gloss import GlossRef
@@ -19,9 +21,9 @@ from ...skeleton import Skeleton
 from ..model import SignDescription
 from .body import BodyModel
 from .handshapes import HandshapeUnsupported
-from .plan import SynthesisUnsupported, plan_sign
+from .plan import State, SynthesisUnsupported, plan_sign
 
-FPS = 30.0  # the vocabulary's frame rate: the realiser resamples to any rate
+FPS = 25.0  # the vocabulary's frame rate (the realiser resamples to any rate): keeps the folder small
 # Wrist bend and forearm twist (degrees) the hand's orientation is kept within: a little inside the
 # plausibility limits of converter/dictionary/demo/checks.py (95, 115).
 WRIST_LIMITS = (88.0, 108.0)
@@ -38,9 +40,15 @@ class Synthesiser:
         self.rig = Rig(skeleton)
         self.body = body or BodyModel.load()
 
-    def keys(self, desc: SignDescription, gloss: GlossRef, source: str = "") -> Sign:
-        """The key poses (SynthesisUnsupported / HandshapeUnsupported naming what cannot be made)."""
-        return plan_sign(desc, self.rig, self.body, gloss, source)
+    def keys(self, desc: SignDescription, gloss: GlossRef, source: str = "",
+             on_state: Callable[[str, State], object] | None = None) -> Sign:
+        """The key poses (SynthesisUnsupported / HandshapeUnsupported naming what cannot be made).
+        `on_state("start", state)` receives the dominant hand at the start of the stroke."""
+        return plan_sign(desc, self.rig, self.body, gloss, source, on_state)
+
+    def compile(self, sign: Sign, fps: float = FPS) -> Motion:
+        """The clip of key poses: the one call into the arm IK (compile._solve_arm)."""
+        return compile_sign(sign, self.rig, fps, WRIST_LIMITS)
 
     def clip(self, desc: SignDescription, gloss: GlossRef, fps: float = FPS) -> Motion:
-        return compile_sign(self.keys(desc, gloss), self.rig, fps, WRIST_LIMITS)
+        return self.compile(self.keys(desc, gloss), fps)

@@ -536,7 +536,7 @@ def _clear_point(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
 
 
 def plan_sign(desc: SignDescription, rig: Rig, body: BodyModel, gloss: GlossRef,
-              source: str = "", on_state: Callable[[str, State], None] | None = None) -> Sign:
+              source: str = "", on_state: Callable[[str, State], object] | None = None) -> Sign:
     """The key poses of a whole sign (all parts of a compound), rest to rest."""
     planner = Planner(rig, body)
     events: list[tuple[float, State | None, State | None, bool]] = []  # (gap before, dom, ndom, travel)
