@@ -154,8 +154,14 @@ class Movement:
             text = f"to {self.target.describe()}"
         else:
             text = self.kind
-        extras = [self.size, self.arc and f"arc {self.arc}", self.path, self.ellipse and "ellipse",
-                  *self.manner, self.grow]
+        extras = [
+            self.size,
+            self.arc and f"arc {self.arc}",
+            self.path,
+            self.ellipse and "ellipse",
+            *self.manner,
+            self.grow,
+        ]
         if self.target and self.kind != "target":
             extras.append(f"to {self.target.describe()}")
         return text + "".join(f", {e}" for e in extras if e)
@@ -232,8 +238,11 @@ class SignDescription:
     def describe(self) -> str:
         parts = []
         if self.symmetry:
-            parts.append(("mirrored" if self.symmetry == "lr" else "parallel") + " two-handed"
-                         + (", alternating" if self.alternating else ""))
+            parts.append(
+                ("mirrored" if self.symmetry == "lr" else "parallel")
+                + " two-handed"
+                + (", alternating" if self.alternating else "")
+            )
         d = self.dominant
         parts.append("; ".join(p.describe() for p in (d.handshape, d.orientation) if p))
         if self.nondominant is not None:

@@ -37,8 +37,13 @@ from .model import (
 from .symbols import Symbol, symbol_for_char
 
 FINGER_DIGIT = {"hamthumb": 1, "hamindexfinger": 2, "hammiddlefinger": 3, "hamringfinger": 4, "hampinky": 5}
-BEND_WORD = {"hamfingerstraightmod": "straight", "hamfingerbendmod": "bent", "hamfingerhookmod": "hooked",
-             "hamdoublebent": "doublebent", "hamdoublehooked": "doublehooked"}
+BEND_WORD = {
+    "hamfingerstraightmod": "straight",
+    "hamfingerbendmod": "bent",
+    "hamfingerhookmod": "hooked",
+    "hamdoublebent": "doublebent",
+    "hamdoublehooked": "doublehooked",
+}
 THUMB_WORD = {"hamthumboutmod": "out", "hamthumbacrossmod": "across", "hamthumbopenmod": "open"}
 SITE_CATEGORIES = ("body", "arm", "neutral", "handpart", "finger", "fingerpart", "side")
 MOVEMENT_STARTS = ("move", "circle", "wrist", "nomotion", "replace", "movecross")
@@ -116,8 +121,12 @@ def group(tokens: list[Token]) -> list[Node]:
             if len(stack) == 1:
                 raise HamNoSysError("closing bracket without an opening one", t.pos, t.name)
             if stack[-1].kind != kind:
-                raise HamNoSysError(f"closes a {kind} group, but the open one is {stack[-1].kind} "
-                                    f"(opened at position {stack[-1].pos})", t.pos, t.name)
+                raise HamNoSysError(
+                    f"closes a {kind} group, but the open one is {stack[-1].kind} "
+                    f"(opened at position {stack[-1].pos})",
+                    t.pos,
+                    t.name,
+                )
             stack.pop()
         elif t.cat == "plus" and len(stack) > 1 and stack[-1].kind == "par":
             stack[-1].parts.append([])
@@ -214,12 +223,12 @@ def _direction_pair(r: _Reader, cat: str) -> tuple[str, str | None]:
     """One direction symbol of `cat`, optionally followed by (between) a second one."""
     first = r.take()
     prefix = "hamextfinger" if cat == "extfinger" else "hampalm"
-    d1 = first.name[len(prefix):]
+    d1 = first.name[len(prefix) :]
     if _is(r.peek(), "between") and _is(r.peek(1), cat):
         r.take()
-        return d1, r.take().name[len(prefix):]
+        return d1, r.take().name[len(prefix) :]
     if _is(r.peek(), cat):  # two symbols in a row: the direction half way between them
-        return d1, r.take().name[len(prefix):]
+        return d1, r.take().name[len(prefix) :]
     return d1, None
 
 
@@ -368,8 +377,13 @@ def _is_hand_only(loc: Location | None) -> bool:
 # -- actions -------------------------------------------------------------------------------------------
 def _movement(r: _Reader) -> Movement:
     head = r.take()
-    kind = {"move": "straight", "circle": "circle", "nomotion": "hold", "replace": "change",
-            "movecross": "cross"}.get(head.cat, head.cat)
+    kind = {
+        "move": "straight",
+        "circle": "circle",
+        "nomotion": "hold",
+        "replace": "change",
+        "movecross": "cross",
+    }.get(head.cat, head.cat)
     direction = motion = None
     change = None
     if head.cat == "move":
@@ -560,8 +574,12 @@ def _initial(r: _Reader, desc: dict) -> None:
         if _is(nxt, "extfinger") and isinstance(r.peek(1), Group):
             shared, _ = _direction_pair(r, "extfinger")  # one finger direction, the palms differ
             nxt = r.peek()
-        if isinstance(nxt, Group) and nxt.kind == "par" and nxt.split and _is(
-                _first_token(nxt.parts[0]), "extfinger", "palm"):
+        if (
+            isinstance(nxt, Group)
+            and nxt.kind == "par"
+            and nxt.split
+            and _is(_first_token(nxt.parts[0]), "extfinger", "palm")
+        ):
             r.take()
             oris = []
             for p in nxt.parts[:2]:
@@ -575,9 +593,14 @@ def _initial(r: _Reader, desc: dict) -> None:
             desc["nondominant"] = HandConfig(hs, oris[1])
         else:
             desc["dominant"] = HandConfig(hs, _orientation(r))
-    elif (isinstance(n, Group) and n.kind == "par" and n.split
-          and all(_is(p[0] if p else None, "handshape") for p in n.parts)
-          and all(not any(_is(x, "extfinger") for x in p) for p in n.parts) and _is(r.peek(1), "extfinger")):
+    elif (
+        isinstance(n, Group)
+        and n.kind == "par"
+        and n.split
+        and all(_is(p[0] if p else None, "handshape") for p in n.parts)
+        and all(not any(_is(x, "extfinger") for x in p) for p in n.parts)
+        and _is(r.peek(1), "extfinger")
+    ):
         r.take()  # par(handshape plus handshape) orientation: the orientation is shared
         shapes = []
         for part in n.parts[:2]:
@@ -604,9 +627,11 @@ def _initial(r: _Reader, desc: dict) -> None:
         desc["dominant"], desc["nondominant"] = configs[0], configs[1]
     else:
         node = n if n is not None else None
-        raise HamNoSysError("a sign must start with a handshape (after an optional symmetry)",
-                            node.pos if isinstance(node, Token) else getattr(node, "pos", None),
-                            node.name if isinstance(node, Token) else None)
+        raise HamNoSysError(
+            "a sign must start with a handshape (after an optional symmetry)",
+            node.pos if isinstance(node, Token) else getattr(node, "pos", None),
+            node.name if isinstance(node, Token) else None,
+        )
     _location_block(r, desc)
 
 
@@ -619,8 +644,9 @@ def _location_block(r: _Reader, desc: dict) -> None:
         subs_ok = all(p is not None for p in parts)
         if subs_ok and all(_is_hand_only(p) and p.between is None for p in parts):
             r.take()
-            relation = Location(hand=parts[1].hand, own=parts[0].hand,
-                                contact=parts[0].contact or parts[1].contact)
+            relation = Location(
+                hand=parts[1].hand, own=parts[0].hand, contact=parts[0].contact or parts[1].contact
+            )
         elif subs_ok:
             r.take()
             # re-read with problems recorded this time
@@ -640,8 +666,9 @@ def _location_block(r: _Reader, desc: dict) -> None:
     loc = _location_phrase(r)
     if loc is not None and _is_hand_only(loc) and two and relation is None:
         relation, loc = loc, None  # a part of the other hand: the dominant hand is placed there
-        relation = Location(hand=relation.hand, own=relation.own, contact=relation.contact,
-                            side=relation.side)
+        relation = Location(
+            hand=relation.hand, own=relation.own, contact=relation.contact, side=relation.side
+        )
     if relation is not None:
         desc["relation"] = relation
     if loc is not None:

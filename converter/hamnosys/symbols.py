@@ -11,10 +11,46 @@ from dataclasses import dataclass
 
 # The 18 directions of extended fingers and straight movements, in code point order. Letters: u up,
 # d down, l / r the signer's left / right, o out (away from the body), i in (towards the body).
-DIRECTIONS_18 = ("u", "ur", "r", "dr", "d", "dl", "l", "ul", "ol", "o", "or", "il", "i", "ir",
-                 "ui", "di", "do", "uo")
-CIRCLE_AXES = ("o", "i", "d", "u", "l", "r", "ul", "dr", "ur", "dl", "ol", "ir", "or", "il", "ui",
-               "do", "uo", "di")
+DIRECTIONS_18 = (
+    "u",
+    "ur",
+    "r",
+    "dr",
+    "d",
+    "dl",
+    "l",
+    "ul",
+    "ol",
+    "o",
+    "or",
+    "il",
+    "i",
+    "ir",
+    "ui",
+    "di",
+    "do",
+    "uo",
+)
+CIRCLE_AXES = (
+    "o",
+    "i",
+    "d",
+    "u",
+    "l",
+    "r",
+    "ul",
+    "dr",
+    "ur",
+    "dl",
+    "ol",
+    "ir",
+    "or",
+    "il",
+    "ui",
+    "do",
+    "uo",
+    "di",
+)
 PALM_8 = ("u", "ur", "r", "dr", "d", "dl", "l", "ul")
 CLOCK = ("u", "ul", "l", "dl", "d", "dr", "r", "ur", "full")
 
@@ -32,19 +68,49 @@ class Symbol:
 
 
 CATEGORIES = {
-    "handshape": "base handshape", "thumb": "thumb modifier", "bend": "finger bending",
-    "extfinger": "extended finger direction", "palm": "palm orientation", "body": "body location",
-    "side": "left/right location modifier", "coref": "co-reference", "neutral": "neutral space",
-    "arm": "arm location", "handpart": "part of the hand", "finger": "finger (digit)",
-    "fingerpart": "part of a finger", "wristto": "wrist towards", "move": "straight movement",
-    "circle": "circular movement", "wrist": "wrist or finger movement", "replace": "change (replace)",
-    "movecross": "cross movement", "nomotion": "no movement", "clock": "clock position",
-    "arc": "arc", "wave": "wavy or zigzag path", "ellipse": "ellipse", "grow": "increasing/decreasing",
-    "size": "size modifier", "manner": "manner", "contact": "contact", "repeat": "repetition",
-    "alternating": "alternating", "open": "group open", "close": "group close", "between": "between",
-    "plus": "two-handed separator", "symmetry": "symmetry", "nondominant": "non-dominant hand",
-    "nonipsi": "non-ipsilateral", "etc": "et cetera", "orirelative": "relative orientation",
-    "mime": "mime", "version": "version marker", "punctuation": "punctuation", "alt": "alternative",
+    "handshape": "base handshape",
+    "thumb": "thumb modifier",
+    "bend": "finger bending",
+    "extfinger": "extended finger direction",
+    "palm": "palm orientation",
+    "body": "body location",
+    "side": "left/right location modifier",
+    "coref": "co-reference",
+    "neutral": "neutral space",
+    "arm": "arm location",
+    "handpart": "part of the hand",
+    "finger": "finger (digit)",
+    "fingerpart": "part of a finger",
+    "wristto": "wrist towards",
+    "move": "straight movement",
+    "circle": "circular movement",
+    "wrist": "wrist or finger movement",
+    "replace": "change (replace)",
+    "movecross": "cross movement",
+    "nomotion": "no movement",
+    "clock": "clock position",
+    "arc": "arc",
+    "wave": "wavy or zigzag path",
+    "ellipse": "ellipse",
+    "grow": "increasing/decreasing",
+    "size": "size modifier",
+    "manner": "manner",
+    "contact": "contact",
+    "repeat": "repetition",
+    "alternating": "alternating",
+    "open": "group open",
+    "close": "group close",
+    "between": "between",
+    "plus": "two-handed separator",
+    "symmetry": "symmetry",
+    "nondominant": "non-dominant hand",
+    "nonipsi": "non-ipsilateral",
+    "etc": "et cetera",
+    "orirelative": "relative orientation",
+    "mime": "mime",
+    "version": "version marker",
+    "punctuation": "punctuation",
+    "alt": "alternative",
 }
 
 
@@ -54,21 +120,58 @@ def _table() -> list[Symbol]:
     def add(code: int, name: str, cat: str) -> None:
         out.append(Symbol(code, "ham" + name, cat))
 
-    for k, n in enumerate(("fist", "flathand", "finger2", "finger23", "finger23spread", "finger2345",
-                           "pinch12", "pinchall", "pinch12open", "cee12", "ceeall", "ceeopen")):
+    for k, n in enumerate(
+        (
+            "fist",
+            "flathand",
+            "finger2",
+            "finger23",
+            "finger23spread",
+            "finger2345",
+            "pinch12",
+            "pinchall",
+            "pinch12open",
+            "cee12",
+            "ceeall",
+            "ceeopen",
+        )
+    ):
         add(0xE000 + k, n, "handshape")
     for k, n in enumerate(("thumboutmod", "thumbacrossmod", "thumbopenmod")):
         add(0xE00C + k, n, "thumb")
-    for k, n in enumerate(("fingerstraightmod", "fingerbendmod", "fingerhookmod", "doublebent",
-                           "doublehooked")):
+    for k, n in enumerate(
+        ("fingerstraightmod", "fingerbendmod", "fingerhookmod", "doublebent", "doublehooked")
+    ):
         add(0xE010 + k, n, "bend")
     for k, d in enumerate(DIRECTIONS_18):
         add(0xE020 + k, "extfinger" + d, "extfinger")
     for k, d in enumerate(PALM_8):
         add(0xE038 + k, "palm" + d, "palm")
-    for k, n in enumerate(("head", "headtop", "forehead", "eyebrows", "eyes", "nose", "nostrils", "ear",
-                           "earlobe", "cheek", "lips", "tongue", "teeth", "chin", "underchin", "neck",
-                           "shouldertop", "shoulders", "chest", "stomach", "belowstomach")):
+    for k, n in enumerate(
+        (
+            "head",
+            "headtop",
+            "forehead",
+            "eyebrows",
+            "eyes",
+            "nose",
+            "nostrils",
+            "ear",
+            "earlobe",
+            "cheek",
+            "lips",
+            "tongue",
+            "teeth",
+            "chin",
+            "underchin",
+            "neck",
+            "shouldertop",
+            "shoulders",
+            "chest",
+            "stomach",
+            "belowstomach",
+        )
+    ):
         add(0xE040 + k, n, "body")
     add(0xE058, "lrbeside", "side")
     add(0xE059, "lrat", "side")
@@ -77,13 +180,15 @@ def _table() -> list[Symbol]:
     add(0xE05F, "neutralspace", "neutral")
     for k, n in enumerate(("upperarm", "elbow", "elbowinside", "lowerarm")):
         add(0xE060 + k, n, "arm")
-    for k, n in enumerate(("wristback", "wristpulse", "thumbball", "palm", "handback", "thumbside",
-                           "pinkyside")):
+    for k, n in enumerate(
+        ("wristback", "wristpulse", "thumbball", "palm", "handback", "thumbside", "pinkyside")
+    ):
         add(0xE064 + k, n, "handpart")
     for k, n in enumerate(("thumb", "indexfinger", "middlefinger", "ringfinger", "pinky")):
         add(0xE070 + k, n, "finger")
-    for k, n in enumerate(("fingertip", "fingernail", "fingerpad", "fingermidjoint", "fingerbase",
-                           "fingerside")):
+    for k, n in enumerate(
+        ("fingertip", "fingernail", "fingerpad", "fingermidjoint", "fingerbase", "fingerside")
+    ):
         add(0xE075 + k, n, "fingerpart")
     for k, n in enumerate(("wristtopulse", "wristtoback", "wristtothumb", "wristtopinky")):
         add(0xE07C + k, n, "wristto")
@@ -113,8 +218,15 @@ def _table() -> list[Symbol]:
         add(0xE0C8 + k, n, "manner")
     for k, n in enumerate(("close", "touch", "interlock", "cross", "armextended", "behind", "brushing")):
         add(0xE0D0 + k, n, "contact")
-    for k, n in enumerate(("repeatfromstart", "repeatfromstartseveral", "repeatcontinue",
-                           "repeatcontinueseveral", "repeatreverse")):
+    for k, n in enumerate(
+        (
+            "repeatfromstart",
+            "repeatfromstartseveral",
+            "repeatcontinue",
+            "repeatcontinueseveral",
+            "repeatreverse",
+        )
+    ):
         add(0xE0D8 + k, n, "repeat")
     add(0xE0DD, "alternatingmotion", "alternating")
     for k, n in enumerate(("seq", "par", "fusion")):
@@ -130,8 +242,7 @@ def _table() -> list[Symbol]:
     add(0xE0ED, "orirelative", "orirelative")
     add(0xE0F0, "mime", "mime")
     add(0xE0F1, "version40", "version")
-    for code, n in ((0x20, "space"), (0x21, "exclaim"), (0x2C, "comma"), (0x2E, "fullstop"),
-                    (0x3F, "query")):
+    for code, n in ((0x20, "space"), (0x21, "exclaim"), (0x2C, "comma"), (0x2E, "fullstop"), (0x3F, "query")):
         add(code, n, "punctuation")
     add(0x7B, "altbegin", "alt")
     add(0x7C, "metaalt", "alt")

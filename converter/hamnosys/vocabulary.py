@@ -30,7 +30,7 @@ from .model import SignDescription
 from .parser import HamNoSysError, parse_hamnosys
 from .signwriting import first_hand, palm_seen
 from .symbols import symbol_for_char
-from .synth import FPS, HandshapeUnsupported, SynthesisUnsupported, Synthesiser
+from .synth import FPS, Synthesiser, UnsupportedHandshapeError, UnsupportedSignError
 from .synth.checks import body_problems
 from .synth.handshapes import handshape_class, sw_group
 from .synth.plan import State
@@ -44,13 +44,17 @@ LICENCE = "synthetic clip, Apache-2.0; transcription MIT"
 
 META = {
     "name": "hamnosys-dgs",
-    "description": ("DGS vocabulary synthesised from HamNoSys transcriptions (with their SignWriting and "
-                    "German glosses): every entry of the corpus the synthesiser can make."),
+    "description": (
+        "DGS vocabulary synthesised from HamNoSys transcriptions (with their SignWriting and "
+        "German glosses): every entry of the corpus the synthesiser can make."
+    ),
     "licence": "clips: Apache-2.0 (synthesised by this project); transcriptions: MIT (signwriting package)",
     "synthetic": True,
-    "notes": ("SYNTHETIC: key poses planned from the HamNoSys notation (converter/hamnosys/), solved by IK "
-              "onto the default avatar; NOT motion capture and NOT validated by signers. Locations, sizes "
-              "and timing are typical values, not the signer's. Source: " + SOURCE_NOTE + "."),
+    "notes": (
+        "SYNTHETIC: key poses planned from the HamNoSys notation (converter/hamnosys/), solved by IK "
+        "onto the default avatar; NOT motion capture and NOT validated by signers. Locations, sizes "
+        "and timing are typical values, not the signer's. Source: " + SOURCE_NOTE + "."
+    ),
     "source": "converter/hamnosys (mms-player dictionary build-hamnosys)",
 }
 
@@ -101,8 +105,9 @@ def read_parallel(wheel: str | Path) -> list[NotationEntry]:
         with zipfile.ZipFile(wheel) as z:
             data = json.loads(z.read(PARALLEL_MEMBER).decode("utf-8"))
     except KeyError:
-        raise ValueError(f"{wheel}: has no {PARALLEL_MEMBER} (is it the signwriting {SIGNWRITING_VERSION} wheel?)"
-                         ) from None
+        raise ValueError(
+            f"{wheel}: has no {PARALLEL_MEMBER} (is it the signwriting {SIGNWRITING_VERSION} wheel?)"
+        ) from None
     except (OSError, zipfile.BadZipFile) as exc:
         raise ValueError(f"{wheel}: not a readable wheel: {exc}") from None
     out = []
@@ -110,8 +115,15 @@ def read_parallel(wheel: str | Path) -> list[NotationEntry]:
         glosses = tuple(item.get("hns_gloss") or ())
         if not glosses:
             continue
-        out.append(NotationEntry(k, item.get("sign_id"), glosses, tuple(item.get("hamnosys") or ()),
-                                 item.get("signwriting") or ""))
+        out.append(
+            NotationEntry(
+                k,
+                item.get("sign_id"),
+                glosses,
+                tuple(item.get("hamnosys") or ()),
+                item.get("signwriting") or "",
+            )
+        )
     return out
 
 
@@ -157,26 +169,33 @@ class Vocabulary:
         return res
 
     def synthesise(self, entry: NotationEntry) -> EntryResult:
-        res = self.read(entry)
+        return self.synthesise_description(self.read(entry))
+
+    def synthesise_description(self, res: EntryResult) -> EntryResult:
+        """The clip and its checks for a read entry (nothing when it did not parse completely)."""
         if not res.parsed:
             return res
         states: dict[str, State] = {}
-        gloss = GlossRef("signs", entry.glosses[0])
+        gloss = GlossRef("signs", res.entry.glosses[0])
         try:
             sign = self.synth.keys(res.description, gloss, on_state=states.setdefault)
             res.motion = self.synth.compile(sign)
             res.stroke = (round(sign.keys[0].t, 4), round(sign.keys[-2].t, 4))
-        except (SynthesisUnsupported, HandshapeUnsupported) as exc:
+        except (UnsupportedSignError, UnsupportedHandshapeError) as exc:
             res.unsupported = str(exc)
             return res
         res.start = states.get("start")
         res.check_problems = clip_problems(res.motion, self.rest, DURATIONS) + body_problems(
-            res.motion, self.synth.body)
+            res.motion, self.synth.body
+        )
         return res
 
 
-def synthesise_all(entries: Iterable[NotationEntry], vocabulary: Vocabulary | None = None,
-                   progress: Callable[[int], None] | None = None) -> list[EntryResult]:
+def synthesise_all(
+    entries: Iterable[NotationEntry],
+    vocabulary: Vocabulary | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[EntryResult]:
     v = vocabulary or Vocabulary()
     out = []
     for k, e in enumerate(entries):
@@ -191,8 +210,10 @@ def assign_glosses(results: list[EntryResult]) -> list[tuple[EntryResult, list[s
     in its own list, then in file order); an entry left without a name gets its first name with its
     sign id, "KÖNIG(05876)"."""
     ok = [r for r in results if r.ok]
-    claims = sorted(((rank, r.entry.index, name, r) for r in ok for rank, name in enumerate(r.entry.glosses)),
-                    key=lambda c: (c[0], c[1]))
+    claims = sorted(
+        ((rank, r.entry.index, name, r) for r in ok for rank, name in enumerate(r.entry.glosses)),
+        key=lambda c: (c[0], c[1]),
+    )
     owner: dict[str, EntryResult] = {}
     for _, _, name, r in claims:
         owner.setdefault(name, r)
@@ -209,39 +230,78 @@ def _palm_word(r: EntryResult) -> str | None:
     return palm_seen(r.start.palm) if r.start is not None else None
 
 
-def records(results: list[EntryResult]) -> list[ClipRecord]:
+def records(results: list[EntryResult], origin: str = SOURCE_NOTE) -> list[ClipRecord]:
     """One record per gloss name of every synthesised entry (aliases share the entry's clip data)."""
     out = []
     for r, names in assign_glosses(results):
         sw = first_hand(r.entry.signwriting)
         extra = {
-            "hamnosys": r.hamnosys, "signwriting": r.entry.signwriting,
-            "words": german_words(r.entry.glosses), "glosses": list(r.entry.glosses),
-            "entry": r.entry.label, "stroke": list(r.stroke),
+            "hamnosys": r.hamnosys,
+            "signwriting": r.entry.signwriting,
+            "words": german_words(r.entry.glosses),
+            "glosses": list(r.entry.glosses),
+            "entry": r.entry.label,
+            "stroke": list(r.stroke),
             "handshape_class": handshape_class(r.start.shape) if r.start else None,
             "signwriting_class": sw_group(sw.base) if sw else None,
-            "palm_seen": _palm_word(r), "signwriting_palm_seen": sw.palm_seen if sw else None,
+            "palm_seen": _palm_word(r),
+            "signwriting_palm_seen": sw.palm_seen if sw else None,
             "two_handed": r.description.two_handed,
         }
-        source = f"HamNoSys entry {r.entry.label} of {SOURCE_NOTE}: {r.hamnosys}"
+        source = f"HamNoSys entry {r.entry.label} of {origin}: {r.hamnosys}"
         for n in names:
-            out.append(ClipRecord(GlossRef("signs", n), r.motion, source=source, licence=LICENCE,
-                                  description=r.description.describe(), extra=extra))
+            out.append(
+                ClipRecord(
+                    GlossRef("signs", n),
+                    r.motion,
+                    source=source,
+                    licence=LICENCE,
+                    description=r.description.describe(),
+                    extra=extra,
+                )
+            )
     return out
 
 
-def write_vocabulary(folder: str | Path, results: list[EntryResult]) -> Path:
-    recs = records(results)
+def write_vocabulary(folder: str | Path, results: list[EntryResult], source: str | None = None) -> Path:
+    """Our dictionary folder of the synthesised results; `source`: a SiGML file instead of the corpus."""
+    recs = records(results, SOURCE_NOTE if source is None else source)
     if not recs:
         raise ValueError("no entry could be synthesised")
-    return write_dictionary(folder, recs[0].motion.skeleton, recs, META)
+    meta = (
+        META
+        if source is None
+        else {
+            **META,
+            "name": Path(folder).name,
+            "source": source,
+            "description": f"synthesised from the SiGML file {source}",
+        }
+    )
+    return write_dictionary(folder, recs[0].motion.skeleton, recs, meta)
 
 
-def build_vocabulary(out: str | Path | None = None, wheel: str | Path | None = None,
-                     progress: Callable[[int], None] | None = None) -> tuple[Path, list[EntryResult]]:
+def build_vocabulary(
+    out: str | Path | None = None,
+    wheel: str | Path | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Path, list[EntryResult]]:
     """Read the wheel, synthesise every entry, write the folder (default assets/dictionary/hamnosys)."""
     entries = read_parallel(wheel or signwriting_wheel())
     results = synthesise_all(entries, progress=progress)
     folder = Path(out) if out is not None else ASSET_FOLDER
     write_vocabulary(folder, results)
     return folder, results
+
+
+def sigml_results(text: str, source: str, vocabulary: Vocabulary | None = None) -> list[EntryResult]:
+    """Synthesise every sign of a SiGML document (SiGMLError when it is malformed)."""
+    from .sigml import read_sigml
+
+    v = vocabulary or Vocabulary()
+    out = []
+    for k, sign in enumerate(read_sigml(text)):
+        entry = NotationEntry(k, f"{source}#{k + 1}", (sign.gloss,), (sign.hamnosys,), "")
+        res = EntryResult(entry, sign.description, sign.hamnosys)
+        out.append(v.synthesise_description(res))
+    return out

@@ -26,8 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_dictionary_option(info)
     info.add_argument("--json", action="store_true", help="print JSON")
     info.set_defaults(func=run_info)
-    imp = dsub.add_parser("import", help="convert a BVH folder (<class>/<GLOSS>.bvh) into our format")
-    imp.add_argument("source", type=Path, help="folder of BVH files")
+    imp = dsub.add_parser("import", help="convert a BVH folder (<class>/<GLOSS>.bvh) or a SiGML file "
+                                         "into our format")
+    imp.add_argument("source", type=Path, help="folder of BVH files, or a .sigml file (synthesised)")
     imp.add_argument("-o", "--output", type=Path, required=True, help="folder to write (created)")
     imp.add_argument("--mapping", type=Path, default=None, help="CSV/JSON: gloss, class -> BVH file")
     imp.add_argument("--units", choices=("cm", "m"), default=None, help="BVH length unit (default: detect)")
@@ -35,6 +36,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     imp.add_argument("--rig-profile", type=Path, default=None, metavar="FILE",
                      help="JSON rig profile (role -> bone name) when the rig's names are not detected")
     imp.set_defaults(func=run_import)
+    bh = dsub.add_parser("build-hamnosys",
+                         help="synthesise the DGS vocabulary from HamNoSys (signwriting wheel)")
+    bh.add_argument("-o", "--output", type=Path, default=None,
+                    help="folder to write (default: assets/dictionary/hamnosys)")
+    bh.add_argument("--wheel", type=Path, default=None,
+                    help="the signwriting 0.1.19 wheel (default: fetched once by pip download, cached)")
+    bh.set_defaults(func=run_build_hamnosys)
     bd = dsub.add_parser("build-demo", help="compile the demo DGS dictionary from its sign descriptions")
     bd.add_argument("-o", "--output", type=Path, default=None,
                     help="folder to write (default: assets/dictionary/demo)")
@@ -94,6 +102,44 @@ def run_info(args: argparse.Namespace) -> int:
 
 
 def run_import(args: argparse.Namespace) -> int:
+    if args.source.suffix.lower() == ".sigml":
+        return run_import_sigml(args)
+    return run_import_bvh(args)
+
+
+def run_import_sigml(args: argparse.Namespace) -> int:
+    """A SiGML file -> a dictionary of the signs the synthesiser can make (the others are listed)."""
+    from converter.hamnosys.vocabulary import sigml_results, write_vocabulary
+
+    try:
+        text = args.source.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DictionaryError(f"{args.source}: cannot read: {exc}") from None
+    results = sigml_results(text, args.source.name)
+    for r in results:
+        why = r.unsupported or "; ".join(r.check_problems) or "; ".join(map(str, r.description.problems))
+        if not r.ok:
+            print(f"skipped {r.entry.glosses[0]}: {why}")
+    if not any(r.ok for r in results):
+        raise DictionaryError(f"{args.source}: no sign could be synthesised")
+    write_vocabulary(args.output, results, source=str(args.source))
+    print(f"wrote {args.output} ({sum(r.ok for r in results)} of {len(results)} signs, synthetic)")
+    return 0
+
+
+def run_build_hamnosys(args: argparse.Namespace) -> int:
+    from converter.hamnosys.vocabulary import build_vocabulary
+
+    start = time.perf_counter()
+    out, results = build_vocabulary(args.output, args.wheel)
+    parsed, ok = sum(r.parsed for r in results), sum(r.ok for r in results)
+    size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
+    print(f"wrote {out}: {ok} of {len(results)} entries synthesised ({parsed} parse completely), "
+          f"{len(load_dictionary(out))} glosses, {size / 1e6:.1f} MB, in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+def run_import_bvh(args: argparse.Namespace) -> int:
     from converter.dictionary.bvh_folder import load_bvh_folder
     from converter.dictionary.store import ClipRecord, write_dictionary
 

@@ -20,15 +20,15 @@ from ...motion import Motion
 from ...skeleton import Skeleton
 from ..model import SignDescription
 from .body import BodyModel
-from .handshapes import HandshapeUnsupported
-from .plan import State, SynthesisUnsupported, plan_sign
+from .handshapes import UnsupportedHandshapeError
+from .plan import State, UnsupportedSignError, plan_sign
 
 FPS = 25.0  # the vocabulary's frame rate (the realiser resamples to any rate): keeps the folder small
 # Wrist bend and forearm twist (degrees) the hand's orientation is kept within: a little inside the
 # plausibility limits of converter/dictionary/demo/checks.py (95, 115).
 WRIST_LIMITS = (88.0, 108.0)
 
-__all__ = ["FPS", "HandshapeUnsupported", "SynthesisUnsupported", "Synthesiser"]
+__all__ = ["FPS", "UnsupportedHandshapeError", "UnsupportedSignError", "Synthesiser"]
 
 
 class Synthesiser:
@@ -40,9 +40,14 @@ class Synthesiser:
         self.rig = Rig(skeleton)
         self.body = body or BodyModel.load()
 
-    def keys(self, desc: SignDescription, gloss: GlossRef, source: str = "",
-             on_state: Callable[[str, State], object] | None = None) -> Sign:
-        """The key poses (SynthesisUnsupported / HandshapeUnsupported naming what cannot be made).
+    def keys(
+        self,
+        desc: SignDescription,
+        gloss: GlossRef,
+        source: str = "",
+        on_state: Callable[[str, State], object] | None = None,
+    ) -> Sign:
+        """The key poses (UnsupportedSignError / UnsupportedHandshapeError naming what cannot be made).
         `on_state("start", state)` receives the dominant hand at the start of the stroke."""
         return plan_sign(desc, self.rig, self.body, gloss, source, on_state)
 

@@ -24,8 +24,23 @@ import pygltflib
 from ...skeleton import Skeleton
 
 AVATAR_GLB = Path(__file__).resolve().parents[3] / "assets" / "avatar" / "avatar.glb"
-HEAD_SITES = ("head", "headtop", "forehead", "eyebrows", "eyes", "nose", "nostrils", "ear", "earlobe",
-              "cheek", "lips", "tongue", "teeth", "chin", "underchin")
+HEAD_SITES = (
+    "head",
+    "headtop",
+    "forehead",
+    "eyebrows",
+    "eyes",
+    "nose",
+    "nostrils",
+    "ear",
+    "earlobe",
+    "cheek",
+    "lips",
+    "tongue",
+    "teeth",
+    "chin",
+    "underchin",
+)
 TRUNK_SITES = ("neck", "shouldertop", "shoulders", "chest", "stomach", "belowstomach")
 # Sideways offset of "at" (on the dominant side of the site) and of "beside", metres.
 AT_OFFSET = {"head": 0.035, "trunk": 0.09}
@@ -55,8 +70,9 @@ def _unit(v: np.ndarray) -> np.ndarray:
 class BodyModel:
     """The avatar's surface at rest and the measured sites (see the module docstring)."""
 
-    def __init__(self, skin: np.ndarray, skin_normals: np.ndarray, parts: dict[str, np.ndarray],
-                 skeleton: Skeleton) -> None:
+    def __init__(
+        self, skin: np.ndarray, skin_normals: np.ndarray, parts: dict[str, np.ndarray], skeleton: Skeleton
+    ) -> None:
         _, joints = skeleton.rest_world()
         self.origin = joints[skeleton.role_index("upperChest")]
         self.points = self._torso(skin)  # torso frame
@@ -95,8 +111,9 @@ class BodyModel:
         return cls(np.vstack(surfaces), np.vstack(normals), parts, load_avatar_skeleton())
 
     # -- measuring ---------------------------------------------------------------------------------
-    def _band(self, y: float, z: float = 0.0, dy: float = 0.015, dz: float = 0.02,
-              front: bool = True) -> np.ndarray:
+    def _band(
+        self, y: float, z: float = 0.0, dy: float = 0.015, dz: float = 0.02, front: bool = True
+    ) -> np.ndarray:
         """Indices of surface vertices near height y and lateral position z (torso frame)."""
         p = self.points
         m = (np.abs(p[:, 1] - y) < dy) & (np.abs(p[:, 2] - z) < dz)
@@ -113,10 +130,17 @@ class BodyModel:
         near = idx[np.linalg.norm(self.points[idx] - self.points[k], axis=1) < 0.02]
         return self.points[k].copy(), _unit(self.normals[near].mean(axis=0))
 
-    def side_point(self, y: float, sign: float, x_range: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    def side_point(
+        self, y: float, sign: float, x_range: tuple[float, float]
+    ) -> tuple[np.ndarray, np.ndarray]:
         """The side-most point (towards +z if sign > 0) near height y, within a depth range."""
         p = self.points
-        m = (np.abs(p[:, 1] - y) < 0.012) & (p[:, 0] > x_range[0]) & (p[:, 0] < x_range[1]) & (p[:, 2] * sign > 0)
+        m = (
+            (np.abs(p[:, 1] - y) < 0.012)
+            & (p[:, 0] > x_range[0])
+            & (p[:, 0] < x_range[1])
+            & (p[:, 2] * sign > 0)
+        )
         idx = np.flatnonzero(m)
         k = idx[np.argmax(p[idx, 2] * sign)]
         near = idx[np.linalg.norm(p[idx] - p[k], axis=1) < 0.02]
@@ -174,13 +198,17 @@ class BodyModel:
         front("stomach", float(j["spine"][1]) + 0.02, "trunk")
         front("belowstomach", float(j["hips"][1]) - 0.01, "trunk")
         sh = j["rightUpperArm"]
-        above = self.points[(np.abs(self.points[:, 2] - sh[2]) < 0.03) & (np.abs(self.points[:, 0] - sh[0]) < 0.04)]
-        out["shouldertop"] = Site(np.array([sh[0], float(above[:, 1].max()), sh[2]]),
-                                  np.array([0.0, 1.0, 0.0]), "trunk")
+        above = self.points[
+            (np.abs(self.points[:, 2] - sh[2]) < 0.03) & (np.abs(self.points[:, 0] - sh[0]) < 0.04)
+        ]
+        out["shouldertop"] = Site(
+            np.array([sh[0], float(above[:, 1].max()), sh[2]]), np.array([0.0, 1.0, 0.0]), "trunk"
+        )
         # Neutral signing space: in front of the chest, a forearm's length from the body.
         chest = out["chest"]
-        out["neutralspace"] = Site(chest.point + np.array([-0.22, -0.05, 0.0]), np.array([-1.0, 0.0, 0.0]),
-                                   "space")
+        out["neutralspace"] = Site(
+            chest.point + np.array([-0.22, -0.05, 0.0]), np.array([-1.0, 0.0, 0.0]), "space"
+        )
         return out
 
     # -- lookups -------------------------------------------------------------------------------------
@@ -224,5 +252,7 @@ class BodyModel:
 def location_table(body: BodyModel | None = None) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
     """(site, region, point cm, normal) rows, for the documentation."""
     b = body or BodyModel.load()
-    return [(k, s.region, s.point * 100.0, s.normal) for k, s in sorted(b.sites.items(),
-                                                                         key=lambda kv: -kv[1].point[1])]
+    return [
+        (k, s.region, s.point * 100.0, s.normal)
+        for k, s in sorted(b.sites.items(), key=lambda kv: -kv[1].point[1])
+    ]

@@ -43,8 +43,10 @@ class HandPoints:
                 p = self.named[s.part]
         else:
             key = s.part if s.face is None else f"{s.part}.{s.face}"
-            pts = [self.named.get(f"{FINGER_INDEX[f]}.{key}", self.named[f"{FINGER_INDEX[f]}.{s.part}"])
-                   for f in fingers]
+            pts = [
+                self.named.get(f"{FINGER_INDEX[f]}.{key}", self.named[f"{FINGER_INDEX[f]}.{s.part}"])
+                for f in fingers
+            ]
             p = np.mean(pts, axis=0)
         if s.between is not None:
             q = self.site(s.between)
@@ -55,10 +57,21 @@ class HandPoints:
     def normal(self, s: HandSite | None) -> np.ndarray:
         """Outward direction of a hand site (hand frame), for placing another hand against it."""
         part = (s.face or s.part) if s is not None else None
-        n = {"palm": (0, 1, 0), "handback": (0, -1, 0), "thumbside": (0, 0, 1), "pinkyside": (0, 0, -1),
-             "wristback": (0, -1, 0), "wristpulse": (0, 1, 0), "thumbball": (0, 1, 0), "fingertip": (1, 0, 0),
-             "fingerpad": (0, 1, 0), "fingernail": (0, -1, 0), "fingermidjoint": (0, -1, 0),
-             "fingerbase": (0, -1, 0), "fingerside": (0, 0, 1)}.get(part or "palm", (0, 1, 0))
+        n = {
+            "palm": (0, 1, 0),
+            "handback": (0, -1, 0),
+            "thumbside": (0, 0, 1),
+            "pinkyside": (0, 0, -1),
+            "wristback": (0, -1, 0),
+            "wristpulse": (0, 1, 0),
+            "thumbball": (0, 1, 0),
+            "fingertip": (1, 0, 0),
+            "fingerpad": (0, 1, 0),
+            "fingernail": (0, -1, 0),
+            "fingermidjoint": (0, -1, 0),
+            "fingerbase": (0, -1, 0),
+            "fingerside": (0, 0, 1),
+        }.get(part or "palm", (0, 1, 0))
         return np.array(n, float)
 
 
@@ -88,30 +101,53 @@ def hand_points(rig: Rig, side: str, shape: Handshape) -> HandPoints:
     named: dict[str, np.ndarray] = {}
     cloud = [np.zeros(3)]
     for finger in ("Thumb", *FINGERS):
-        parts = ("Metacarpal", "Proximal", "Distal") if finger == "Thumb" else ("Proximal", "Intermediate", "Distal")
+        parts = (
+            ("Metacarpal", "Proximal", "Distal")
+            if finger == "Thumb"
+            else ("Proximal", "Intermediate", "Distal")
+        )
         base, mid, last = (at(finger + p) for p in parts)
         tip = last + TIP_FRACTION * (last - mid)
         pad_dir = turned(finger + parts[2], n_world)
         side_dir = turned(finger + parts[0], r_world)
         pad = last + 0.5 * (tip - last) + FINGER_DEPTH * pad_dir
-        named.update({
-            f"{finger}.fingertip": tip, f"{finger}.fingerpad": pad,
-            f"{finger}.fingernail": pad - 2 * FINGER_DEPTH * pad_dir,
-            f"{finger}.fingermidjoint": mid, f"{finger}.fingermidjoint.handback": mid - FINGER_DEPTH * pad_dir,
-            f"{finger}.fingermidjoint.palm": mid + FINGER_DEPTH * pad_dir,
-            f"{finger}.fingerbase": base, f"{finger}.fingerside": (mid + last) / 2 + 0.009 * side_dir,
-        })
-        cloud += [base, mid, last, tip, pad, pad - 2 * FINGER_DEPTH * pad_dir, (base + mid) / 2, (mid + last) / 2]
+        named.update(
+            {
+                f"{finger}.fingertip": tip,
+                f"{finger}.fingerpad": pad,
+                f"{finger}.fingernail": pad - 2 * FINGER_DEPTH * pad_dir,
+                f"{finger}.fingermidjoint": mid,
+                f"{finger}.fingermidjoint.handback": mid - FINGER_DEPTH * pad_dir,
+                f"{finger}.fingermidjoint.palm": mid + FINGER_DEPTH * pad_dir,
+                f"{finger}.fingerbase": base,
+                f"{finger}.fingerside": (mid + last) / 2 + 0.009 * side_dir,
+            }
+        )
+        cloud += [
+            base,
+            mid,
+            last,
+            tip,
+            pad,
+            pad - 2 * FINGER_DEPTH * pad_dir,
+            (base + mid) / 2,
+            (mid + last) / 2,
+        ]
     knuckles = np.array([at(f + "Proximal") for f in FINGERS])
     centre = (knuckles.mean(axis=0) + np.zeros(3)) / 2
     n = np.array([0.0, 1.0, 0.0])  # hand frame: out of the palm
     r = to_hand @ r_world
-    named.update({
-        "palm": centre + PALM_DEPTH * n, "handback": centre - PALM_DEPTH * n,
-        "thumbside": knuckles[0] * 0.7 + 0.01 * r, "pinkyside": (knuckles[3] + np.zeros(3)) / 2 - 0.012 * r,
-        "wristback": -0.02 * n, "wristpulse": 0.02 * n,
-        "thumbball": (at("ThumbMetacarpal") + centre) / 2 + 0.012 * n,
-    })
+    named.update(
+        {
+            "palm": centre + PALM_DEPTH * n,
+            "handback": centre - PALM_DEPTH * n,
+            "thumbside": knuckles[0] * 0.7 + 0.01 * r,
+            "pinkyside": (knuckles[3] + np.zeros(3)) / 2 - 0.012 * r,
+            "wristback": -0.02 * n,
+            "wristpulse": 0.02 * n,
+            "thumbball": (at("ThumbMetacarpal") + centre) / 2 + 0.012 * n,
+        }
+    )
     for k in knuckles:
         cloud += [k + PALM_DEPTH * n * 0.7, k - PALM_DEPTH * n * 0.7]
     cloud += [named[k] for k in ("palm", "handback", "thumbside", "pinkyside", "wristback", "wristpulse")]

@@ -23,7 +23,10 @@ Curl = tuple[float, float, float]
 
 STRAIGHT: Curl = hs.EXT
 BENDS: dict[str, Curl] = {
-    "straight": hs.EXT, "bent": hs.BENT, "hooked": hs.HOOK, "doublebent": (60.0, 60.0, 25.0),
+    "straight": hs.EXT,
+    "bent": hs.BENT,
+    "hooked": hs.HOOK,
+    "doublebent": (60.0, 60.0, 25.0),
     "doublehooked": hs.CLAW,
 }
 PINCH: Curl = (45.0, 60.0, 40.0)  # a finger tip meeting the thumb tip (F, O)
@@ -55,7 +58,7 @@ _FIST_THUMBS = {"out": hs.THUMB_UP, "across": hs.THUMB_OVER, "open": hs.THUMB_OU
 _ROUND_BASES = ("pinch12", "pinchall", "pinch12open", "cee12", "ceeall", "ceeopen")
 
 
-class HandshapeUnsupported(ValueError):
+class UnsupportedHandshapeError(ValueError):
     """A handshape detail the synthesiser cannot make (the message says which)."""
 
 
@@ -63,16 +66,20 @@ def _mix(a: hs.Handshape, b: hs.Handshape, w: float = 0.5) -> hs.Handshape:
     def lerp(x, y):
         return tuple(float(v) for v in (1 - w) * np.asarray(x, float) + w * np.asarray(y, float))
 
-    thumb = hs.Thumb(lerp(a.thumb.direction, b.thumb.direction), lerp(a.thumb.proximal, b.thumb.proximal),
-                     (1 - w) * a.thumb.ip + w * b.thumb.ip, (1 - w) * a.thumb.roll + w * b.thumb.roll)
+    thumb = hs.Thumb(
+        lerp(a.thumb.direction, b.thumb.direction),
+        lerp(a.thumb.proximal, b.thumb.proximal),
+        (1 - w) * a.thumb.ip + w * b.thumb.ip,
+        (1 - w) * a.thumb.roll + w * b.thumb.roll,
+    )
     fingers = tuple(lerp(x, y) for x, y in zip(a.fingers, b.fingers, strict=True))
     return hs.Handshape(f"{a.name}~{b.name}", fingers, thumb, lerp(a.spread, b.spread), a.source)
 
 
 def synth_handshape(n: Notation) -> hs.Handshape:
-    """The angles of a HamNoSys handshape; HandshapeUnsupported for what cannot be made."""
+    """The angles of a HamNoSys handshape; UnsupportedHandshapeError for what cannot be made."""
     if n.base not in _BASES:
-        raise HandshapeUnsupported(f"unknown base handshape {n.base!r}")
+        raise UnsupportedHandshapeError(f"unknown base handshape {n.base!r}")
     selected, sel_curl, other_curl, thumb, spread = _BASES[n.base]
     curls = [sel_curl if k in selected else other_curl for k in range(4)]
     if n.bend is not None:
@@ -100,15 +107,22 @@ def synth_handshape(n: Notation) -> hs.Handshape:
                 if 1 in spec.fingers:
                     thumb = hs.THUMB_OUT
             else:
-                raise HandshapeUnsupported(f"fingers {spec.fingers} named after {n.base} without a bending")
+                raise UnsupportedHandshapeError(
+                    f"fingers {spec.fingers} named after {n.base} without a bending"
+                )
         else:
             for k in long:
                 curls[k] = BENDS[spec.bend]
             if 1 in spec.fingers:
                 ip = {"straight": 0.0, "bent": 45.0, "hooked": 70.0}.get(spec.bend, 45.0)
     thumb = replace(thumb, ip=ip) if ip != thumb.ip else thumb
-    shape = hs.Handshape(f"ham:{n.describe()}", tuple(tuple(float(v) for v in c) for c in curls), thumb,
-                         tuple(float(s) for s in spread), "HamNoSys " + n.describe())
+    shape = hs.Handshape(
+        f"ham:{n.describe()}",
+        tuple(tuple(float(v) for v in c) for c in curls),
+        thumb,
+        tuple(float(s) for s in spread),
+        "HamNoSys " + n.describe(),
+    )
     if n.between is not None:
         shape = _mix(shape, synth_handshape(n.between))
     return shape
@@ -116,9 +130,16 @@ def synth_handshape(n: Notation) -> hs.Handshape:
 
 # -- SignWriting symbol groups ---------------------------------------------------------------------------
 SW_GROUPS: tuple[tuple[int, str], ...] = (  # first symbol of each ISWA 2010 hand group
-    (0x100, "index"), (0x10E, "index-middle"), (0x11E, "index-middle-thumb"), (0x144, "four-fingers"),
-    (0x14C, "five-fingers"), (0x186, "little-finger"), (0x1A4, "ring-finger"), (0x1BA, "middle-finger"),
-    (0x1CD, "index-thumb"), (0x1F5, "thumb-fist"),
+    (0x100, "index"),
+    (0x10E, "index-middle"),
+    (0x11E, "index-middle-thumb"),
+    (0x144, "four-fingers"),
+    (0x14C, "five-fingers"),
+    (0x186, "little-finger"),
+    (0x1A4, "ring-finger"),
+    (0x1BA, "middle-finger"),
+    (0x1CD, "index-thumb"),
+    (0x1F5, "thumb-fist"),
 )
 
 

@@ -31,29 +31,48 @@ from .handshapes import synth_handshape
 
 # HamNoSys direction letters -> torso frame (+x back, +y up, +z the signer's left)
 _LETTER = {"u": (0, 1, 0), "d": (0, -1, 0), "l": (0, 0, 1), "r": (0, 0, -1), "o": (-1, 0, 0), "i": (1, 0, 0)}
-TIMING = {"prep": 0.40, "start_hold": 0.06, "end_hold": 0.10, "retract": 0.40, "straight": 0.32,
-          "circle": 0.55, "wrist": 0.36, "fingerplay": 0.5, "change": 0.26, "hold": 0.2, "return": 0.24}
+TIMING = {
+    "prep": 0.40,
+    "start_hold": 0.06,
+    "end_hold": 0.10,
+    "retract": 0.40,
+    "straight": 0.32,
+    "circle": 0.55,
+    "wrist": 0.36,
+    "fingerplay": 0.5,
+    "change": 0.26,
+    "hold": 0.2,
+    "return": 0.24,
+}
 SIZE = {"straight": 0.12, "circle": 0.045, "wrist": 28.0}  # metres, metres (radius), degrees
 SCALE = {"small": 0.5, None: 1.0, "large": 1.7}
 TIME_SCALE = {"small": 0.8, None: 1.0, "large": 1.25}
 MANNER = {"fast": 0.7, "slow": 1.5, "tense": 1.2, "halt": 0.9}
-DISTANCE = {"touch": 0.004, "brushing": 0.004, "interlock": -0.01, "cross": 0.0, "close": 0.03,
-            "behind": 0.05, "armextended": 0.45}
+DISTANCE = {
+    "touch": 0.004,
+    "brushing": 0.004,
+    "interlock": -0.01,
+    "cross": 0.0,
+    "close": 0.03,
+    "behind": 0.05,
+    "armextended": 0.45,
+}
 NEAR = {"head": 0.10, "trunk": 0.22, "space": 0.0}  # no contact given: in front of the site
 SIDE_GAP = 0.05  # symmetric hands at a midline site: each this far from the midline
 
 
-class SynthesisUnsupported(ValueError):
+class UnsupportedSignError(ValueError):
     """A part of the description the synthesiser cannot make (the message says which)."""
 
 
 def vector(code: str, between: str | None = None) -> np.ndarray:
     """Unit torso-frame vector of a HamNoSys direction code ("uo", "l", ...)."""
+
     def one(c: str) -> np.ndarray:
         v = np.zeros(3)
         for ch in c:
             if ch not in _LETTER:
-                raise SynthesisUnsupported(f"unknown direction letter {ch!r} in {c!r}")
+                raise UnsupportedSignError(f"unknown direction letter {ch!r} in {c!r}")
             v += _LETTER[ch]
         return v / np.linalg.norm(v)
 
@@ -129,11 +148,19 @@ class Planner:
         self.body = body
 
     # -- configuration -------------------------------------------------------------------------------
-    def orientation(self, o: Orientation, side: Side, prev: State | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def orientation(
+        self, o: Orientation, side: Side, prev: State | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         f = vector(o.extfinger, o.extfinger_between) * side.orient if o.extfinger else prev.fingers
         if o.palm:
-            p = palm_vector(vector(o.extfinger, o.extfinger_between) if o.extfinger else prev.fingers * side.orient,
-                            o.palm, o.palm_between) * side.orient
+            p = (
+                palm_vector(
+                    vector(o.extfinger, o.extfinger_between) if o.extfinger else prev.fingers * side.orient,
+                    o.palm,
+                    o.palm_between,
+                )
+                * side.orient
+            )
         else:  # the fingers turn, the palm keeps its relation to them
             turn = _swing(prev.fingers, f)
             p = turn @ prev.palm
@@ -142,11 +169,11 @@ class Planner:
 
     def config(self, c: HandConfig, side: Side, prev: State | None = None) -> State:
         if c.handshape is None and prev is None:
-            raise SynthesisUnsupported("a hand without a handshape")
+            raise UnsupportedSignError("a hand without a handshape")
         shape = synth_handshape(c.handshape) if c.handshape is not None else prev.shape
         if c.orientation is None:
             if prev is None:
-                raise SynthesisUnsupported("a hand without an orientation")
+                raise UnsupportedSignError("a hand without an orientation")
             f, p = prev.fingers, prev.palm
         else:
             f, p = self.orientation(c.orientation, side, prev)
@@ -168,7 +195,7 @@ class Planner:
             s = self.body.site("neutralspace", None, side.name)
             return s.point, s.normal, s.region
         if loc.site in ("upperarm", "elbow", "elbowinside", "lowerarm"):
-            raise SynthesisUnsupported(f"arm location {loc.site} (needs the other arm's pose)")
+            raise UnsupportedSignError(f"arm location {loc.site} (needs the other arm's pose)")
         s = self.body.site(loc.site, loc.side, side.name)
         p, n, region = s.point, s.normal, s.region
         if loc.between is not None and loc.between.site is not None:
@@ -177,14 +204,15 @@ class Planner:
             region = region if region == r2 else "trunk"
         return p, n, region
 
-    def place(self, s: State, loc: Location | None, side: Side, other: State | None,
-              symmetric: bool) -> State:
+    def place(
+        self, s: State, loc: Location | None, side: Side, other: State | None, symmetric: bool
+    ) -> State:
         """The state with its wrist where `loc` puts the hand."""
         if loc is None:
             loc = Location()
         if loc.hand is not None:
             if other is None:
-                raise SynthesisUnsupported("a place on the other hand in a one-handed sign")
+                raise UnsupportedSignError("a place on the other hand in a one-handed sign")
             other_side = "left" if side.name == "right" else "right"
             hp = hand_points(self.rig, other_side, other.shape)
             m = other.matrix
@@ -239,15 +267,16 @@ class Planner:
         elif m.kind == "target":
             segs = []
         else:
-            raise SynthesisUnsupported(f"{m.kind} movements")
+            raise UnsupportedSignError(f"{m.kind} movements")
         if m.target is not None:
             segs = self._to_target(m.target, segs, s, side, other, t)
         if m.change is not None and m.kind != "change":
-            raise SynthesisUnsupported("a change inside another movement")
+            raise UnsupportedSignError("a change inside another movement")
         return segs
 
-    def _to_target(self, loc: Location, segs: list[Seg], s: State, side: Side, other: State | None,
-                   t: float) -> list[Seg]:
+    def _to_target(
+        self, loc: Location, segs: list[Seg], s: State, side: Side, other: State | None, t: float
+    ) -> list[Seg]:
         last = segs[-1].state if segs else s
         if loc.site is None and loc.hand is None and loc.between is None:
             if other is None:  # "moves ... and touches": the end is where it touches, already there
@@ -265,25 +294,29 @@ class Planner:
         dist = float(np.linalg.norm(target.pos - s.pos))
         return [Seg(float(np.clip(dist / 0.45, 0.18, 0.45)) * t, target)]
 
-    def _path(self, m: Movement, a: np.ndarray, b: np.ndarray, d: np.ndarray, length: float,
-              side: Side) -> tuple[np.ndarray, ...]:
+    def _path(
+        self, m: Movement, a: np.ndarray, b: np.ndarray, d: np.ndarray, length: float, side: Side
+    ) -> tuple[np.ndarray, ...]:
         if m.arc:
             bulge = vector(m.arc) * side.move
             bulge = bulge - np.dot(bulge, d) * d
             if np.linalg.norm(bulge) < 1e-6:
-                raise SynthesisUnsupported(f"an arc {m.arc} along the movement {m.direction}")
+                raise UnsupportedSignError(f"an arc {m.arc} along the movement {m.direction}")
             bulge /= np.linalg.norm(bulge)
             return ((a + b) / 2 + bulge * 0.3 * length,)
         if m.path:
-            across = vector({"h": "l", "v": "u", "ur": "ur", "ul": "ul"}.get(m.ellipse or "", "u")) * side.move
+            across = (
+                vector({"h": "l", "v": "u", "ur": "ur", "ul": "ul"}.get(m.ellipse or "", "u")) * side.move
+            )
             across = across - np.dot(across, d) * d
             if np.linalg.norm(across) < 1e-6:
                 across = np.cross(d, [0.0, 0.0, 1.0])
             across /= np.linalg.norm(across)
             n = 6 if m.path == "wavy" else 4
             amp = 0.022 if m.path == "wavy" else 0.03
-            return tuple(a + (b - a) * (k + 0.5) / n + across * amp * (1 if k % 2 == 0 else -1)
-                         for k in range(n))
+            return tuple(
+                a + (b - a) * (k + 0.5) / n + across * amp * (1 if k % 2 == 0 else -1) for k in range(n)
+            )
         return ()
 
     def _circle(self, m: Movement, s: State, side: Side, radius: float) -> State:
@@ -300,8 +333,9 @@ class Planner:
             stretch = 0.55
         turns = 1.0
         angles = np.linspace(0.0, 2 * np.pi * turns, 9)[1:-1]
-        via = tuple(centre + radius * side.phase * (np.cos(a) * start + stretch * np.sin(a) * other)
-                    for a in angles)
+        via = tuple(
+            centre + radius * side.phase * (np.cos(a) * start + stretch * np.sin(a) * other) for a in angles
+        )
         return replace(s, via=via)
 
     def _turned(self, s: State, axis: np.ndarray, degrees: float) -> State:
@@ -323,7 +357,7 @@ class Planner:
             circle = Movement("circle", direction="o" if m.motion == "stircw" else "i", size="small")
             return [Seg(TIMING["circle"] * 0.8 * t, self._circle(circle, s, side, 0.02))]
         else:
-            raise SynthesisUnsupported(f"wrist movement {m.motion}")
+            raise UnsupportedSignError(f"wrist movement {m.motion}")
         half = TIMING["wrist"] * t / 2
         return [Seg(half, self._turned(s, axis, amp)), Seg(half, replace(s, via=()))]
 
@@ -333,9 +367,16 @@ class Planner:
         base = s.shape
         for k in range(4):
             curls = [tuple(c) for c in base.fingers]
-            for f in ((0, 2) if k % 2 == 0 else (1, 3)):
-                curls[f] = tuple(min(v + add, 100.0) for v, add in zip(curls[f], (30.0, 25.0, 15.0), strict=True))
-            segs.append(Seg(TIMING["fingerplay"] * t / 4, replace(s, shape=replace(base, fingers=tuple(curls)), via=())))
+            for f in (0, 2) if k % 2 == 0 else (1, 3):
+                curls[f] = tuple(
+                    min(v + add, 100.0) for v, add in zip(curls[f], (30.0, 25.0, 15.0), strict=True)
+                )
+            segs.append(
+                Seg(
+                    TIMING["fingerplay"] * t / 4,
+                    replace(s, shape=replace(base, fingers=tuple(curls)), via=()),
+                )
+            )
         segs.append(Seg(TIMING["fingerplay"] * t / 4, replace(s, via=())))
         return segs
 
@@ -358,7 +399,7 @@ class Planner:
         elif a.kind == "shift":
             segs = []  # handled by `actions` (it repeats what came before)
         else:
-            raise SynthesisUnsupported(f"{a.kind} actions")
+            raise UnsupportedSignError(f"{a.kind} actions")
         return self._repeat(a, segs, s, side, other, which)
 
     def _par(self, tracks: list[list[Seg]], s: State) -> list[Seg]:
@@ -384,8 +425,9 @@ class Planner:
         via = tuple(v + others * (k + 1) / (len(via) + 1) for k, v in enumerate(via))
         return [Seg(duration, replace(end, pos=s.pos + d, via=via))]
 
-    def _repeat(self, a: Action, segs: list[Seg], s: State, side: Side, other: State | None,
-                which: int) -> list[Seg]:
+    def _repeat(
+        self, a: Action, segs: list[Seg], s: State, side: Side, other: State | None, which: int
+    ) -> list[Seg]:
         out = list(segs)
         for rep in a.repeat:
             if not segs:
@@ -399,22 +441,36 @@ class Planner:
             elif rep.startswith("continue"):
                 d = end.pos - s.pos
                 for k in range(1, count):
-                    out += [Seg(g.duration, g.state.moved(d * k, tuple(v + d * k for v in g.state.via)))
-                            for g in segs]
+                    out += [
+                        Seg(g.duration, g.state.moved(d * k, tuple(v + d * k for v in g.state.via)))
+                        for g in segs
+                    ]
             elif rep == "reverse":
-                back = list(reversed([Seg(g.duration, st) for g, st in zip(segs, [s] + [g.state for g in segs[:-1]],
-                                                                        strict=True)]))
+                back = list(
+                    reversed(
+                        [
+                            Seg(g.duration, st)
+                            for g, st in zip(segs, [s] + [g.state for g in segs[:-1]], strict=True)
+                        ]
+                    )
+                )
                 out = out + [Seg(g.duration, replace(g.state, via=())) for g in back]
             else:
-                raise SynthesisUnsupported(f"repetition {rep}")
+                raise UnsupportedSignError(f"repetition {rep}")
         return out
 
     @staticmethod
     def _chain(segs: list[Seg]) -> list[Seg]:
         return segs
 
-    def actions(self, acts: tuple[Action, ...], dom: State, ndom: State | None,
-                sides: tuple[Side, Side], symmetric: bool) -> tuple[list[Seg], list[Seg]]:
+    def actions(
+        self,
+        acts: tuple[Action, ...],
+        dom: State,
+        ndom: State | None,
+        sides: tuple[Side, Side],
+        symmetric: bool,
+    ) -> tuple[list[Seg], list[Seg]]:
         """Both hands' tracks for a list of actions; the hands wait for each other at each action."""
         tracks: tuple[list[Seg], list[Seg]] = ([], [])
         cur = [dom, ndom]
@@ -422,7 +478,7 @@ class Planner:
         for a in acts:
             if a.kind == "shift":
                 if not history:
-                    raise SynthesisUnsupported("a displaced repetition with nothing before it")
+                    raise UnsupportedSignError("a displaced repetition with nothing before it")
                 count = 3 if any(r.endswith("several") for r in a.repeat) else 2
                 prev = history[-1]
                 for k in range(1, count):
@@ -435,9 +491,15 @@ class Planner:
                         d = (shift_segs[-1].state.pos - cur[hand].pos) if shift_segs else np.zeros(3)
                         base = prev[hand][0].state.pos if prev[hand] else cur[hand].pos
                         start = cur[hand]
-                        moved = [Seg(g.duration, g.state.moved(d * k + (start.pos - base) * 0,
-                                                               tuple(v + d * k for v in g.state.via)))
-                                 for g in prev[hand]]
+                        moved = [
+                            Seg(
+                                g.duration,
+                                g.state.moved(
+                                    d * k + (start.pos - base) * 0, tuple(v + d * k for v in g.state.via)
+                                ),
+                            )
+                            for g in prev[hand]
+                        ]
                         tracks[hand].extend(moved)
                         if moved:
                             cur[hand] = moved[-1].state
@@ -479,11 +541,12 @@ def _sides(desc: SignDescription) -> tuple[Side, Side]:
     return dom, ndom
 
 
-def plan_part(planner: Planner, desc: SignDescription, start: tuple[State | None, State | None] | None
-              ) -> tuple[State, State | None, list[Seg], list[Seg]]:
+def plan_part(
+    planner: Planner, desc: SignDescription, start: tuple[State | None, State | None] | None
+) -> tuple[State, State | None, list[Seg], list[Seg]]:
     """Initial states of both hands and their tracks for one part of a (compound) sign."""
     if desc.symmetry_modifiers:
-        raise SynthesisUnsupported("symmetry modifiers " + " ".join(desc.symmetry_modifiers))
+        raise UnsupportedSignError("symmetry modifiers " + " ".join(desc.symmetry_modifiers))
     sides = _sides(desc)
     symmetric = desc.symmetry is not None
     dom = planner.config(desc.dominant, sides[0])
@@ -491,16 +554,24 @@ def plan_part(planner: Planner, desc: SignDescription, start: tuple[State | None
     if desc.nondominant is not None:
         nd = desc.nondominant
         if symmetric and (nd.handshape is None or nd.orientation is None):
-            base = HandConfig(nd.handshape or desc.dominant.handshape, nd.orientation or desc.dominant.orientation)
+            base = HandConfig(
+                nd.handshape or desc.dominant.handshape, nd.orientation or desc.dominant.orientation
+            )
             nd = base
-        ndom = planner.config(nd, sides[1] if not symmetric or desc.nondominant.orientation is None
-                              else Side("left", sides[1].move, np.ones(3)))
+        ndom = planner.config(
+            nd,
+            sides[1]
+            if not symmetric or desc.nondominant.orientation is None
+            else Side("left", sides[1].move, np.ones(3)),
+        )
     elif symmetric:
         ndom = planner.config(desc.dominant, sides[1])
     rel = desc.relation
     if ndom is not None and rel is not None and rel.hand is not None:
         # the non-dominant hand at the pair's place; the dominant hand at its part
-        ndom = planner.place(ndom, desc.nondominant_location or desc.location, sides[1], None, symmetric=False)
+        ndom = planner.place(
+            ndom, desc.nondominant_location or desc.location, sides[1], None, symmetric=False
+        )
         dom = planner.place(dom, rel, sides[0], ndom, symmetric=False)
     else:
         dom = planner.place(dom, desc.location, sides[0], ndom, symmetric)
@@ -519,8 +590,13 @@ def plan_part(planner: Planner, desc: SignDescription, start: tuple[State | None
 
 def _hand(s: State, via: bool = True) -> Hand:
     cm = tuple(float(v) for v in s.pos * 100.0)
-    return Hand(cm, tuple(float(v) for v in s.fingers), tuple(float(v) for v in s.palm), s.shape,
-                via=tuple(tuple(float(x) for x in v * 100.0) for v in s.via) if via else ())
+    return Hand(
+        cm,
+        tuple(float(v) for v in s.fingers),
+        tuple(float(v) for v in s.palm),
+        s.shape,
+        via=tuple(tuple(float(x) for x in v * 100.0) for v in s.via) if via else (),
+    )
 
 
 REST_CM = np.array(REST.pos)  # the demo dictionary's rest pose (wrist, torso frame, cm)
@@ -535,8 +611,14 @@ def _clear_point(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
     return (float(min(mid[0], CLEAR_X)), float(mid[1]), float(mid[2]))
 
 
-def plan_sign(desc: SignDescription, rig: Rig, body: BodyModel, gloss: GlossRef,
-              source: str = "", on_state: Callable[[str, State], object] | None = None) -> Sign:
+def plan_sign(
+    desc: SignDescription,
+    rig: Rig,
+    body: BodyModel,
+    gloss: GlossRef,
+    source: str = "",
+    on_state: Callable[[str, State], object] | None = None,
+) -> Sign:
     """The key poses of a whole sign (all parts of a compound), rest to rest."""
     planner = Planner(rig, body)
     events: list[tuple[float, State | None, State | None, bool]] = []  # (gap before, dom, ndom, travel)
@@ -564,15 +646,57 @@ def plan_sign(desc: SignDescription, rig: Rig, body: BodyModel, gloss: GlossRef,
     back = TIMING["retract"] * 0.45
     gap = max(back, _needed(np.array(last_dom.pos), np.array(_clear_point(np.array(last_dom.pos), REST_CM))))
     t = keys[-1].t + gap
+
     # At the clear point the hand already has the rest orientation and shape: the last leg to rest
     # only lowers it (turning it there would sweep the fingers through the thigh).
     def dropped(h: Hand, rest: Hand) -> Hand:
         return replace(rest, pos=_clear_point(np.array(h.pos), np.array(rest.pos)))
 
-    keys.append(Key(t, dom=dropped(last_dom, REST),
-                    ndom=None if last_ndom is None else dropped(last_ndom, REST.mirrored())))
+    keys.append(
+        Key(
+            t,
+            dom=dropped(last_dom, REST),
+            ndom=None if last_ndom is None else dropped(last_ndom, REST.mirrored()),
+        )
+    )
     duration = t + max(TIMING["retract"] * 0.55, _needed(np.array(keys[-1].dom.pos), REST_CM))
+    keys = _nonmanual(desc, keys)
     return Sign(gloss, duration, tuple(keys), desc.describe(), source)
+
+
+# SiGML non-manual tags the synthesiser makes: face weights (ARKit) held over the stroke, head
+# movements as alternating key values (turn, pitch, tilt in degrees).
+FACE_TAGS = {
+    ("eyebrows", "RB"): {"browInnerUp": 0.6, "browOuterUpLeft": 0.5, "browOuterUpRight": 0.5},
+    ("eyebrows", "FU"): {"browDownLeft": 0.6, "browDownRight": 0.6},
+}
+HEAD_TAGS = {
+    ("head", "NO"): (0.0, 9.0, 0.0),
+    ("head", "SH"): (12.0, 0.0, 0.0),
+    ("head", "NE"): (0.0, -8.0, 0.0),
+}
+
+
+def _nonmanual(desc: SignDescription, keys: list[Key]) -> list[Key]:
+    if not desc.nonmanual:
+        return keys
+    face: dict[str, float] = {}
+    head = None
+    for nm in desc.nonmanual:
+        if (nm.tier, nm.tag) in FACE_TAGS:
+            face.update(FACE_TAGS[(nm.tier, nm.tag)])
+        elif (nm.tier, nm.tag) in HEAD_TAGS:
+            head = np.array(HEAD_TAGS[(nm.tier, nm.tag)])
+        else:
+            raise UnsupportedSignError(f"non-manual {nm.tier} {nm.tag!r}")
+    out = []
+    for k, key in enumerate(keys):
+        last = k == len(keys) - 1
+        h = None
+        if head is not None:
+            h = (0.0, 0.0, 0.0) if k == 0 or last else tuple(float(v) for v in head * (1 if k % 2 else -1))
+        out.append(replace(key, face={} if last else (face if k == 0 else None), head=h))
+    return out
 
 
 def _needed(a: np.ndarray, b: np.ndarray, via: tuple = ()) -> float:
@@ -592,7 +716,10 @@ def _timed_keys(events: list[tuple[float, State | None, State | None, bool]]) ->
     pos = {"dom": REST_CM, "ndom": REST_CM * MIRROR}
     t = 0.0
     for gap, dom, ndom, travel in events:
-        hands = {"dom": _hand(dom) if dom is not None else None, "ndom": _hand(ndom) if ndom is not None else None}
+        hands = {
+            "dom": _hand(dom) if dom is not None else None,
+            "ndom": _hand(ndom) if ndom is not None else None,
+        }
         need = 0.0
         for role, h in hands.items():
             if h is None:
