@@ -12,6 +12,7 @@ from pathlib import Path
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
+from converter.hamnosys.fields import notation_fields
 from converter.mms import check
 from converter.realize import RealizeOptions, RealizeResult, realize
 from converter.timeline.plan import Plan, PlannedRow
@@ -129,7 +130,8 @@ class Engine:
             "count": len(entries),
             "glosses": [{"gloss": str(e.gloss), "class": e.gloss.cls, "name": e.gloss.name,
                          "duration": round(e.duration, 6), "frames": e.frames, "fps": e.fps,
-                         "source": e.source, "licence": e.licence} for e in entries],
+                         "source": e.source, "licence": e.licence, **notation_fields(e.extra)}
+                        for e in entries],
         }
 
     def lookup(self, text: str) -> GlossRef:

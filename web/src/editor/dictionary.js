@@ -1,10 +1,20 @@
-// Dictionary browser: search the server's glosses; insert a row or preview the sign alone.
+// Dictionary browser: search the server's glosses (and the German words of signs made from notation);
+// insert a row or preview the sign alone; a sign made from HamNoSys shows its notation beside the preview.
 import { el } from './dom.js';
 
 /** GET /api/dictionary's {glosses: [{gloss, class, duration, source, ...}]} as the panel's entries. */
 export function normaliseDictionary(data) {
   return (data?.glosses || []).map((item) => ({ gloss: String(item.gloss), duration: item.duration,
-    source: item.source, cls: item.class }));
+    source: item.source, cls: item.class, words: Array.isArray(item.words) ? item.words.map(String) : [],
+    hamnosys: item.hamnosys || '', hamnosysNames: item.hamnosys_names || '', signwriting: item.signwriting || '',
+    description: item.description || '' }));
+}
+
+/** Entries whose gloss or German words contain the query (case-insensitive). */
+export function searchDictionary(entries, query) {
+  const q = query.trim().toLowerCase();
+  if (!q) return entries;
+  return entries.filter((e) => e.gloss.toLowerCase().includes(q) || e.words.some((w) => w.includes(q)));
 }
 
 export class DictionaryPanel extends EventTarget {
@@ -12,11 +22,33 @@ export class DictionaryPanel extends EventTarget {
     super();
     this.api = api;
     this.entries = [];
-    this.search = el('input', { type: 'search', class: 'dict-search', placeholder: 'Search glosses…', 'aria-label': 'search glosses',
-      oninput: () => this.render() });
+    this.search = el('input', { type: 'search', class: 'dict-search', placeholder: 'Search glosses or German words…',
+      'aria-label': 'search glosses', oninput: () => this.render() });
     this.count = el('div', { class: 'dict-count' });
+    this.detail = el('div', { class: 'dict-detail', hidden: true });
     this.list = el('ul', { class: 'dict-list' });
-    container.append(this.search, this.count, this.list);
+    container.append(this.search, this.count, this.detail, this.list);
+  }
+
+  /** The notation of an entry made from HamNoSys: SiGML symbol names, SignWriting, German words. */
+  async showNotation(e) {
+    if (!e.hamnosys && !e.signwriting) {
+      this.detail.hidden = true;
+      return;
+    }
+    const parts = [el('div', { class: 'dict-detail-gloss', text: e.gloss })];
+    if (e.words.length) parts.push(el('div', { class: 'dict-words', text: e.words.join(', ') }));
+    if (e.signwriting) {
+      const { signWritingSvg } = await import('./signwriting.js');
+      const svg = signWritingSvg(e.signwriting);
+      if (svg) parts.push(el('div', { class: 'dict-sw', title: `SignWriting (FSW) ${e.signwriting}` }, svg));
+    }
+    if (e.hamnosysNames) {
+      parts.push(el('div', { class: 'dict-ham', title: 'HamNoSys, as SiGML symbol names', text: e.hamnosysNames }));
+    }
+    if (e.description) parts.push(el('div', { class: 'dict-desc', text: e.description }));
+    this.detail.replaceChildren(...parts);
+    this.detail.hidden = false;
   }
 
   async load() {
@@ -31,15 +63,14 @@ export class DictionaryPanel extends EventTarget {
   }
 
   render() {
-    const q = this.search.value.trim().toLowerCase();
-    const hits = q ? this.entries.filter((e) => e.gloss.toLowerCase().includes(q)) : this.entries;
+    const hits = searchDictionary(this.entries, this.search.value);
     const shown = hits.slice(0, 300);
     this.count.textContent = `${hits.length} of ${this.entries.length} glosses${hits.length > shown.length ? ` (first ${shown.length} shown)` : ''}`;
     this.list.replaceChildren(...shown.map((e) => el('li', { class: 'dict-item', dataset: { gloss: e.gloss } },
-      el('span', { class: 'dict-gloss', text: e.gloss, title: e.gloss }),
+      el('span', { class: 'dict-gloss', text: e.gloss, title: e.words.length ? `${e.gloss}: ${e.words.join(', ')}` : e.gloss }),
       el('span', { class: 'dict-dur', text: Number.isFinite(e.duration) ? `${e.duration.toFixed(2)} s` : '' }),
       el('button', { class: 'icon-btn', title: `Preview ${e.gloss}`, 'aria-label': `preview ${e.gloss}`, text: '▶',
-        onclick: () => this.dispatchEvent(new CustomEvent('preview', { detail: e })) }),
+        onclick: () => { this.showNotation(e); this.dispatchEvent(new CustomEvent('preview', { detail: e })); } }),
       el('button', { class: 'icon-btn', title: `Insert ${e.gloss} as a row`, 'aria-label': `insert ${e.gloss}`, text: '+',
         onclick: () => this.dispatchEvent(new CustomEvent('insert', { detail: e })) }))));
   }
