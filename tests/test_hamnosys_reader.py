@@ -206,12 +206,14 @@ def test_sigml_both_forms_read_into_the_same_descriptions_as_the_text():
             ["line 1", "hamfoo"],
         ),
         (
-            "<sigml>\n<hns_sign gloss='X'><hamnosys_manual><hamflathand/>\n<hamparbegin/></hamnosys_manual></hns_sign></sigml>",
+            "<sigml>\n<hns_sign gloss='X'><hamnosys_manual><hamflathand/>\n<hamparbegin/>"
+            "</hamnosys_manual></hns_sign></sigml>",
             ["line 2", "hamparbegin", "never closed"],
         ),
         ("<sigml><hns_sign>", ["line 1", "not well-formed"]),
         (
-            "<sigml><hamgestural_sign><sign_manual><handconfig handshape='blob'/></sign_manual></hamgestural_sign></sigml>",
+            "<sigml><hamgestural_sign><sign_manual><handconfig handshape='blob'/></sign_manual>"
+            "</hamgestural_sign></sigml>",
             ["handconfig", "blob"],
         ),
     ],
