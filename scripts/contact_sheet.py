@@ -173,8 +173,8 @@ def render_notation_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], cel
                 f".sw svg{{max-width:{cell - 24}px;max-height:{cell - 8}px}}"
                 f"img{{width:{cell}px;height:{cell}px}}p{{margin:4px 8px 8px;color:#444}}</style>"
                 f"<main>{items}</main><p>{html.escape(d.name)} (synthetic, not validated by signers): gloss, "
-                "German words, HamNoSys (SiGML names), SignWriting of the same entry, and the start, middle and "
-                "end of the stroke on the default avatar.</p>"
+                "German words, HamNoSys (SiGML names), SignWriting of the same entry, and the start, middle "
+                "and end of the stroke on the default avatar.</p>"
             )
             rows = -(-len(blocks) // 2)
             width, height = 2 * (190 + 4 * cell + 30) + 20, rows * (cell + 14) + 60
