@@ -13,11 +13,13 @@ with --full, the upper body). Default: the DGS finger alphabet of the built-in d
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
 import html
 import http.server
 import sys
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -61,13 +63,13 @@ def pose_at(d: Dictionary, gloss: GlossRef, k: int) -> tuple[dict[str, list[floa
     return pose, face
 
 
-def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int, cell: int,
-                 azimuth: float, elevation: float, full: bool, strip: int = 0) -> Path:
+@contextlib.contextmanager
+def viewer_page(cell: int) -> Iterator:
+    """A headless page on the viewer (web/viewer/), served from the repository, avatar ready."""
     from playwright.sync_api import sync_playwright
 
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(ROOT)))
     threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    images = []
     try:
         with sync_playwright() as pw:
             browser = launch_chromium(pw)
@@ -75,42 +77,49 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
             page.goto(f"http://127.0.0.1:{httpd.server_address[1]}/web/viewer/index.html?view=upper")
             page.evaluate("() => viewer.ready")
             page.evaluate("() => { document.getElementById('status').style.display = 'none'; }")
-            hand = d.skeleton.roles.get("rightMiddleProximal", "middle_01_r")
-            for g, k in [(gl, k) for gl in glosses for k in frames_to_show(d, gl, strip)]:
-                pose, face = pose_at(d, g, k)
-                url = page.evaluate(
-                    """([p, f, full, hand, az, el]) => {
-                        viewer.reset(); viewer.setPose(p); if (Object.keys(f).length) viewer.setMorphs(f);
-                        if (full) viewer.setView("upper"); else viewer.frameJoint(hand, 0.22, az, el);
-                        return document.getElementById("viewer").toDataURL("image/png");
-                    }""",
-                    [pose, face, full, hand, azimuth, elevation],
-                )
-                images.append((f"{g} @{k}" if strip else str(g), url))
-            cells = "".join(
-                f'<figure><img src="{u}"><figcaption>{html.escape(n)}</figcaption></figure>'
-                for n, u in images
-            )
-            sheet = (
-                "<style>body{margin:0;background:#fff;font:600 15px system-ui,sans-serif}"
-                f"main{{display:grid;grid-template-columns:repeat({columns},{cell}px);gap:4px;padding:6px}}"
-                "figure{margin:0;position:relative}img{display:block;width:100%}"
-                "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
-                "padding:1px 5px;border-radius:3px}"
-                "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
-                f"<main>{cells}</main><p>{html.escape(d.name)}"
-                f"{' (synthetic, not validated by signers)' if d.meta.get('synthetic') else ''}: "
-                f"{'frames over each clip' if strip else 'mid-stroke frame of each gloss'} "
-                "on the default avatar.</p>"
-            )
-            rows = -(-len(images) // columns)
-            page.set_viewport_size({"width": columns * (cell + 4) + 12, "height": rows * (cell + 4) + 40})
-            page.set_content(sheet)
-            out.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(out), full_page=True)
+            yield page
             browser.close()
     finally:
         httpd.shutdown()
+
+
+def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int, cell: int,
+                 azimuth: float, elevation: float, full: bool, strip: int = 0) -> Path:
+    images = []
+    with viewer_page(cell) as page:
+        hand = d.skeleton.roles.get("rightMiddleProximal", "middle_01_r")
+        for g, k in [(gl, k) for gl in glosses for k in frames_to_show(d, gl, strip)]:
+            pose, face = pose_at(d, g, k)
+            url = page.evaluate(
+                """([p, f, full, hand, az, el]) => {
+                    viewer.reset(); viewer.setPose(p); if (Object.keys(f).length) viewer.setMorphs(f);
+                    if (full) viewer.setView("upper"); else viewer.frameJoint(hand, 0.22, az, el);
+                    return document.getElementById("viewer").toDataURL("image/png");
+                }""",
+                [pose, face, full, hand, azimuth, elevation],
+            )
+            images.append((f"{g} @{k}" if strip else str(g), url))
+        cells = "".join(
+            f'<figure><img src="{u}"><figcaption>{html.escape(n)}</figcaption></figure>'
+            for n, u in images
+        )
+        sheet = (
+            "<style>body{margin:0;background:#fff;font:600 15px system-ui,sans-serif}"
+            f"main{{display:grid;grid-template-columns:repeat({columns},{cell}px);gap:4px;padding:6px}}"
+            "figure{margin:0;position:relative}img{display:block;width:100%}"
+            "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
+            "padding:1px 5px;border-radius:3px}"
+            "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
+            f"<main>{cells}</main><p>{html.escape(d.name)}"
+            f"{' (synthetic, not validated by signers)' if d.meta.get('synthetic') else ''}: "
+            f"{'frames over each clip' if strip else 'mid-stroke frame of each gloss'} "
+            "on the default avatar.</p>"
+        )
+        rows = -(-len(images) // columns)
+        page.set_viewport_size({"width": columns * (cell + 4) + 12, "height": rows * (cell + 4) + 40})
+        page.set_content(sheet)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(out), full_page=True)
     return out
 
 
@@ -124,69 +133,55 @@ def notation_frames(d: Dictionary, gloss: GlossRef) -> list[int]:
 def render_notation_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], cell: int) -> Path:
     """Per gloss: its name, German words, HamNoSys (SiGML names), SignWriting and three frames; two signs
     a row. Drawn on the viewer page itself, so the SignWriting fonts come from the same server."""
-    from playwright.sync_api import sync_playwright
-
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(ROOT)))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_address[1]}"
-    try:
-        with sync_playwright() as pw:
-            browser = launch_chromium(pw)
-            page = browser.new_page(viewport={"width": cell, "height": cell})
-            page.goto(f"{base}/web/viewer/index.html?view=upper")
-            page.evaluate("() => viewer.ready")
-            page.evaluate("() => { document.getElementById('status').style.display = 'none'; }")
-            blocks = []
-            for g in glosses:
-                urls = []
-                for k in notation_frames(d, g):
-                    pose, face = pose_at(d, g, k)
-                    urls.append(page.evaluate(
-                        """([p, f]) => { viewer.reset(); viewer.setPose(p); if (Object.keys(f).length)
-                            viewer.setMorphs(f); viewer.setView("upper");
-                            return document.getElementById("viewer").toDataURL("image/png"); }""",
-                        [pose, face]))
-                blocks.append((g, notation_fields(d.entry(g).extra), urls))
-            fsws = [n.get("signwriting", "") for _, n, _ in blocks]
-            svgs = page.evaluate(
-                """async (fsws) => {
-                    const m = await import('/node_modules/@sutton-signwriting/font-ttf/fsw/fsw.mjs');
-                    return fsws.map((f) => f ? m.signSvg(f) : ''); }""", fsws)
-            font = "/node_modules/@sutton-signwriting/font-ttf/font/SuttonSignWriting"
-            items = "".join(
-                f'<div class="e"><div class="t"><b>{html.escape(str(g))}</b>'
-                f'<i>{html.escape(", ".join(n.get("words", [])))}</i>'
-                f'<code>{html.escape(n.get("hamnosys_names", ""))}</code></div>'
-                f'<div class="sw">{svg}</div>' + "".join(f'<img src="{u}">' for u in urls) + "</div>"
-                for (g, n, urls), svg in zip(blocks, svgs, strict=True)
-            )
-            sheet = (
-                f'<style>@font-face{{font-family:"SuttonSignWritingLine";src:url("{font}Line.ttf")}}'
-                f'@font-face{{font-family:"SuttonSignWritingFill";src:url("{font}Fill.ttf")}}'
-                "body{margin:0;background:#fff;font:12px system-ui,sans-serif}"
-                "main{display:grid;grid-template-columns:repeat(2,auto);gap:6px;padding:6px}"
-                ".e{display:flex;align-items:center;gap:4px;border:1px solid #ddd;border-radius:4px;"
-                "padding:3px}"
-                ".t{width:190px;display:flex;flex-direction:column;gap:2px}.t b{font-size:13px}"
-                ".t i{color:#666}.t code{font-size:10px;color:#333;word-break:break-word}"
-                f".sw{{width:{cell - 20}px;text-align:center}}"
-                f".sw svg{{max-width:{cell - 24}px;max-height:{cell - 8}px}}"
-                f"img{{width:{cell}px;height:{cell}px}}p{{margin:4px 8px 8px;color:#444}}</style>"
-                f"<main>{items}</main><p>{html.escape(d.name)} (synthetic, not validated by signers): gloss, "
-                "German words, HamNoSys (SiGML names), SignWriting of the same entry, and the start, middle "
-                "and end of the stroke on the default avatar.</p>"
-            )
-            rows = -(-len(blocks) // 2)
-            width, height = 2 * (190 + 4 * cell + 30) + 20, rows * (cell + 14) + 60
-            page.set_viewport_size({"width": width, "height": height})
-            page.evaluate("(html) => { document.body.innerHTML = html; }", sheet)
-            page.evaluate("() => document.fonts.ready")
-            page.wait_for_timeout(300)
-            out.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(out), full_page=True)
-            browser.close()
-    finally:
-        httpd.shutdown()
+    with viewer_page(cell) as page:
+        blocks = []
+        for g in glosses:
+            urls = []
+            for k in notation_frames(d, g):
+                pose, face = pose_at(d, g, k)
+                urls.append(page.evaluate(
+                    """([p, f]) => { viewer.reset(); viewer.setPose(p); if (Object.keys(f).length)
+                        viewer.setMorphs(f); viewer.setView("upper");
+                        return document.getElementById("viewer").toDataURL("image/png"); }""",
+                    [pose, face]))
+            blocks.append((g, notation_fields(d.entry(g).extra), urls))
+        fsws = [n.get("signwriting", "") for _, n, _ in blocks]
+        svgs = page.evaluate(
+            """async (fsws) => {
+                const m = await import('/node_modules/@sutton-signwriting/font-ttf/fsw/fsw.mjs');
+                return fsws.map((f) => f ? m.signSvg(f) : ''); }""", fsws)
+        font = "/node_modules/@sutton-signwriting/font-ttf/font/SuttonSignWriting"
+        items = "".join(
+            f'<div class="e"><div class="t"><b>{html.escape(str(g))}</b>'
+            f'<i>{html.escape(", ".join(n.get("words", [])))}</i>'
+            f'<code>{html.escape(n.get("hamnosys_names", ""))}</code></div>'
+            f'<div class="sw">{svg}</div>' + "".join(f'<img src="{u}">' for u in urls) + "</div>"
+            for (g, n, urls), svg in zip(blocks, svgs, strict=True)
+        )
+        sheet = (
+            f'<style>@font-face{{font-family:"SuttonSignWritingLine";src:url("{font}Line.ttf")}}'
+            f'@font-face{{font-family:"SuttonSignWritingFill";src:url("{font}Fill.ttf")}}'
+            "body{margin:0;background:#fff;font:12px system-ui,sans-serif}"
+            "main{display:grid;grid-template-columns:repeat(2,auto);gap:6px;padding:6px}"
+            ".e{display:flex;align-items:center;gap:4px;border:1px solid #ddd;border-radius:4px;"
+            "padding:3px}"
+            ".t{width:190px;display:flex;flex-direction:column;gap:2px}.t b{font-size:13px}"
+            ".t i{color:#666}.t code{font-size:10px;color:#333;word-break:break-word}"
+            f".sw{{width:{cell - 20}px;text-align:center}}"
+            f".sw svg{{max-width:{cell - 24}px;max-height:{cell - 8}px}}"
+            f"img{{width:{cell}px;height:{cell}px}}p{{margin:4px 8px 8px;color:#444}}</style>"
+            f"<main>{items}</main><p>{html.escape(d.name)} (synthetic, not validated by signers): gloss, "
+            "German words, HamNoSys (SiGML names), SignWriting of the same entry, and the start, middle "
+            "and end of the stroke on the default avatar.</p>"
+        )
+        rows = -(-len(blocks) // 2)
+        width, height = 2 * (190 + 4 * cell + 30) + 20, rows * (cell + 14) + 60
+        page.set_viewport_size({"width": width, "height": height})
+        page.evaluate("(html) => { document.body.innerHTML = html; }", sheet)
+        page.evaluate("() => document.fonts.ready")
+        page.wait_for_timeout(300)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(out), full_page=True)
     return out
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 
 from .model import NonManual, SignDescription
 from .parser import HamNoSysError, parse_hamnosys
-from .symbols import symbol_named, to_text
+from .symbols import SYMBOLS, symbol_named, to_text
 
 
 class SiGMLError(ValueError):
@@ -82,20 +82,8 @@ def _hns_names(manual: _Element) -> list[str]:
 
 
 # -- gestural SiGML ------------------------------------------------------------------------------------
-_HANDSHAPES = {
-    "fist",
-    "flat",
-    "finger2",
-    "finger23",
-    "finger23spread",
-    "finger2345",
-    "pinch12",
-    "pinchall",
-    "pinch12open",
-    "cee12",
-    "ceeall",
-    "ceeopen",
-}
+# gestural SiGML's handshape names: the HamNoSys base forms, "flat" for hamflathand
+_HANDSHAPES = {("flat" if s.short == "flathand" else s.short) for s in SYMBOLS if s.category == "handshape"}
 _THUMB = {
     "out": "hamthumboutmod",
     "across": "hamthumbacrossmod",

@@ -29,7 +29,6 @@ from ..motion import Motion
 from .model import SignDescription
 from .parser import HamNoSysError, parse_hamnosys
 from .signwriting import first_hand, palm_seen
-from .symbols import symbol_for_char
 from .synth import FPS, Synthesiser, UnsupportedHandshapeError, UnsupportedSignError
 from .synth.checks import body_problems
 from .synth.handshapes import handshape_class, sw_group
@@ -139,11 +138,6 @@ def german_words(glosses: Iterable[str]) -> list[str]:
         if w and w not in out:
             out.append(w)
     return out
-
-
-def sigml_names(text: str) -> str:
-    """The SiGML symbol names of HamNoSys text, space separated (for people without a HamNoSys font)."""
-    return " ".join(s.name for s in (symbol_for_char(c) for c in text) if s is not None)
 
 
 class Vocabulary:

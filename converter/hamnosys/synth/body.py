@@ -24,24 +24,6 @@ import pygltflib
 from ...skeleton import Skeleton
 
 AVATAR_GLB = Path(__file__).resolve().parents[3] / "assets" / "avatar" / "avatar.glb"
-HEAD_SITES = (
-    "head",
-    "headtop",
-    "forehead",
-    "eyebrows",
-    "eyes",
-    "nose",
-    "nostrils",
-    "ear",
-    "earlobe",
-    "cheek",
-    "lips",
-    "tongue",
-    "teeth",
-    "chin",
-    "underchin",
-)
-TRUNK_SITES = ("neck", "shouldertop", "shoulders", "chest", "stomach", "belowstomach")
 # Sideways offset of "at" (on the dominant side of the site) and of "beside", metres.
 AT_OFFSET = {"head": 0.035, "trunk": 0.09}
 BESIDE_GAP = 0.06  # beyond the body's outline at that height

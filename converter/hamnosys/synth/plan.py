@@ -284,8 +284,6 @@ class Planner:
             loc = Location(hand=None, contact=loc.contact)
             return segs or [Seg(TIMING["hold"], last)]
         target = self.place(last, loc, side, other, symmetric=False)
-        if loc.hand is not None and loc.between is not None and loc.between.site is not None:
-            target = target  # the pair's place is kept where it is
         if segs:  # the movement ends at the target: keep its path's shape, end there
             d = target.pos - last.pos
             st = segs[-1].state
@@ -437,7 +435,6 @@ class Planner:
             if rep.startswith("fromstart"):
                 back = Seg(TIMING["return"], replace(s, via=()))
                 out = out + [back] + segs * (count - 1)
-                out = self._chain(out)
             elif rep.startswith("continue"):
                 d = end.pos - s.pos
                 for k in range(1, count):
@@ -458,10 +455,6 @@ class Planner:
             else:
                 raise UnsupportedSignError(f"repetition {rep}")
         return out
-
-    @staticmethod
-    def _chain(segs: list[Seg]) -> list[Seg]:
-        return segs
 
     def actions(
         self,
@@ -488,18 +481,10 @@ class Planner:
                         shift_segs = []
                         for item in a.items:
                             shift_segs += self.action(item, cur[hand], sides[hand], cur[1 - hand], hand)
+                        # the previous action again, displaced k times by where the shift goes
                         d = (shift_segs[-1].state.pos - cur[hand].pos) if shift_segs else np.zeros(3)
-                        base = prev[hand][0].state.pos if prev[hand] else cur[hand].pos
-                        start = cur[hand]
-                        moved = [
-                            Seg(
-                                g.duration,
-                                g.state.moved(
-                                    d * k + (start.pos - base) * 0, tuple(v + d * k for v in g.state.via)
-                                ),
-                            )
-                            for g in prev[hand]
-                        ]
+                        moved = [Seg(g.duration, g.state.moved(d * k, tuple(v + d * k for v in g.state.via)))
+                                 for g in prev[hand]]
                         tracks[hand].extend(moved)
                         if moved:
                             cur[hand] = moved[-1].state
