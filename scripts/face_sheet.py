@@ -17,11 +17,8 @@ from __future__ import annotations
 
 import argparse
 import base64
-import functools
 import html
-import http.server
 import sys
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from contact_sheet import _Quiet  # noqa: E402
+from contact_sheet import viewer_page  # noqa: E402
 
 from converter.avatar.png import encode_png  # noqa: E402
 from converter.face import ARKIT_BLENDSHAPES  # noqa: E402
@@ -66,43 +63,31 @@ def render(cell: int, columns: int, out: Path, small: Path, src: str | None = No
            before: str | None = None) -> None:
     """The close-up sheet (`out`) and the 540 x 960 sheet (`small`): every expression, or with
     `before` (another avatar GLB's URL) the expressions of BEFORE_AFTER on both avatars, one row each."""
-    from playwright.sync_api import sync_playwright
-
-    from server.browser import launch_chromium
-
     items = expressions()
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(ROOT)))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_address[1]}/web/viewer/index.html?view=face"
-    try:
-        with sync_playwright() as pw:
-            browser = launch_chromium(pw)
-            big = int(cell / ZOOM)  # the face view, of which the middle ZOOM is kept: the face fills the cell
-            page = browser.new_page(viewport={"width": big, "height": big})
-            _open(page, base, src)
-            faces = []
-            for label, aus, weights in items:
-                _show(page, weights, "face")
-                y0, x0 = int(big * 0.25), (big - cell) // 2
-                face = _pixels(page)[y0 : y0 + cell, x0 : x0 + cell]
-                url = "data:image/png;base64," + base64.b64encode(encode_png(face)).decode()
-                faces.append((label, aus, url))
-            note = "Front camera, intensity 1 (converter/nonmanual/recipes.py)."
-            _sheet(page, faces, columns, cell, out, note)
-            page.set_viewport_size({"width": SMALL[0], "height": SMALL[1]})
-            _open(page, base, src)  # a fresh page: the viewer sizes its canvas when it loads
-            if before is None:
-                sheet = _small_sheet([_small(page, w) for _, _, w in items], columns)
-            else:
-                chosen = [w for label, _, w in items if label in BEFORE_AFTER]
-                after = [_small(page, w) for w in chosen]
-                _open(page, base, before)
-                sheet = _small_sheet([_small(page, w) for w in chosen] + after, len(chosen))
-            small.parent.mkdir(parents=True, exist_ok=True)
-            small.write_bytes(encode_png(sheet))
-            browser.close()
-    finally:
-        httpd.shutdown()
+    big = int(cell / ZOOM)  # the face view, of which the middle ZOOM is kept: the face fills the cell
+    with viewer_page(big) as page:
+        base = page.url.split("?")[0] + "?view=face"
+        _open(page, base, src)
+        faces = []
+        for label, aus, weights in items:
+            _show(page, weights, "face")
+            y0, x0 = int(big * 0.25), (big - cell) // 2
+            face = _pixels(page)[y0 : y0 + cell, x0 : x0 + cell]
+            url = "data:image/png;base64," + base64.b64encode(encode_png(face)).decode()
+            faces.append((label, aus, url))
+        note = "Front camera, intensity 1 (converter/nonmanual/recipes.py)."
+        _sheet(page, faces, columns, cell, out, note)
+        page.set_viewport_size({"width": SMALL[0], "height": SMALL[1]})
+        _open(page, base, src)  # a fresh page: the viewer sizes its canvas when it loads
+        if before is None:
+            sheet = _small_sheet([_small(page, w) for _, _, w in items], columns)
+        else:
+            chosen = [w for label, _, w in items if label in BEFORE_AFTER]
+            after = [_small(page, w) for w in chosen]
+            _open(page, base, before)
+            sheet = _small_sheet([_small(page, w) for w in chosen] + after, len(chosen))
+        small.parent.mkdir(parents=True, exist_ok=True)
+        small.write_bytes(encode_png(sheet))
 
 
 def _open(page, base: str, src: str | None) -> None:
