@@ -15,6 +15,7 @@ from .model import AvatarModel, Part
 from .png import encode_png
 
 # name -> (sRGB colour, roughness, double-sided); baseColorFactor is linear, converted below.
+BROW_SRGB = (46, 32, 24)  # the eyebrows painted on the skin (converter/avatar/brows.py)
 MATERIALS: dict[str, tuple[tuple[int, int, int], float, bool]] = {
     "skin": ((214, 163, 136), 0.62, False),
     "suit": ((52, 60, 78), 0.85, False),
@@ -62,6 +63,11 @@ def _primitive(doc: Document, part: Part, material: int) -> dict:
         "JOINTS_0": doc.accessor(part.joints, target=ARRAY_BUFFER),
         "WEIGHTS_0": doc.accessor(part.weights, target=ARRAY_BUFFER),
     }
+    if part.brows is not None:  # vertex colours multiply the base colour: skin -> brow colour
+        ratio = np.clip(srgb_to_linear(BROW_SRGB) / srgb_to_linear(MATERIALS[part.name][0]), 0.0, 1.0)
+        rgb = 1.0 - part.brows[:, None] * (1.0 - ratio[None, :])
+        rgba = np.round(np.concatenate([rgb, np.ones((len(rgb), 1))], axis=1) * 255).astype(np.uint8)
+        attributes["COLOR_0"] = doc.accessor(rgba, target=ARRAY_BUFFER, normalized=True)
     targets = [{"POSITION": doc.accessor(dp, bounds=True), "NORMAL": doc.accessor(dn)}
                for dp, dn in part.morphs]
     prim = {"attributes": attributes,

@@ -18,6 +18,7 @@ from ..face import ARKIT_BLENDSHAPES
 from ..gltf import Document, GltfError, glb, gltf_text, read_glb
 from ..gltf.passes import prune_still_channels, quantise_rotations, quantise_weights
 from ..motion import Motion
+from ..nonmanual.spans import build_spans
 from ..skeleton import Skeleton
 
 ANIMATION_NAME = "mms"
@@ -33,8 +34,13 @@ def annotation_dicts(motion: Motion) -> list[dict]:
 
 
 def animation_extras(motion: Motion) -> dict:
-    """`animations[0].extras`: which row plays when, the duration and the frame rate."""
-    return {"rows": annotation_dicts(motion), "duration": motion.duration, "fps": motion.fps}
+    """`animations[0].extras`: which row plays when, the duration, the frame rate, and the non-manual
+    extension's spans (the editor's lane) when there are any."""
+    extras = {"rows": annotation_dicts(motion), "duration": motion.duration, "fps": motion.fps}
+    spans = build_spans(motion.annotations)
+    if spans:
+        extras["nonmanuals"] = [s.to_dict() for s in spans]
+    return extras
 
 
 def on_avatar(motion: Motion, avatar: Skeleton) -> Motion:
