@@ -4,12 +4,12 @@ eyeballs under the eyeLook* targets points where the model says, and the model i
 from __future__ import annotations
 
 import numpy as np
-import pygltflib as gl
 import pytest
 from test_avatar_glb import read
 
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.face import ARKIT_BLENDSHAPES, FACE_INDEX
+from converter.gltf import read_gltf
 from converter.nonmanual import eyes as model
 
 DEG = np.pi / 180
@@ -18,12 +18,12 @@ DEG = np.pi / 180
 @pytest.fixture(scope="module")
 def eyeballs():
     """Eyeball vertices, triangles and eyeLook* position deltas of the avatar GLB."""
-    g = gl.GLTF2.load(str(avatar_path()))
-    body = next(m for m in g.meshes if m.name == "Body")
-    prim = next(p for p in body.primitives if g.materials[p.material].name == "eyes")
-    pos = read(g, prim.attributes.POSITION).astype(float)
-    tris = read(g, prim.indices).reshape(-1, 3).astype(int)
-    deltas = {name: read(g, prim.targets[FACE_INDEX[name]]["POSITION"]).astype(float)
+    g = read_gltf(avatar_path())
+    body = next(m for m in g.json["meshes"] if m["name"] == "Body")
+    prim = next(p for p in body["primitives"] if g.json["materials"][p["material"]]["name"] == "eyes")
+    pos = read(g, prim["attributes"]["POSITION"]).astype(float)
+    tris = read(g, prim["indices"]).reshape(-1, 3).astype(int)
+    deltas = {name: read(g, prim["targets"][FACE_INDEX[name]]["POSITION"]).astype(float)
               for name in ARKIT_BLENDSHAPES if name.startswith("eyeLook")}
     return pos, tris, deltas
 

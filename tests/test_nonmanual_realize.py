@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from converter.dictionary import load_dictionary
+from converter.gltf import read_glb
 from converter.mms import check
 from converter.mms.nonmanual import BY_NAME, Choice
 from converter.nonmanual import RAMP, build_spans, layer_nonmanuals
@@ -22,7 +23,6 @@ from converter.realize import RealizeOptions, realize
 from converter.realize.pose import Pose
 from converter.realize.rig import Rig
 from converter.writers import write_motion
-from converter.writers.gltf_pack import read_glb
 
 D = load_dictionary(None)
 FPS = 60.0
@@ -50,7 +50,8 @@ def realise(text: str, mirror: bool = False):
 
 def glb_weights(data: bytes) -> np.ndarray:
     """(T, 52) face weights as the GLB stores them (normalised bytes)."""
-    doc, blob = read_glb(data)
+    glb = read_glb(data)
+    doc, blob = glb.json, glb.buffers[0]
     anim = doc["animations"][0]
     ch = next(c for c in anim["channels"] if c["target"]["path"] == "weights")
     acc = doc["accessors"][anim["samplers"][ch["sampler"]]["output"]]
@@ -263,7 +264,7 @@ def test_a_file_without_the_columns_realises_byte_identically(mirror: bool) -> N
     empty = realise(mms(ALL_EMPTY, span3(",".join([""] * (n + 1)), n + 1)), mirror=mirror).motion
     for fmt in ("glb", "bvh", "json"):
         assert write_motion(plain, fmt) == write_motion(empty, fmt), fmt
-    doc, _ = read_glb(write_motion(plain, "glb"))
+    doc = read_glb(write_motion(plain, "glb")).json
     assert "nonmanuals" not in doc["animations"][0]["extras"]
 
 
@@ -280,7 +281,7 @@ def test_the_layer_leaves_every_array_alone_without_spans() -> None:
 def test_the_writers_carry_the_layer() -> None:
     text = mms("head,brows", span3("shake,furrow", 2))
     res, plain = realise(text), realise(mms())
-    doc, _ = read_glb(write_motion(res.motion, "glb"))
+    doc = read_glb(write_motion(res.motion, "glb")).json
     spans = doc["animations"][0]["extras"]["nonmanuals"]
     assert [(s["channel"], s["value"], s["rows"]) for s in spans] == [
         ("brows", "furrow", [1, 2, 3]), ("head", "shake 0.2 rad 2.5 Hz", [1, 2, 3])]

@@ -19,8 +19,8 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-import pygltflib
 
+from ...gltf import Document, read_accessor, read_gltf
 from ...skeleton import Skeleton
 
 AVATAR_GLB = Path(__file__).resolve().parents[3] / "assets" / "avatar" / "avatar.glb"
@@ -36,13 +36,8 @@ class Site:
     region: str  # head | trunk | space
 
 
-def _accessor(g: pygltflib.GLTF2, blob: bytes, index: int) -> np.ndarray:
-    a = g.accessors[index]
-    bv = g.bufferViews[a.bufferView]
-    width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}[a.type]
-    dtype = {5126: np.float32, 5125: np.uint32, 5123: np.uint16, 5121: np.uint8}[a.componentType]
-    start = (bv.byteOffset or 0) + (a.byteOffset or 0)
-    return np.frombuffer(blob, dtype, a.count * width, start).reshape(a.count, width).astype(float)
+def _accessor(g: Document, index: int) -> np.ndarray:
+    return read_accessor(g, index).astype(float)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -77,19 +72,18 @@ class BodyModel:
     def load(cls, path: str | None = None) -> BodyModel:
         from ...avatar import load_avatar_skeleton
 
-        g = pygltflib.GLTF2().load(str(path or AVATAR_GLB))
-        blob = g.binary_blob()
-        named = {m.name: m for m in g.meshes}
-        materials = [m.name for m in g.materials]
+        g = read_gltf(path or AVATAR_GLB)
+        named = {m["name"]: m for m in g.json["meshes"]}
+        materials = [m["name"] for m in g.json["materials"]]
         surfaces, normals, parts = [], [], {}
         for mesh_name in ("Body", "Suit"):
-            for prim in named[mesh_name].primitives:
-                pos = _accessor(g, blob, prim.attributes.POSITION)
-                mat = materials[prim.material]
+            for prim in named[mesh_name]["primitives"]:
+                pos = _accessor(g, prim["attributes"]["POSITION"])
+                mat = materials[prim["material"]]
                 parts[mat] = pos
                 if mat in ("skin", "suit"):
                     surfaces.append(pos)
-                    normals.append(_accessor(g, blob, prim.attributes.NORMAL))
+                    normals.append(_accessor(g, prim["attributes"]["NORMAL"]))
         return cls(np.vstack(surfaces), np.vstack(normals), parts, load_avatar_skeleton())
 
     # -- measuring ---------------------------------------------------------------------------------
