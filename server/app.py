@@ -15,7 +15,8 @@ from .engine import Engine
 from .errors import install_error_handlers
 from .state import ServerState
 from .video import routes as video_routes
-from .video.jobs import clean_work_dir, prune_dead_instances
+from .video.jobs import prune_dead_instances
+from .video.service import prepare_work_dir
 
 
 def create_app(config: Mapping[str, object] | None = None) -> Flask:
@@ -31,7 +32,7 @@ def create_app(config: Mapping[str, object] | None = None) -> Flask:
     app.json.sort_keys = False
     if settings.work_dir is None:
         prune_dead_instances(settings.work_path.parent)
-    clean_work_dir(settings.work_path)
+    prepare_work_dir(settings)
     pool = ComputePool(settings.compute_workers, settings.compute_queue, settings.compute_timeout)
     s = ServerState(config=settings, engine=Engine(settings), compute=pool)
     app.extensions["mms_player"] = s

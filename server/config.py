@@ -34,6 +34,7 @@ class ServerConfig:
     video_max_side: int = 3840  # pixels, either side
     video_max_frames: int = 36_000
     video_keep_jobs: int = 50  # finished jobs kept (with their files); older ones are deleted
+    redis_url: str | None = None  # redis://HOST:PORT/DB: video jobs go to RQ workers (pip install '.[queue]')
     cors_origins: str = "*"
 
     @classmethod

@@ -8,16 +8,15 @@ import time
 from pathlib import Path
 
 import pytest
-from pages.video_media import ffprobe
+from pages.video_media import ffprobe, page_request
 
 from server import close_app, create_app
 from server.video.browsers import browser_processes
 from server.video.jobs import InProcessRunner
-from server.video.spec import RenderRequest
 
 pytestmark = pytest.mark.e2e
 PAGE = Path(__file__).parent / "pages" / "video_render.html"
-MMS = "maingloss,duration,transition\nINDEX,6,0.2\n"
+DURATION = 6.2  # seconds: the 6 s sign of the old MMS here with its 0.2 s transition
 
 
 def _alive(pid: int) -> bool:
@@ -57,7 +56,7 @@ def _wait(runner, job_id, pred, timeout=60.0):
 def test_killed_browser_retries_or_fails_cleanly(app, tmp_path, retries, expected):
     work = tmp_path / "jobs"
     runner = InProcessRunner(app, work, workers=1, retries=retries)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs")
+    request = page_request(DURATION, route="webcodecs")
     try:
         job_id = runner.submit(request)
         _wait(runner, job_id, lambda s: s["frames_done"] >= 5)
@@ -99,7 +98,7 @@ def test_start_cleans_the_work_dir(tmp_path):
 
 def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
     runner = InProcessRunner(app, tmp_path / "jobs", workers=1)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg")
+    request = page_request(DURATION, route="ffmpeg")
     ids = [runner.submit(request) for _ in range(3)]
     _wait(runner, ids[0], lambda s: s["frames_done"] > 0)
     markers = [s.marker for s in runner.sessions]
@@ -111,12 +110,11 @@ def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
 
 
 def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
-    import server.video.jobs as jobs
+    import server.video.segments as segments
 
-    monkeypatch.setattr(jobs, "KILL_GRACE", 0.5)
+    monkeypatch.setattr(segments, "KILL_GRACE", 0.5)
     runner = InProcessRunner(app, tmp_path / "jobs", workers=1, timeout=3.0, retries=1)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs",
-                            options={"testDuration": 6, "testHangAfter": 0.5})
+    request = page_request(6.0, route="webcodecs", options={"testHangAfter": 0.5})
     try:
         job_id = runner.submit(request)
         status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"), timeout=30)
@@ -130,8 +128,7 @@ def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
 
 def test_two_workers_render_in_parallel_on_their_own_browsers(app, tmp_path):
     runner = InProcessRunner(app, tmp_path / "jobs", workers=2)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg",
-                            options={"testDuration": 1.5})
+    request = page_request(1.5, route="ffmpeg")
     try:
         ids = [runner.submit(request) for _ in range(4)]
         states = [_wait(runner, i, lambda s: s["state"] in ("done", "failed"))["state"] for i in ids]

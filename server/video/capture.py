@@ -2,8 +2,10 @@
 
 The page is opened at a fixed localhost origin whose every request is answered in-process by the
 Flask app (Playwright request interception): no port, no Host header to trust, no request leaving
-the machine, and localhost is a secure context (WebCodecs needs one). Frame k is drawn by
-`await mmsRender.seek(k / fps)`: no wall clock, so two renders give the same frames.
+the machine, and localhost is a secure context (WebCodecs needs one). The page plays the animation
+GLB the server made for the job (ANIMATION_PATH, answered from the job's bytes), so nothing is
+realised twice. Frame k is drawn by `await mmsRender.seek(k / fps)`: no wall clock, so two renders
+give the same frames, and any frame range [start, end) can be rendered alone (a chunk).
 
 Routes: "webcodecs" encodes inside the page (VideoEncoder + mediabunny MP4 muxer, web/src/export/);
 "ffmpeg" grabs PNG frames from the canvas and pipes them to ffmpeg's libx264.
@@ -16,16 +18,19 @@ import queue
 import shutil
 import subprocess
 import threading
+import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from .spec import RenderRequest, frame_count
+from .mp4 import fix_times
+from .spec import RenderRequest
 
 ORIGIN = "http://localhost:47913"  # never listened on: requests are answered by the app in-process
 PNG_BATCH = 6  # frames grabbed per round trip on the ffmpeg route
 LOAD_TIMEOUT_MS = 120_000
 _FORWARDED_HEADERS = ("content-type", "accept")
+ANIMATION_PATH = "/video-job/animation.glb"  # answered by the driver from the job's GLB, not by the app
 
 Progress = Callable[[int, int], bool]  # (frames done, frames total) -> keep going?
 
@@ -44,10 +49,10 @@ class CancelledError(Exception):
 
 @dataclass(frozen=True)
 class RenderOutcome:
-    duration: float
-    frames: int
-    rows: list
+    duration: float  # the animation's, as the page loaded it
+    frames: int  # frames written to this file
     route: str
+    seconds: dict = field(default_factory=dict)  # where the time went: load, render, encode, mux
 
 
 def ffmpeg_exe() -> str:
@@ -60,8 +65,9 @@ def ffmpeg_exe() -> str:
     return imageio_ffmpeg.get_ffmpeg_exe()
 
 
-def serve_app_in_page(page, app) -> None:
-    """Answer the page's requests to ORIGIN with the Flask app; abort everything else."""
+def serve_app_in_page(page, app, animation: bytes = b"") -> None:
+    """Answer the page's requests to ORIGIN with the Flask app (ANIMATION_PATH with `animation`);
+    abort everything else."""
     client = app.test_client()
     lock = threading.Lock()
 
@@ -69,6 +75,9 @@ def serve_app_in_page(page, app) -> None:
         url = request.url
         if not url.startswith(ORIGIN + "/"):
             route.abort("blockedbyclient")
+            return
+        if url == ORIGIN + ANIMATION_PATH:
+            route.fulfill(status=200, body=animation, headers={"content-type": "model/gltf-binary"})
             return
         headers = {k: v for k, v in request.headers.items() if k.lower() in _FORWARDED_HEADERS}
         with lock:
@@ -84,13 +93,13 @@ def open_render_page(browser, app, request: RenderRequest):
     """A page with the render page loaded for `request` and the export module installed -> (page, info)."""
     page = browser.new_page(viewport={"width": min(request.width, 4096), "height": min(request.height, 4096)})
     page.set_default_timeout(LOAD_TIMEOUT_MS)
-    serve_app_in_page(page, app)
+    serve_app_in_page(page, app, request.animation)
     page.goto(f"{ORIGIN}/render.html", wait_until="load")
     page.wait_for_function("() => window.mmsRender && window.mmsRender.ready")
     page.evaluate("() => window.mmsRender.ready")
     info = page.evaluate("(a) => window.mmsRender.load(a)", {
-        "mms": request.mms, "options": request.options, "width": request.width, "height": request.height,
-        "camera": request.camera, "subtitles": request.subtitles,
+        "animation": ANIMATION_PATH, "options": request.options, "width": request.width,
+        "height": request.height, "camera": request.camera, "subtitles": request.subtitles,
     })
     # Without the muxer (no node_modules) only the ffmpeg route is possible: "auto" then picks it.
     page.add_script_tag(type="module", content=(
@@ -101,27 +110,32 @@ def open_render_page(browser, app, request: RenderRequest):
     return page, info
 
 
-def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progress) -> RenderOutcome:
-    """Render `request` into the MP4 file `out` (which the caller renames into place)."""
+def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progress,
+               start: int = 0, end: int | None = None) -> RenderOutcome:
+    """Render frames [start, end) of `request` (all of them by default) into the MP4 file `out`
+    (which the caller renames into place). Its timestamps start at 0 and its first frame is a key
+    frame, so such files join without re-encoding (segments.concat)."""
+    end = request.frames if end is None else end
     page = None
+    t0 = time.perf_counter()
     try:
         try:
             page, info = open_render_page(browser, app, request)
         except Exception as exc:  # noqa: BLE001 - sorted into crash vs page error below
             raise _classify(browser, exc, "the render page failed to load") from exc
-        duration = float(info["duration"])
-        frames = frame_count(duration, request.fps)
+        seconds = {"load": time.perf_counter() - t0}
         try:
             route = choose_route(page, request)
             if route == "webcodecs":
-                _encode_in_page(page, request, frames, out, progress)
+                seconds.update(_encode_in_page(page, request, start, end, out, progress))
+                fix_times(out)
             else:
-                _encode_with_ffmpeg(page, request, frames, out, progress)
+                seconds.update(_encode_with_ffmpeg(page, request, start, end, out, progress))
         except (CancelledError, RenderError):
             raise
         except Exception as exc:  # noqa: BLE001
             raise _classify(browser, exc, "the export failed") from exc
-        return RenderOutcome(duration, frames, list(info.get("rows") or []), route)
+        return RenderOutcome(float(info["duration"]), end - start, route, seconds)
     finally:
         if page is not None:
             try:
@@ -151,8 +165,10 @@ def _classify(browser, exc: Exception, what: str) -> Exception:
     return RenderError(f"{what}: {message}")
 
 
-def _encode_in_page(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
-    """The page encodes; the MP4 streams out in 4 MB pieces written at their offsets (bounded memory)."""
+def _encode_in_page(page, request: RenderRequest, start: int, end: int, out: Path,
+                    progress: Progress) -> dict:
+    """The page encodes; the MP4 streams out in 4 MB pieces written at their offsets (bounded memory).
+    -> the page's own account of its time (render = seek + draw, encode = frame hand-off, mux)."""
     with open(out, "wb") as f:
         def write(b64: str, position: int) -> None:
             f.seek(int(position))
@@ -160,8 +176,10 @@ def _encode_in_page(page, request: RenderRequest, frames: int, out: Path, progre
 
         page.expose_function("mmsExportProgress", lambda done, total: bool(progress(int(done), int(total))))
         page.expose_function("mmsExportWrite", write)
-        size = int(page.evaluate("(o) => window.mmsExport.encode(o)", {"fps": request.fps, "frames": frames}))
-        f.truncate(size)
+        result = page.evaluate("(o) => window.mmsExport.encode(o)",
+                               {"fps": request.fps, "start": start, "frames": end - start})
+        f.truncate(int(result["size"]))
+    return {k: float(v) / 1000.0 for k, v in (result.get("ms") or {}).items()}
 
 
 def ffmpeg_command(request: RenderRequest, out: Path) -> list[str]:
@@ -171,8 +189,10 @@ def ffmpeg_command(request: RenderRequest, out: Path) -> list[str]:
             "-r", str(request.fps), "-movflags", "+faststart", "-f", "mp4", str(out)]
 
 
-def _encode_with_ffmpeg(page, request: RenderRequest, frames: int, out: Path, progress: Progress) -> None:
-    """PNG batches from the page; a writer thread feeds ffmpeg while the page draws the next batch."""
+def _encode_with_ffmpeg(page, request: RenderRequest, first: int, end: int, out: Path,
+                        progress: Progress) -> dict:
+    """PNG batches from the page; a writer thread feeds ffmpeg while the page draws the next batch.
+    -> seconds spent in the page (render + PNG readback) and waiting for ffmpeg at the end."""
     proc = subprocess.Popen(ffmpeg_command(request, out), stdin=subprocess.PIPE,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     batches: queue.Queue[list[str] | None] = queue.Queue(maxsize=2)
@@ -191,20 +211,27 @@ def _encode_with_ffmpeg(page, request: RenderRequest, frames: int, out: Path, pr
 
     writer = threading.Thread(target=feed, name="mms-ffmpeg-feed", daemon=True)
     writer.start()
+    frames = end - first
+    in_page = 0.0
     try:
-        for start in range(0, frames, PNG_BATCH):
-            count = min(PNG_BATCH, frames - start)
-            batches.put(page.evaluate("([s, n, f]) => window.mmsExport.pngFrames(s, n, f)",
-                                      [start, count, request.fps]))
+        for done in range(0, frames, PNG_BATCH):
+            count = min(PNG_BATCH, frames - done)
+            t = time.perf_counter()
+            pngs = page.evaluate("([s, n, f]) => window.mmsExport.pngFrames(s, n, f)",
+                                 [first + done, count, request.fps])
+            in_page += time.perf_counter() - t
+            batches.put(pngs)
             if failure:
                 break
-            if not progress(start + count, frames):
+            if not progress(done + count, frames):
                 raise CancelledError("cancelled")
+        t = time.perf_counter()
         batches.put(None)
         writer.join()
         err = proc.stderr.read().decode("utf-8", "replace")
         if failure or proc.wait() != 0:
             raise RenderError(f"ffmpeg failed: {err.strip()[:300] or failure[0]}")
+        return {"render": in_page, "encode": time.perf_counter() - t}
     finally:
         if writer.is_alive():
             batches.put(None)

@@ -4,37 +4,26 @@ from __future__ import annotations
 
 import json
 import re
-import threading
 import time
-from dataclasses import replace
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
-
-from converter.mms.decode import decode_bytes
 
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
 from ..inputs import Options, options_of
 from ..state import ServerState, state
-from .jobs import FINISHED, InProcessRunner, QueueFullError
-from .spec import CAMERAS, ROUTES, RenderRequest, frame_count, output_size
+from .jobs import FINISHED, QueueFullError
+from .service import runner_of, start_export
+from .spec import CAMERAS, MAX_CHUNKS, ROUTES, RenderRequest, output_size
 
 bp = Blueprint("video", __name__, url_prefix="/api/video")
 JOB_ID = re.compile(r"^[0-9a-f]{32}$")
 HEARTBEAT = 15.0  # seconds between SSE comments while nothing changes
-_start_lock = threading.Lock()
 
 
 def runner(s: ServerState | None = None):
-    """The app's job runner, started on first use (worker threads; browsers launch with the first job)."""
-    s = s or state()
-    if s.video is None:
-        with _start_lock:
-            if s.video is None:
-                c = s.config
-                s.video = InProcessRunner(current_app._get_current_object(), c.work_path, c.video_workers,
-                                          c.video_queue, c.video_timeout, c.video_retries, c.video_keep_jobs)
-    return s.video
+    """The app's job runner (server/video/service.py), started on first use."""
+    return runner_of(current_app._get_current_object(), s or state())
 
 
 def _param(opts: Options, name: str) -> str:
@@ -44,7 +33,7 @@ def _param(opts: Options, name: str) -> str:
 
 
 def render_request(opts: Options) -> RenderRequest:
-    """The export the options ask for (the MMS text is filled in once planned); errors collect on `opts`."""
+    """The export the options ask for (the animation is filled in once realised); errors collect on `opts`."""
     c = state().config
     res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
     res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
@@ -53,22 +42,10 @@ def render_request(opts: Options) -> RenderRequest:
     subtitles = opts.flag("subtitles")
     camera = opts.choice("camera", "front", CAMERAS)
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
-    opts.flag("mirror")  # checked here (a bad value is a 400 now, not a failed job later)
-    passed = ("mode", "without_inflection", "ignore_gloss_duration", "mirror")
-    realize_opts = {k: opts.values[k] for k in passed if k in opts.values}
-    realize_opts["fps"] = str(fps)
+    chunks = opts.integer("chunks", 0, 0, MAX_CHUNKS)  # 0: the server's choice
     width, height = output_size(res_x, res_y, pct)
-    return RenderRequest(mms="", width=width, height=height, fps=fps, subtitles=subtitles, camera=camera,
-                         route=route, options=realize_opts)
-
-
-def check_frames(req: RenderRequest, duration: float) -> None:
-    limit = state().config.video_max_frames
-    frames = frame_count(duration, req.fps)
-    if frames > limit:
-        raise ApiError.one(413, f"the video would have {frames} frames, more than the {limit} "
-                                "this server renders", code="too-many-frames", field="fps", value=str(frames),
-                           hint="lower fps, or a shorter MMS")
+    return RenderRequest(animation=b"", duration=0.0, width=width, height=height, fps=fps,
+                         subtitles=subtitles, camera=camera, route=route, chunks=chunks)
 
 
 @bp.post("")
@@ -76,18 +53,12 @@ def start():
     opts = options_of(request)
     settings = plan_settings(opts)
     req = render_request(opts)
+    mirror = opts.flag("mirror")
     opts.raise_if_bad()  # bad options are answered before any planning, as on the other routes
     data = read_mms()
     s = state()
-    planned = s.compute.run(lambda: s.engine.plan(data, settings))
-    check_frames(req, planned.plan.duration)
-    text, _ = decode_bytes(data)  # as the reader decoded it (UTF-8, UTF-16 or Windows-1252)
-    req = replace(req, mms=text or "")
-    if not s.config.render_page_path.is_file():
-        raise ApiError.one(503, "video export needs the web build: the render page is missing",
-                           code="not-built", hint="run `npm run build` (it writes web/dist/render.html)")
     try:
-        job_id = runner(s).submit(req)
+        job_id = start_export(current_app._get_current_object(), s, data, settings, req, mirror)
     except QueueFullError as exc:
         raise ApiError.one(429, f"too many video exports waiting ({exc}); try again later",
                            code="queue-full") from None

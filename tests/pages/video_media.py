@@ -48,3 +48,27 @@ def wait_for_job(client, job_id: str, timeout: float = 120.0) -> dict:
             return status
         time.sleep(0.1)
     raise AssertionError(f"video job {job_id} did not finish in {timeout} s")
+
+
+def animation_glb(duration: float, rows: list[dict] | None = None) -> bytes:
+    """A minimal animation GLB (no channels) whose extras carry `duration` and `rows`, as the server's
+    writer puts them: what the test render page reads."""
+    import struct
+
+    rows = rows if rows is not None else [{"row": 1, "gloss": "TEST", "start": 0.0, "end": duration}]
+    doc = {"asset": {"version": "2.0"},
+           "animations": [{"channels": [], "samplers": [], "extras": {"rows": rows, "duration": duration}}]}
+    body = json.dumps(doc).encode("utf-8")
+    body += b" " * (-len(body) % 4)
+    header = struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(body))
+    return header + struct.pack("<II", len(body), 0x4E4F534A) + body
+
+
+def page_request(duration: float, **kwargs):
+    """A RenderRequest on the test render page's terms (a GLB with only extras)."""
+    from server.video.spec import RenderRequest
+
+    kwargs.setdefault("width", 160)
+    kwargs.setdefault("height", 284)
+    kwargs.setdefault("fps", 10)
+    return RenderRequest(animation=animation_glb(duration), duration=duration, **kwargs)

@@ -4,7 +4,8 @@ import { base64Slice, defaultBitrate, exportMp4, pickAvcCodec, pngFrames } from 
 
 export function install(Mb, render = window.mmsRender) {
   window.mmsExport = {
-    /** Encodes; the file streams to the driver through window.mmsExportWrite(base64, position); -> its size. */
+    /** Encodes opts.frames frames from opts.start; the file streams to the driver through
+     *  window.mmsExportWrite(base64, position); -> {size, ms}. */
     async encode(opts) {
       if (!Mb) throw new Error('the MP4 muxer (npm mediabunny) is not installed: run npm ci, or use route=ffmpeg');
       const progress = window.mmsExportProgress; // exposed by the driver, may return false = cancel

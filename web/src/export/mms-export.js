@@ -1,5 +1,7 @@
 // In-page MP4 export (WebCodecs VideoEncoder + mediabunny's MP4 muxer), driving a render page that
-// follows contract 8: for frame k it awaits render.seek(k / fps), then encodes render.canvas.
+// follows contract 8: for frame k it awaits render.seek(k / fps), then encodes render.canvas. Any
+// range of frames can be encoded alone (a chunk): its timestamps start at 0, its first frame is a key
+// frame, so chunks join without re-encoding.
 // Self-contained: the mediabunny namespace is passed in, so this module works bundled or served raw.
 
 const PROGRESS_EVERY = 5; // frames between progress reports
@@ -27,12 +29,16 @@ export const defaultBitrate = (width, height, fps) => Math.max(1e6, Math.round(w
 const WRITE_CHUNK = 4 * 1024 * 1024; // bytes per write handed to `onWrite`
 
 /**
- * Encodes `frames` frames of `render` at `fps` into an MP4. `onProgress(done, total)` may return
- * false to cancel (the export then throws 'cancelled'). With `onWrite(bytes, position)` the file
- * streams out while it is encoded (Fast Start by reserving the index: the frame count is known), and
- * the promise resolves to its size; without it, to the whole MP4 as a Uint8Array.
+ * Encodes frames start..start+frames-1 of `render` at `fps` into an MP4. `onProgress(done, total)`
+ * may return false to cancel (the export then throws 'cancelled'). With `onWrite(bytes, position)`
+ * the file streams out while it is encoded (Fast Start by reserving the index: the frame count is
+ * known), and the promise resolves to {size, ms}; without it, to {mp4: Uint8Array, ms}. `ms` says
+ * where the time went: render (seek + draw), encode (handing frames to the encoder, waiting when it
+ * is behind), mux (flushing the encoder and writing the index).
  */
-export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeconds = 2, onProgress, onWrite } = {}) {
+export async function exportMp4(render, Mb, {
+  fps, frames, start = 0, bitrate, keyFrameSeconds = 2, onProgress, onWrite,
+} = {}) {
   const canvas = render.canvas;
   const { width, height } = canvas;
   const rate = bitrate || defaultBitrate(width, height, fps);
@@ -53,20 +59,27 @@ export async function exportMp4(render, Mb, { fps, frames, bitrate, keyFrameSeco
   });
   output.addVideoTrack(source, { frameRate: fps, maximumPacketCount: frames });
   await output.start();
+  const ms = { render: 0, encode: 0, mux: 0 };
   try {
     for (let k = 0; k < frames; k++) {
-      await render.seek(k / fps);
+      const t0 = performance.now();
+      await render.seek((start + k) / fps);
+      const t1 = performance.now();
       await source.add(k / fps, 1 / fps);
+      ms.render += t1 - t0;
+      ms.encode += performance.now() - t1;
       if (onProgress && (k % PROGRESS_EVERY === PROGRESS_EVERY - 1 || k === frames - 1)) {
         if ((await onProgress(k + 1, frames)) === false) throw new Error('cancelled');
       }
     }
+    const t2 = performance.now();
     await output.finalize();
+    ms.mux = performance.now() - t2;
   } catch (err) {
     await output.cancel().catch(() => {});
     throw err;
   }
-  return onWrite ? size : new Uint8Array(output.target.buffer);
+  return onWrite ? { size, ms } : { mp4: new Uint8Array(output.target.buffer), ms };
 }
 
 /** Base64 of bytes[start, start + length) (for handing the file to the driver in pieces). */

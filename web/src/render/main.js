@@ -1,5 +1,7 @@
 // The render page video export drives (contract 8): window.mmsRender = {ready, load, seek, canvas}.
-// Every frame is a pure function of t: the player seeks, then the page composes view and subtitles.
+// It plays the animation GLB the server made for the job (load's `animation` URL): nothing is
+// realised again here. Every frame is a pure function of t: the player seeks, then the page
+// composes view and subtitles.
 import { MmsApi, MmsPlayer } from '../player/index.js';
 import { drawSubtitles } from './subtitles.js';
 
@@ -23,17 +25,15 @@ function compose(t) {
   if (subtitles) drawSubtitles(ctx, player.activeRows(t), out.width, out.height, subtitles);
 }
 
-/** REALIZE_PARAMS: render options that are realisation options, passed on to /api/realize. */
-const REALIZE_PARAMS = ['mode', 'without_inflection', 'ignore_gloss_duration', 'mirror', 'fps'];
-
 window.mmsRender = {
   ready: player.ready.then(() => true),
   canvas: out,
-  async load({ mms, options = {}, width = 1080, height = 1920, camera = 'front', subtitles: subs = false } = {}) {
+  async load({ animation, width = 1080, height = 1920, camera = 'front', subtitles: subs = false } = {}) {
     await player.ready;
     setSize(Math.round(width), Math.round(height));
-    const params = Object.fromEntries(REALIZE_PARAMS.filter((k) => k in options).map((k) => [k, options[k]]));
-    const info = await player.loadMms(mms, { params });
+    const res = await fetch(animation);
+    if (!res.ok) throw new Error(`the animation ${animation} could not be loaded (HTTP ${res.status})`);
+    const info = await player.loadGlb(await res.arrayBuffer());
     player.setCamera(camera);
     subtitles = subs ? { ...(typeof subs === 'object' ? subs : {}) } : null;
     await this.seek(0);
