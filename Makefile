@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	bash scripts/system-deps.sh
 	python3 -m venv .venv
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[dev]'
+	$(PY) -m pip install -q -e '.[dev,queue]'
 	touch $@
 
 node_modules/.installed: package.json package-lock.json

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Installs the system packages the tests and video export need (Debian chromium, ffmpeg) when missing.
+# Installs the system packages the tests and video export need (Debian chromium, ffmpeg, and
+# redis-server for the video queue's tests) when missing.
 # Needs root (or sudo) only when something is missing; otherwise it does nothing.
 set -euo pipefail
 missing=()
 command -v chromium >/dev/null 2>&1 || missing+=(chromium)
 command -v ffmpeg >/dev/null 2>&1 || missing+=(ffmpeg)
+command -v redis-server >/dev/null 2>&1 || [ -x /usr/bin/redis-server ] || missing+=(redis-server)
 [ ${#missing[@]} -eq 0 ] && exit 0
 if ! command -v apt-get >/dev/null 2>&1; then
   echo "system-deps: please install ${missing[*]} (no apt-get here)" >&2

@@ -13,6 +13,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "avatar",
     "serve",
     "render",
+    "worker",
     "dictionary",
     "realize",
 )

@@ -15,7 +15,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--port", type=int, default=8000, help="port (default 8000; 0 = any free port)")
     add_dictionary_option(p)
     p.add_argument("--work-dir", metavar="DIR", default=None, help="where video exports are written")
-    p.add_argument("--video-workers", type=int, default=None, help="concurrent video exports (default 1)")
+    p.add_argument("--video-workers", type=int, default=None,
+                   help="browsers rendering video chunks at once here (default 1; not with --redis)")
+    p.add_argument("--redis", metavar="URL", default=None,
+                   help="put video jobs on RQ at this Redis (redis://HOST:PORT/0; env "
+                        "MMS_PLAYER_REDIS_URL); `mms-player worker` renders them")
     p.set_defaults(func=run)
 
 
@@ -25,7 +29,8 @@ def run(args: argparse.Namespace) -> int:
     from server import close_app, create_app
 
     config = {k: v for k, v in {"dictionary": args.dictionary, "work_dir": args.work_dir,
-                                "video_workers": args.video_workers}.items() if v is not None}
+                                "video_workers": args.video_workers, "redis_url": args.redis}.items()
+              if v is not None}
     app = create_app(config)
     httpd = make_server(args.host, args.port, app, threaded=True)
     print(f"MMS Player on http://{args.host}:{httpd.server_port}/  (Ctrl-C stops)", file=sys.stderr)

@@ -2,7 +2,8 @@
 
 Playwright's sync API belongs to the thread that started it, so each worker thread owns one
 BrowserSession. Each browser carries a marker switch on its command line so the session can find
-its process (to kill a hung browser, and for tests to prove no process outlives it).
+its process (to kill a hung browser, and for tests to prove no process outlives it), and a switch
+naming its owner process, so a browser whose owner was killed is found and killed (reap_orphans).
 """
 
 from __future__ import annotations
@@ -15,11 +16,18 @@ from pathlib import Path
 from ..browser import launch_chromium
 
 MARKER = "--mms-player-session"
+OWNER = "--mms-player-owner"
+
+
+def _owner_switch(pid: int) -> str | None:
+    start = _start_time(pid)
+    return None if start is None else f"{OWNER}={pid}:{start}"
 
 
 class BrowserSession:
     def __init__(self) -> None:
         self.marker = f"{MARKER}={uuid.uuid4().hex}"
+        self.owner = _owner_switch(os.getpid())
         self._pw = None
         self._browser = None
         self.launches = 0
@@ -33,7 +41,8 @@ class BrowserSession:
                 from playwright.sync_api import sync_playwright
 
                 self._pw = sync_playwright().start()
-            self._browser = launch_chromium(self._pw, args=[self.marker])
+            switches = [self.marker, self.owner] if self.owner else [self.marker]
+            self._browser = launch_chromium(self._pw, args=switches)
             self.launches += 1
         return self._browser
 
@@ -69,6 +78,13 @@ class BrowserSession:
             self._pw = None
 
 
+def _start_time(pid: int) -> str | None:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[19]
+    except (OSError, IndexError):
+        return None
+
+
 def _ppid(pid: int) -> int | None:
     try:
         stat = Path(f"/proc/{pid}/stat").read_text()
@@ -78,10 +94,9 @@ def _ppid(pid: int) -> int | None:
     return None if fields[0] == "Z" else int(fields[1])  # zombies are dead already
 
 
-def browser_processes(marker: str) -> list[int]:
-    """Live processes of the browser launched with `marker`: its main process, then descendants."""
-    procs: dict[int, int] = {}
-    roots = []
+def _processes() -> dict[int, tuple[int, list[bytes]]]:
+    """pid -> (parent pid, command line) of every live process."""
+    procs: dict[int, tuple[int, list[bytes]]] = {}
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
             continue
@@ -89,16 +104,42 @@ def browser_processes(marker: str) -> list[int]:
         parent = _ppid(pid)
         if parent is None:
             continue
-        procs[pid] = parent
         try:
-            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+            procs[pid] = (parent, Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0"))
         except OSError:
             continue
-        if marker.encode() in cmdline:
-            roots.append(pid)
+    return procs
+
+
+def _tree(procs: dict[int, tuple[int, list[bytes]]], roots: list[int]) -> list[int]:
     found = list(roots)
     frontier = set(roots)
     while frontier:
-        frontier = {pid for pid, parent in procs.items() if parent in frontier and pid not in found}
+        frontier = {pid for pid, (parent, _) in procs.items() if parent in frontier and pid not in found}
         found.extend(sorted(frontier))
     return found
+
+
+def browser_processes(marker: str) -> list[int]:
+    """Live processes of the browser launched with `marker`: its main process, then descendants."""
+    procs = _processes()
+    return _tree(procs, [pid for pid, (_, cmd) in procs.items() if marker.encode() in cmd])
+
+
+def reap_orphans() -> list[int]:
+    """SIGKILL the browsers (and their processes) whose owner process is gone -> the pids killed."""
+    procs = _processes()
+    roots = []
+    for pid, (_, cmd) in procs.items():
+        for arg in cmd:
+            if arg.startswith(OWNER.encode() + b"="):
+                owner, _, start = arg.decode("ascii", "replace").split("=", 1)[1].partition(":")
+                if owner.isdigit() and _start_time(int(owner)) != start:
+                    roots.append(pid)
+    victims = _tree(procs, roots)
+    for pid in victims:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+    return victims
