@@ -155,3 +155,73 @@ def test_default_work_dir_is_per_process_and_dead_ones_go(tmp_path, monkeypatch)
         close_app(app)
     assert mine == root / f"pid-{os.getpid()}" and mine.is_dir()
     assert not dead.exists() and (alive / "x.mp4").exists()
+
+
+def test_one_export_in_chunks_on_two_local_browsers(app, tmp_path):
+    """--video-workers 2 without Redis: the chunks of one export render at once, each on its browser."""
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=2)
+    try:
+        job_id = runner.submit(page_request(3.0, route="webcodecs", options={"testFrameDelay": 20}))
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"))
+        assert status["state"] == "done" and len(status["chunks"]) == 1  # 3 s: the server's choice is 1
+        job_id = runner.submit(page_request(3.0, route="webcodecs", chunks=2, options={"testFrameDelay": 20}))
+        both = _wait(runner, job_id, lambda s: all(c["state"] == "running" for c in s["chunks"])
+                     or s["state"] in ("done", "failed"))
+        assert both["state"] == "running", "the two chunks did not run at the same time"
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"))
+        assert status["state"] == "done" and ffprobe(runner.file(job_id))["frames"] == 30
+        assert len(runner.sessions) == 2 and all(s.launches == 1 for s in runner.sessions)
+        assert not list((tmp_path / "jobs").glob(".*")), "chunk segments left behind"
+    finally:
+        runner.close()
+
+
+def test_a_retried_chunk_starts_its_progress_over(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1, retries=1)
+    try:
+        job_id = runner.submit(page_request(DURATION, route="webcodecs"))
+        _wait(runner, job_id, lambda s: s["frames_done"] >= 20)
+        runner.sessions[0].kill()
+        seen = _wait(runner, job_id, lambda s: s["attempts"] == 2 or s["state"] in ("done", "failed"))
+        assert seen["frames_done"] < 20, seen  # not the first attempt's count carried over
+        assert _wait(runner, job_id, lambda s: s["state"] in ("done", "failed"))["state"] == "done"
+    finally:
+        runner.close()
+
+
+def test_web_processes_sharing_a_work_dir_see_each_others_jobs(tmp_path):
+    """Two apps on one work folder (as gunicorn workers): status, cancel and files of a job the other runs."""
+    work = tmp_path / "shared"
+    a = create_app({"work_dir": str(work), "render_page": str(PAGE)})
+    b = create_app({"work_dir": str(work), "render_page": str(PAGE)})
+    try:
+        from server.video.service import runner_of
+
+        run_a, run_b = runner_of(a, a.extensions["mms_player"]), runner_of(b, b.extensions["mms_player"])
+        done_id = run_a.submit(page_request(1.0, route="ffmpeg"))
+        _wait(run_a, done_id, lambda s: s["state"] == "done")
+        assert b.test_client().get(f"/api/video/{done_id}").get_json()["state"] == "done"
+        assert b.test_client().get(f"/api/video/{done_id}/file").status_code == 200
+        long_id = run_a.submit(page_request(DURATION, route="webcodecs", options={"testFrameDelay": 50}))
+        _wait(run_a, long_id, lambda s: s["frames_done"] > 0)
+        assert b.test_client().get(f"/api/video/{long_id}").get_json()["state"] == "running"
+        assert b.test_client().delete(f"/api/video/{long_id}").get_json()["cancel_requested"] is True
+        assert _wait(run_a, long_id, lambda s: s["state"] != "running")["state"] == "cancelled"
+        assert run_b.status(long_id)["state"] == "cancelled"
+        assert not list(work.glob(f"{long_id}.mp4"))
+    finally:
+        close_app(a)
+        close_app(b)
+
+
+def test_webcodecs_exports_are_byte_identical(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1)
+    try:
+        blobs = []
+        for _ in range(2):
+            job_id = runner.submit(page_request(1.0, route="webcodecs"))
+            assert _wait(runner, job_id, lambda s: s["state"] in ("done", "failed"))["state"] == "done"
+            blobs.append(runner.file(job_id).read_bytes())
+        assert blobs[0] == blobs[1]
+    finally:
+        runner.close()

@@ -167,6 +167,8 @@ def test_a_restarted_web_process_still_answers_for_the_export(queue, redis_url):
                                      headers={"Content-Type": "text/csv"}, method="POST")
         with urllib.request.urlopen(req, timeout=60) as resp:
             export_id = json.loads(resp.read())["id"]
+        with urllib.request.urlopen(f"{first.url}/api/video/{export_id}", timeout=30) as resp:
+            assert json.loads(resp.read())["state"] in ("queued", "running")  # killed mid-export
     finally:
         first.kill()  # mid-export: the worker goes on, the record is in Redis
     second = Server(redis_url, work)

@@ -35,6 +35,10 @@ def worker_class():
         def get_heartbeat_ttl(self, job, working_time: float = 0.0) -> int:
             return int(self.abandon_after)
 
+        @property
+        def beat_every(self) -> float:  # well inside the TTL, so a live worker's entry never expires
+            return min(self.heartbeat_every, self.abandon_after / 3.0)
+
         def execute_job(self, job, queue) -> None:
             execution = self.prepare_execution(job)
             stop = threading.Event()
@@ -48,8 +52,16 @@ def worker_class():
                 beat.join(timeout=10)
             self.set_state(WorkerStatus.IDLE)
 
+        def unsubscribe(self) -> None:
+            # RQ's own waits for its pubsub thread, which polls every 60 s: a worker stopped after a
+            # job then took a minute to exit. The thread is a daemon; give it a second.
+            if self.pubsub_thread:
+                self.pubsub.unsubscribe()
+                self.pubsub_thread.stop(timeout=1)
+                self.pubsub.close()
+
         def _beat(self, job, execution, stop: threading.Event) -> None:
-            while not stop.wait(self.heartbeat_every):
+            while not stop.wait(self.beat_every):
                 try:
                     self.maintain_heartbeats(job, execution)
                 except Exception as exc:  # noqa: BLE001 - a missed beat is retried; Redis may blink

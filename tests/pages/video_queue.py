@@ -66,7 +66,7 @@ def _env(**extra: str) -> dict[str, str]:
 class Worker:
     """`mms-player worker` in its own process (log in `log`)."""
 
-    def __init__(self, redis_url: str, work_dir: Path, name: str, log: Path, abandon_after: int = 4,
+    def __init__(self, redis_url: str, work_dir: Path, name: str, log: Path, abandon_after: int = 6,
                  render_page: Path | None = PAGE) -> None:
         self.name = name
         self.log = log
