@@ -142,3 +142,31 @@ def test_dictionary_insert_preview_keyboard_paths_and_download(editor):
     item.locator("button[aria-label='preview NICHT']").click()
     editor.wait_for_function("window.mmsEditor.player.rows.length === 1")
     assert editor.evaluate("window.mmsEditor.player.duration") > 0.2
+
+
+def test_mp4_dialog_defaults_eta_and_cancel(editor):
+    """The MP4 button opens the export dialog (720x1280 by default); an export shows frames, fps and the
+    time left, and Cancel stops the job on the server."""
+    paste(editor, "maingloss,duration,transition\nINDEX,3,0.2\nNICHT,3,0.2\n")
+    wait_realized(editor)
+    editor.click("#download-mp4")
+    dialog = editor.locator("dialog.video-dialog")
+    dialog.wait_for()
+    assert dialog.locator("select[name=size]").input_value() == "720x1280"
+    assert "frames" in dialog.locator(".eta").inner_text()
+    dialog.locator("select[name=size]").select_option("540x960")
+    dialog.locator("select[name=fps]").select_option("24")
+    assert dialog.locator(".eta").inner_text().startswith("154 frames")  # ceil(6.4 s x 24)
+    with editor.expect_response(lambda r: "/api/video" in r.url and r.request.method == "POST") as started:
+        dialog.locator("[data-act=start]").click()
+    job = started.value.json()
+    assert (job["width"], job["height"], job["fps"]) == (540, 960, 24)
+    editor.wait_for_function("document.querySelector('dialog.video-dialog .eta').textContent.includes('left')",
+                             timeout=120_000)
+    with editor.expect_response(lambda r: r.request.method == "DELETE") as cancelled:
+        dialog.locator("[data-act=cancel]").click()
+    assert cancelled.value.json()["cancel_requested"] is True
+    editor.wait_for_function("document.querySelector('dialog.video-dialog .eta').textContent === 'Cancelled.'",
+                             timeout=60_000)
+    dialog.locator("[data-act=cancel]").click()
+    assert editor.locator("dialog.video-dialog").count() == 0

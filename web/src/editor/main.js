@@ -4,7 +4,7 @@ import { ApiError, cameraLabel, isMainRow, MmsApi, MmsPlayer } from '../player/i
 import { debounce, diagText, el, formatTime } from './dom.js';
 import { DictionaryPanel } from './dictionary.js';
 import { MmsDocument } from './document.js';
-import { downloadRealization, renderVideo, saveBlob } from './downloads.js';
+import { downloadRealization, openVideoDialog, saveBlob } from './downloads.js';
 import { installKeyboard } from './keyboard.js';
 import { TableView } from './table.js';
 import { TextView } from './textview.js';
@@ -260,20 +260,11 @@ for (const b of document.querySelectorAll('[data-download]')) {
   });
 }
 $('download-mp4').addEventListener('click', async () => {
-  const b = $('download-mp4');
   if (!state.valid) { toast('Fix the errors first'); return; }
-  b.disabled = true;
-  try {
-    const url = await renderVideo(api, doc.text, { ...realizeParams(), camera: player.cameraName, subtitles: true },
-      (p) => { b.textContent = `MP4 ${Math.round(p * 100)}%`; });
-    const res = await fetch(url);
-    saveBlob(await res.blob(), `${baseName}.mp4`);
-  } catch (err) {
-    toast(`Video export failed: ${err.message}`);
-  } finally {
-    b.disabled = false;
-    b.textContent = 'MP4';
-  }
+  await openVideoDialog(api, {
+    mms: doc.text, params: { ...realizeParams(), camera: player.cameraName }, duration: player.duration,
+    download: async (url) => saveBlob(await (await fetch(url)).blob(), `${baseName}.mp4`),
+  });
 });
 
 for (const id of ['opt-mode', 'opt-noinfl', 'opt-ignoredur', 'opt-mirror']) $(id).addEventListener('change', () => refresh());
