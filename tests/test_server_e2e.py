@@ -124,3 +124,24 @@ def test_real_page_renders_are_reproducible(base_url, shared_dir, tmp_path):
     first, second = (frame_hashes(_render_over_http(base_url, data, query, tmp_path, f"{k}.mp4"), 160, 284)
                      for k in (1, 2))
     assert first == second and len(first) == 35
+
+
+@pytest.mark.parametrize("route", ["webcodecs", "ffmpeg"])
+def test_real_page_encodes_the_same_picture_with_and_without_the_subtitle_compose(base_url, shared_dir,
+                                                                                  tmp_path, route):
+    """Without subtitles the encoder reads the WebGL canvas itself (no copy into the 2D canvas): the
+    picture is the one the composed path gives, above the subtitle band, and it moves."""
+    import numpy as np
+    from pages.video_media import decoded_frames
+
+    data = (shared_dir / "mms-examples" / "HandRot-INDEX-X5.mms.csv").read_bytes()
+    frames = {}
+    for subs in ("0", "1"):
+        path = _render_over_http(base_url, data, f"res-x=160&res-y=284&fps=10&route={route}&subtitles={subs}",
+                                 tmp_path, f"{route}-subs{subs}.mp4")
+        frames[subs] = np.frombuffer(decoded_frames(path), np.uint8).reshape(-1, 284, 160, 3).astype(float)
+    plain, titled = frames["0"], frames["1"]
+    assert plain.shape == titled.shape
+    assert np.abs(plain[:, :220] - titled[:, :220]).mean() < 2.0
+    assert np.abs(np.diff(plain, axis=0)).mean() > 0.05, "the frames do not change"
+    assert plain.mean() > 20, "the picture is black"

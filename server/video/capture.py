@@ -131,6 +131,10 @@ def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progre
                 fix_times(out)
             else:
                 seconds.update(_encode_with_ffmpeg(page, request, start, end, out, progress))
+            # The real render page also splits its time: draw (WebGL) vs compose (copying it out).
+            split = page.evaluate("() => window.mmsRender.timings || null")
+            if split:
+                seconds.update({k: float(v) / 1000.0 for k, v in split.items()})
         except (CancelledError, RenderError):
             raise
         except Exception as exc:  # noqa: BLE001
