@@ -61,9 +61,13 @@ def test_mp4_has_the_asked_codec_size_fps_and_duration(client, tmp_path, route):
     assert len(set(hashes)) > 10, "the frames do not change over time"
 
 
-def test_two_renders_give_identical_frames(client, tmp_path):
+def test_two_renders_give_identical_frames(video_app, client, tmp_path):
     runs = [frame_hashes(download(client, render(client), tmp_path, f"run{k}.mp4"), 160, 284) for k in (1, 2)]
     assert runs[0] == runs[1]
+    session = video_app.extensions["mms_player"].video.sessions[0]
+    page = session.cache["render_page"]
+    render(client)
+    assert session.cache["render_page"] is page  # the page stays open for the next job
 
 
 def test_routes_draw_the_same_picture(client, tmp_path):
@@ -156,10 +160,13 @@ def test_mms_in_utf16_reaches_the_page_as_text(client):
     assert status["frames_total"] == 20
 
 
-def test_without_the_muxer_auto_falls_back_to_ffmpeg(client, monkeypatch, tmp_path):
+def test_without_the_muxer_auto_falls_back_to_ffmpeg(video_app, client, monkeypatch, tmp_path):
     import server.web
+    from server.video.capture import drop_render_page
 
     monkeypatch.setitem(server.web.EXPORT_FILES, "mediabunny.mjs", tmp_path / "absent.mjs")
+    for session in video_app.extensions["mms_player"].video.sessions:  # open pages have the muxer loaded
+        drop_render_page(session)
     auto = render(client, route="auto")
     assert auto["state"] == "done" and auto["route"] == "ffmpeg"
     forced = render(client, route="webcodecs")

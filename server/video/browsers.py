@@ -31,6 +31,7 @@ class BrowserSession:
         self._pw = None
         self._browser = None
         self.launches = 0
+        self.cache: dict = {}  # what users keep per browser (capture's open render page); cleared with it
 
     def browser(self):
         """The live browser, launching (again) when there is none or it crashed."""
@@ -44,6 +45,10 @@ class BrowserSession:
             switches = [self.marker, self.owner] if self.owner else [self.marker]
             self._browser = launch_chromium(self._pw, args=switches)
             self.launches += 1
+        return self._browser
+
+    def browser_if_any(self):
+        """The browser launched last (maybe dead), or None; never launches one."""
         return self._browser
 
     def pids(self) -> list[int]:
@@ -61,6 +66,7 @@ class BrowserSession:
     def discard(self) -> None:
         """Forget the browser, closing it if it still answers and killing whatever is left."""
         browser, self._browser = self._browser, None
+        self.cache.clear()  # its pages went with the browser
         if browser is not None:
             try:
                 browser.close()

@@ -65,9 +65,9 @@ def ffmpeg_exe() -> str:
     return imageio_ffmpeg.get_ffmpeg_exe()
 
 
-def serve_app_in_page(page, app, animation: bytes = b"") -> None:
-    """Answer the page's requests to ORIGIN with the Flask app (ANIMATION_PATH with `animation`);
-    abort everything else."""
+def serve_app_in_page(page, app, animation: Callable[[], bytes]) -> None:
+    """Answer the page's requests to ORIGIN with the Flask app (ANIMATION_PATH with `animation()`,
+    the current job's GLB); abort everything else."""
     client = app.test_client()
     lock = threading.Lock()
 
@@ -77,7 +77,7 @@ def serve_app_in_page(page, app, animation: bytes = b"") -> None:
             route.abort("blockedbyclient")
             return
         if url == ORIGIN + ANIMATION_PATH:
-            route.fulfill(status=200, body=animation, headers={"content-type": "model/gltf-binary"})
+            route.fulfill(status=200, body=animation(), headers={"content-type": "model/gltf-binary"})
             return
         headers = {k: v for k, v in request.headers.items() if k.lower() in _FORWARDED_HEADERS}
         with lock:
@@ -89,63 +89,102 @@ def serve_app_in_page(page, app, animation: bytes = b"") -> None:
     page.route("**/*", handle)
 
 
-def open_render_page(browser, app, request: RenderRequest):
-    """A page with the render page loaded for `request` and the export module installed -> (page, info)."""
-    page = browser.new_page(viewport={"width": min(request.width, 4096), "height": min(request.height, 4096)})
-    page.set_default_timeout(LOAD_TIMEOUT_MS)
-    serve_app_in_page(page, app, request.animation)
-    page.goto(f"{ORIGIN}/render.html", wait_until="load")
-    page.wait_for_function("() => window.mmsRender && window.mmsRender.ready")
-    page.evaluate("() => window.mmsRender.ready")
-    info = page.evaluate("(a) => window.mmsRender.load(a)", {
-        "animation": ANIMATION_PATH, "options": request.options, "width": request.width,
-        "height": request.height, "camera": request.camera, "subtitles": request.subtitles,
-    })
-    # Without the muxer (no node_modules) only the ffmpeg route is possible: "auto" then picks it.
-    page.add_script_tag(type="module", content=(
-        "import { install } from '/export/install.js';"
-        "let Mb = null; try { Mb = await import('/export/mediabunny.mjs'); } catch (e) { Mb = null; }"
-        "install(Mb); window.__mmsExportReady = true;"))
-    page.wait_for_function("() => window.__mmsExportReady === true")
-    return page, info
+class RenderPage:
+    """The render page with the export module installed, kept open in its browser and reused by the
+    jobs (and chunks) that browser renders: each pays only for loading its animation, not for the
+    page, the avatar and the shaders again. Any error closes it (the next job opens a fresh one)."""
+
+    def __init__(self, browser, app) -> None:
+        self.app_id = id(app)
+        self.animation = b""
+        self.on_progress: Progress = lambda _done, _total: True
+        self.on_write: Callable[[str, int], None] = lambda _b64, _position: None
+        self.page = page = browser.new_page(viewport={"width": 1080, "height": 1920})
+        try:
+            page.set_default_timeout(LOAD_TIMEOUT_MS)
+            serve_app_in_page(page, app, lambda: self.animation)
+            page.expose_function("mmsExportProgress", lambda done, total: bool(self.on_progress(int(done),
+                                                                                                int(total))))
+            page.expose_function("mmsExportWrite", lambda b64, position: self.on_write(b64, int(position)))
+            page.goto(f"{ORIGIN}/render.html", wait_until="load")
+            page.wait_for_function("() => window.mmsRender && window.mmsRender.ready")
+            page.evaluate("() => window.mmsRender.ready")
+            # Without the muxer (no node_modules) only the ffmpeg route is possible: "auto" then picks it.
+            page.add_script_tag(type="module", content=(
+                "import { install } from '/export/install.js';"
+                "let Mb = null; try { Mb = await import('/export/mediabunny.mjs'); } catch (e) { Mb = null; }"
+                "install(Mb); window.__mmsExportReady = true;"))
+            page.wait_for_function("() => window.__mmsExportReady === true")
+        except BaseException:
+            self.close()
+            raise
+
+    def load(self, request: RenderRequest) -> dict:
+        """The job's animation, size, camera and subtitles loaded -> the page's {duration, rows}."""
+        self.page.set_viewport_size({"width": min(request.width, 4096), "height": min(request.height, 4096)})
+        self.animation = request.animation
+        return self.page.evaluate("(a) => window.mmsRender.load(a)", {
+            "animation": ANIMATION_PATH, "options": request.options, "width": request.width,
+            "height": request.height, "camera": request.camera, "subtitles": request.subtitles,
+        })
+
+    def close(self) -> None:
+        try:
+            self.page.close()
+        except Exception:  # noqa: BLE001 - the browser may be gone
+            pass
 
 
-def render_mp4(browser, app, request: RenderRequest, out: Path, progress: Progress,
+def render_page(session, app) -> RenderPage:
+    """The session's open render page for `app`, opened when there is none."""
+    page = session.cache.get("render_page")
+    if page is None or page.app_id != id(app) or page.page.is_closed():
+        if page is not None:
+            page.close()
+        page = RenderPage(session.browser(), app)
+        session.cache["render_page"] = page
+    return page
+
+
+def drop_render_page(session) -> None:
+    page = session.cache.pop("render_page", None)
+    if page is not None:
+        page.close()
+
+
+def render_mp4(session, app, request: RenderRequest, out: Path, progress: Progress,
                start: int = 0, end: int | None = None) -> RenderOutcome:
     """Render frames [start, end) of `request` (all of them by default) into the MP4 file `out`
-    (which the caller renames into place). Its timestamps start at 0 and its first frame is a key
-    frame, so such files join without re-encoding (segments.concat)."""
+    (which the caller renames into place) in `session`'s browser. Its timestamps start at 0 and its
+    first frame is a key frame, so such files join without re-encoding (segments.concat)."""
     end = request.frames if end is None else end
-    page = None
     t0 = time.perf_counter()
     try:
         try:
-            page, info = open_render_page(browser, app, request)
+            rp = render_page(session, app)
+            info = rp.load(request)
         except Exception as exc:  # noqa: BLE001 - sorted into crash vs page error below
-            raise _classify(browser, exc, "the render page failed to load") from exc
+            raise _classify(session.browser_if_any(), exc, "the render page failed to load") from exc
         seconds = {"load": time.perf_counter() - t0}
         try:
-            route = choose_route(page, request)
+            route = choose_route(rp.page, request)
             if route == "webcodecs":
-                seconds.update(_encode_in_page(page, request, start, end, out, progress))
+                seconds.update(_encode_in_page(rp, request, start, end, out, progress))
                 fix_times(out)
             else:
-                seconds.update(_encode_with_ffmpeg(page, request, start, end, out, progress))
+                seconds.update(_encode_with_ffmpeg(rp.page, request, start, end, out, progress))
             # The real render page also splits its time: draw (WebGL) vs compose (copying it out).
-            split = page.evaluate("() => window.mmsRender.timings || null")
+            split = rp.page.evaluate("() => window.mmsRender.timings || null")
             if split:
                 seconds.update({k: float(v) / 1000.0 for k, v in split.items()})
         except (CancelledError, RenderError):
             raise
         except Exception as exc:  # noqa: BLE001
-            raise _classify(browser, exc, "the export failed") from exc
+            raise _classify(session.browser_if_any(), exc, "the export failed") from exc
         return RenderOutcome(float(info["duration"]), end - start, route, seconds)
-    finally:
-        if page is not None:
-            try:
-                page.close()
-            except Exception:  # noqa: BLE001 - the browser may be gone
-                pass
+    except BaseException:
+        drop_render_page(session)  # a page that failed (or was cancelled mid-encode) is not reused
+        raise
 
 
 def choose_route(page, request: RenderRequest) -> str:
@@ -161,7 +200,8 @@ def choose_route(page, request: RenderRequest) -> str:
 def _classify(browser, exc: Exception, what: str) -> Exception:
     if isinstance(exc, CancelledError | RenderError | BrowserCrashError):
         return exc
-    if not browser.is_connected() or "closed" in str(exc).lower() or "crash" in str(exc).lower():
+    text = str(exc).lower()
+    if browser is None or not browser.is_connected() or "closed" in text or "crash" in text:
         return BrowserCrashError(f"the browser died during the export ({str(exc).splitlines()[0][:200]})")
     message = str(exc).splitlines()[0][:300] if str(exc) else exc.__class__.__name__
     if "cancelled" in message:
@@ -169,19 +209,21 @@ def _classify(browser, exc: Exception, what: str) -> Exception:
     return RenderError(f"{what}: {message}")
 
 
-def _encode_in_page(page, request: RenderRequest, start: int, end: int, out: Path,
+def _encode_in_page(rp: RenderPage, request: RenderRequest, start: int, end: int, out: Path,
                     progress: Progress) -> dict:
     """The page encodes; the MP4 streams out in 4 MB pieces written at their offsets (bounded memory).
     -> the page's own account of its time (render = seek + draw, encode = frame hand-off, mux)."""
     with open(out, "wb") as f:
         def write(b64: str, position: int) -> None:
-            f.seek(int(position))
+            f.seek(position)
             f.write(base64.b64decode(b64))
 
-        page.expose_function("mmsExportProgress", lambda done, total: bool(progress(int(done), int(total))))
-        page.expose_function("mmsExportWrite", write)
-        result = page.evaluate("(o) => window.mmsExport.encode(o)",
-                               {"fps": request.fps, "start": start, "frames": end - start})
+        rp.on_progress, rp.on_write = progress, write
+        try:
+            result = rp.page.evaluate("(o) => window.mmsExport.encode(o)",
+                                      {"fps": request.fps, "start": start, "frames": end - start})
+        finally:
+            rp.on_progress, rp.on_write = (lambda _d, _t: True), (lambda _b, _p: None)
         f.truncate(int(result["size"]))
     return {k: float(v) / 1000.0 for k, v in (result.get("ms") or {}).items()}
 

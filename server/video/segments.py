@@ -44,7 +44,7 @@ def render_segment(session: BrowserSession, app, request: RenderRequest, start: 
     watchdog.daemon = True
     watchdog.start()
     try:
-        outcome = render_mp4(session.browser(), app, request, tmp, progress, start, end)
+        outcome = render_mp4(session, app, request, tmp, progress, start, end)
         got = frames_in(tmp)
         if got != end - start:
             raise RenderError(f"the encoder wrote {max(got, 0)} frames of {end - start}")

@@ -43,6 +43,8 @@ window.mmsRender = {
   timings,
   async load({ animation, width = 1080, height = 1920, camera = 'front', subtitles: subs = false, options = {} } = {}) {
     measure = !!options.measure;
+    timings.draw = 0;
+    timings.compose = 0;
     await player.ready;
     setSize(Math.round(width), Math.round(height));
     const res = await fetch(animation);
