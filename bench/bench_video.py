@@ -101,7 +101,7 @@ def scale(app, work: Path, fps: int) -> None:
     for browsers in (1, 2):
         runner = InProcessRunner(app, work / f"embedded-{browsers}", workers=browsers)
         try:
-            run(runner, request_for(app, MMS_SHORT, 540, 960, fps, "webcodecs", 1))  # warm the browsers
+            run(runner, request_for(app, MMS_SHORT, 540, 960, fps, "webcodecs", browsers))  # warm them all
             for chunks in ((1,) if browsers == 1 else (1, 2, 4)):
                 status, wall = run(runner, request_for(app, MMS_10S, 540, 960, fps, "webcodecs", chunks))
                 report("embedded", browsers, chunks, status, wall)
@@ -134,16 +134,19 @@ def scale(app, work: Path, fps: int) -> None:
     best = min((r for r in rows if r["browsers"] == 2), key=lambda r: r["wall"])
     print(f"\nspeed-up with 2 browsers on 2 cores: {one['wall'] / best['wall']:.2f}x "
           f"({best['kind']}, {best['chunks']} chunks)")
-    load = sum(r["load"] for r in rows) / len(rows)
-    rate = one["rate"]
+    # One SwiftShader browser already spreads its rasterising over both cores, so the rate per core
+    # is what two busy browsers give together, halved.
+    per_core = best["frames"] / best["wall"] / 2
+    load = sum(r["load"] for r in rows if r["chunks"] > 1) / max(1, sum(r["chunks"] > 1 for r in rows))
     join = max(r["join"] for r in rows)
     frames = one["frames"]
-    print(f"per chunk: page load {load:.1f} s, {rate:.1f} frames/s per browser alone, join <= {join:.2f} s")
-    for cores, label in ((16, "16-core machine, 16 browsers"), (16, "8 machines x 2 cores, 16 workers")):
-        t = load + frames / (cores * rate) + join
-        print(f"extrapolated, {label}: {t:.1f} s for these {frames} frames "
-              f"({one['wall'] / t:.1f}x one browser); an hour of video at {fps} fps: "
-              f"{(load + 3600 * fps / (cores * rate) + join) / 60:.0f} min")
+    print(f"per chunk: page load {load:.2f} s (page reused), {one['rate']:.1f} frames/s for one browser "
+          f"alone, {per_core:.1f} frames/s per core with every core busy; join <= {join:.2f} s")
+    for cores, label in ((16, "one 16-core machine, 16 browsers"), (16, "8 machines x 2 cores, 16 workers")):
+        t = load + frames / (cores * per_core) + join
+        hour = (load + 3600 * fps / (cores * per_core) + join * 60) / 60
+        print(f"extrapolated, {label}: {t:.1f} s for these {frames} frames ({one['wall'] / t:.1f}x one "
+              f"browser here); an hour of video at {fps} fps in about {hour:.0f} min")
 
 
 def main() -> int:

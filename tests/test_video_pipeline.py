@@ -1,5 +1,6 @@
-"""MP4 export end to end, on the test render page (tests/pages/video_render.html, contract 8) which asks
-the server's /api/check for the rows: size, fps, duration, H.264, changing and reproducible frames."""
+"""MP4 export end to end, on the test render page (tests/pages/video_render.html) which reads the
+duration and rows from the job's animation GLB: size, fps, duration, H.264, changing and reproducible
+frames."""
 
 from __future__ import annotations
 

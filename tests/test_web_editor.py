@@ -161,12 +161,11 @@ def test_mp4_dialog_defaults_eta_and_cancel(editor):
         dialog.locator("[data-act=start]").click()
     job = started.value.json()
     assert (job["width"], job["height"], job["fps"]) == (540, 960, 24)
-    editor.wait_for_function("document.querySelector('dialog.video-dialog .eta').textContent.includes('left')",
-                             timeout=120_000)
+    eta = "document.querySelector('dialog.video-dialog .eta').textContent"
+    editor.wait_for_function(f"{eta}.includes('left')", timeout=120_000)
     with editor.expect_response(lambda r: r.request.method == "DELETE") as cancelled:
         dialog.locator("[data-act=cancel]").click()
     assert cancelled.value.json()["cancel_requested"] is True
-    editor.wait_for_function("document.querySelector('dialog.video-dialog .eta').textContent === 'Cancelled.'",
-                             timeout=60_000)
+    editor.wait_for_function(f"{eta} === 'Cancelled.'", timeout=60_000)
     dialog.locator("[data-act=cancel]").click()
     assert editor.locator("dialog.video-dialog").count() == 0

@@ -1,4 +1,4 @@
-"""Driving the render page (contract 8) in headless Chromium, frame by frame, into an MP4.
+"""Driving the render page (window.mmsRender) in headless Chromium, frame by frame, into an MP4.
 
 The page is opened at a fixed localhost origin whose every request is answered in-process by the
 Flask app (Playwright request interception): no port, no Host header to trust, no request leaving

@@ -1,5 +1,5 @@
 // In-page MP4 export (WebCodecs VideoEncoder + mediabunny's MP4 muxer), driving a render page that
-// follows contract 8: for frame k it awaits render.seek(k / fps), then encodes render.canvas. Any
+// offers window.mmsRender: for frame k it awaits render.seek(k / fps), then encodes render.canvas. Any
 // range of frames can be encoded alone (a chunk): its timestamps start at 0, its first frame is a key
 // frame, so chunks join without re-encoding.
 // Self-contained: the mediabunny namespace is passed in, so this module works bundled or served raw.

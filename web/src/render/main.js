@@ -1,4 +1,4 @@
-// The render page video export drives (contract 8): window.mmsRender = {ready, load, seek, canvas}.
+// The render page video export drives : window.mmsRender = {ready, load, seek, canvas}.
 // It plays the animation GLB the server made for the job (load's `animation` URL): nothing is
 // realised again here. Every frame is a pure function of t: the player seeks, then the page
 // composes view and subtitles.
