@@ -34,6 +34,28 @@ def test_render_writes_mp4_and_vtt(tmp_path, monkeypatch, capsys):
     assert "15/15 frames" in capsys.readouterr().err
 
 
+def test_render_in_chunks_on_two_local_browsers(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("MMS_PLAYER_RENDER_PAGE", str(PAGE))
+    mms = tmp_path / "two.mms.csv"
+    mms.write_text("maingloss,duration,transition\nINDEX,0.5,0.25\nNICHT,0.5,0.25\n")
+    out = tmp_path / "two.mp4"
+    code = main(["render", str(mms), "-o", str(out), "--res-x", "160", "--res-y", "284", "--fps", "10",
+                 "--chunks", "3", "--video-workers", "2"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert ffprobe(out)["frames"] == 15 and "3 chunks" in err
+
+
+def test_render_refuses_a_bad_chunk_count_and_worker_needs_redis(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("MMS_PLAYER_REDIS_URL", raising=False)
+    mms = tmp_path / "one.mms.csv"
+    mms.write_text("maingloss,duration\nINDEX,1\n")
+    assert main(["render", str(mms), "-o", str(tmp_path / "x.mp4"), "--chunks", "1000"]) == 2
+    assert "chunks" in capsys.readouterr().err
+    assert main(["worker"]) == 2
+    assert "--redis" in capsys.readouterr().err
+
+
 def test_render_reports_mms_errors_with_row_and_column(tmp_path, capsys):
     mms = tmp_path / "bad.mms.csv"
     mms.write_text("maingloss,duration\nINDEX,abc\n")

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 from pages.video_media import ffprobe, page_request
+from pages.video_queue import survivors as _survivors
 
 from server import close_app, create_app
 from server.video.browsers import browser_processes
@@ -17,24 +18,6 @@ from server.video.jobs import InProcessRunner
 pytestmark = pytest.mark.e2e
 PAGE = Path(__file__).parent / "pages" / "video_render.html"
 DURATION = 6.2  # seconds: the 6 s sign of the old MMS here with its 0.2 s transition
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
-def _survivors(pids: list[int], grace: float = 5.0) -> list[int]:
-    """The pids still alive after `grace` seconds (SIGKILL is delivered asynchronously)."""
-    end = time.time() + grace
-    while True:
-        alive = [pid for pid in pids if _alive(pid)]
-        if not alive or time.time() > end:
-            return alive
-        time.sleep(0.1)
 
 
 @pytest.fixture()

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import queue
+import shutil
 import threading
 import time
 import uuid
@@ -130,8 +131,6 @@ def write_vtt(path: Path, request: RenderRequest) -> None:
 
 def prune_dead_instances(root: Path) -> None:
     """Remove the default work folders (`pid-<n>`) of server processes that are gone."""
-    import shutil
-
     if not root.is_dir():
         return
     for folder in root.glob("pid-*"):
