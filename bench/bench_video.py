@@ -142,11 +142,14 @@ def scale(app, work: Path, fps: int) -> None:
     frames = one["frames"]
     print(f"per chunk: page load {load:.2f} s (page reused), {one['rate']:.1f} frames/s for one browser "
           f"alone, {per_core:.1f} frames/s per core with every core busy; join <= {join:.2f} s")
-    for cores, label in ((16, "one 16-core machine, 16 browsers"), (16, "8 machines x 2 cores, 16 workers")):
-        t = load + frames / (cores * per_core) + join
-        hour = (load + 3600 * fps / (cores * per_core) + join * 60) / 60
-        print(f"extrapolated, {label}: {t:.1f} s for these {frames} frames ({one['wall'] / t:.1f}x one "
-              f"browser here); an hour of video at {fps} fps in about {hour:.0f} min")
+    # 16 browsers either way: one 16-core machine, or 8 machines x 2 cores (RQ workers); the second
+    # adds only Redis round trips and moving segments over the shared folder, the first shares one
+    # memory bus. Each browser pays its first page load (~3-4 s) once.
+    t = load + frames / (16 * per_core) + join
+    hour = (load + 3600 * fps / (16 * per_core) + join * 60) / 60
+    print(f"extrapolated, 16 browsers (one 16-core machine, or 8 machines x 2 cores): {t:.1f} s for these "
+          f"{frames} frames ({one['wall'] / t:.1f}x one browser here); an hour of video at {fps} fps in "
+          f"about {hour:.0f} min")
 
 
 def main() -> int:
