@@ -109,8 +109,13 @@ def test_render_page_contract(browser, live_server):  # noqa: F811
     page.goto(f"{live_server}/render.html")
     page.wait_for_function("window.mmsRender && true")
     page.evaluate("window.mmsRender.ready")
-    info = page.evaluate("""(mms) => window.mmsRender.load({mms, width: 240, height: 320, camera: 'front',
-        subtitles: true})""", MMS_A)
+    # The page plays an animation GLB the server made (as video export hands it the job's GLB).
+    info = page.evaluate("""async (mms) => {
+        const res = await fetch('/api/realize?format=glb', { method: 'POST', body: mms,
+                                                            headers: { 'Content-Type': 'text/csv' } });
+        const animation = URL.createObjectURL(await res.blob());
+        return window.mmsRender.load({ animation, width: 240, height: 320, camera: 'front',
+                                       subtitles: true }); }""", MMS_A)
     assert [r["gloss"] for r in info["rows"]] == ["INDEX", "NICHT", "INDEX"] and info["duration"] > 1
     grab_js = """async (t) => { await window.mmsRender.seek(t); const c = window.mmsRender.canvas;
         const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
