@@ -39,6 +39,7 @@ FORMAT = "mms-player-dictionary"
 VERSION = 1
 INDEX_FILE = "index.json"
 SKELETON_FILE = "skeleton.json"
+RIG_FILE = "rig.json"
 CLIP_DIR = "clips"
 _QUAT_SCALE = 32767.0
 _FACE_SCALE = 255.0
@@ -111,7 +112,8 @@ def write_dictionary(
 
     `meta` holds the dictionary-level fields (name, licence, synthetic, notes, description, source).
     The folder must be new, empty or an existing dictionary (never another folder's files); old clip
-    files in clips/ are removed so the folder holds exactly what the index names.
+    files in clips/ are removed so the folder holds exactly what the index names. Records that share
+    one Motion object (glosses that are aliases of one sign) share one clip file.
     """
     root = Path(folder)
     if root.exists() and (not root.is_dir() or (any(root.iterdir()) and not (root / INDEX_FILE).is_file())):
@@ -121,14 +123,23 @@ def write_dictionary(
     for old in clip_dir.glob("*.npz"):
         old.unlink()
     skeleton.save(root / SKELETON_FILE)
+    rig_path = root / RIG_FILE  # the bones' own rest axes (converter/rigs/rig.py), when known
+    if isinstance(meta.get("rig"), Mapping):
+        rig_path.write_text(json.dumps(meta["rig"], indent=1) + "\n", encoding="utf-8")
+    elif rig_path.exists():
+        rig_path.unlink()
     entries = []
     fps_seen = set()
+    written: dict[int, str] = {}  # id(motion) -> its clip file
     for rec in sorted(clips, key=lambda c: (c.gloss.cls, c.gloss.name)):
         m = rec.motion
         if m.skeleton is not skeleton and m.skeleton.names != skeleton.names:
             raise DictionaryError(f"clip {rec.gloss}: made on another skeleton than the dictionary's")
-        name = clip_filename(rec.gloss)
-        _write_npz(clip_dir / name, encode_clip(m))
+        if id(m) in written:  # several glosses of one clip (aliases): one file
+            name = written[id(m)]
+        else:
+            name = written[id(m)] = clip_filename(rec.gloss)
+            _write_npz(clip_dir / name, encode_clip(m))
         fps_seen.add(float(m.fps))
         entries.append(
             {
@@ -290,6 +301,8 @@ def read_dictionary(folder: str | Path) -> Dictionary:
             raise DictionaryError(f"{index_path}: gloss {e.gloss} is listed twice")
         seen.add(e.gloss)
     meta = {k: v for k, v in index.items() if k != "entries"}
+    if (root / RIG_FILE).is_file():
+        meta["rig"] = _read_json(root / RIG_FILE)
     return Dictionary(
         skeleton,
         entries,
