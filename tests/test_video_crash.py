@@ -8,34 +8,16 @@ import time
 from pathlib import Path
 
 import pytest
-from pages.video_media import ffprobe
+from pages.video_media import ffprobe, page_request
+from pages.video_queue import survivors as _survivors
 
 from server import close_app, create_app
 from server.video.browsers import browser_processes
 from server.video.jobs import InProcessRunner
-from server.video.spec import RenderRequest
 
 pytestmark = pytest.mark.e2e
 PAGE = Path(__file__).parent / "pages" / "video_render.html"
-MMS = "maingloss,duration,transition\nINDEX,6,0.2\n"
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
-def _survivors(pids: list[int], grace: float = 5.0) -> list[int]:
-    """The pids still alive after `grace` seconds (SIGKILL is delivered asynchronously)."""
-    end = time.time() + grace
-    while True:
-        alive = [pid for pid in pids if _alive(pid)]
-        if not alive or time.time() > end:
-            return alive
-        time.sleep(0.1)
+DURATION = 6.2  # seconds: the 6 s sign of the old MMS here with its 0.2 s transition
 
 
 @pytest.fixture()
@@ -57,7 +39,7 @@ def _wait(runner, job_id, pred, timeout=60.0):
 def test_killed_browser_retries_or_fails_cleanly(app, tmp_path, retries, expected):
     work = tmp_path / "jobs"
     runner = InProcessRunner(app, work, workers=1, retries=retries)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs")
+    request = page_request(DURATION, route="webcodecs")
     try:
         job_id = runner.submit(request)
         _wait(runner, job_id, lambda s: s["frames_done"] >= 5)
@@ -99,7 +81,7 @@ def test_start_cleans_the_work_dir(tmp_path):
 
 def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
     runner = InProcessRunner(app, tmp_path / "jobs", workers=1)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg")
+    request = page_request(DURATION, route="ffmpeg")
     ids = [runner.submit(request) for _ in range(3)]
     _wait(runner, ids[0], lambda s: s["frames_done"] > 0)
     markers = [s.marker for s in runner.sessions]
@@ -111,12 +93,11 @@ def test_close_cancels_waiting_and_running_jobs(app, tmp_path):
 
 
 def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
-    import server.video.jobs as jobs
+    import server.video.segments as segments
 
-    monkeypatch.setattr(jobs, "KILL_GRACE", 0.5)
+    monkeypatch.setattr(segments, "KILL_GRACE", 0.5)
     runner = InProcessRunner(app, tmp_path / "jobs", workers=1, timeout=3.0, retries=1)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="webcodecs",
-                            options={"testDuration": 6, "testHangAfter": 0.5})
+    request = page_request(6.0, route="webcodecs", options={"testHangAfter": 0.5})
     try:
         job_id = runner.submit(request)
         status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"), timeout=30)
@@ -130,8 +111,7 @@ def test_hung_page_is_killed_at_the_deadline(app, tmp_path, monkeypatch):
 
 def test_two_workers_render_in_parallel_on_their_own_browsers(app, tmp_path):
     runner = InProcessRunner(app, tmp_path / "jobs", workers=2)
-    request = RenderRequest(mms=MMS, width=160, height=284, fps=10, route="ffmpeg",
-                            options={"testDuration": 1.5})
+    request = page_request(1.5, route="ffmpeg")
     try:
         ids = [runner.submit(request) for _ in range(4)]
         states = [_wait(runner, i, lambda s: s["state"] in ("done", "failed"))["state"] for i in ids]
@@ -158,3 +138,73 @@ def test_default_work_dir_is_per_process_and_dead_ones_go(tmp_path, monkeypatch)
         close_app(app)
     assert mine == root / f"pid-{os.getpid()}" and mine.is_dir()
     assert not dead.exists() and (alive / "x.mp4").exists()
+
+
+def test_one_export_in_chunks_on_two_local_browsers(app, tmp_path):
+    """--video-workers 2 without Redis: the chunks of one export render at once, each on its browser."""
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=2)
+    try:
+        job_id = runner.submit(page_request(3.0, route="webcodecs", options={"testFrameDelay": 20}))
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"))
+        assert status["state"] == "done" and len(status["chunks"]) == 1  # 3 s: the server's choice is 1
+        job_id = runner.submit(page_request(3.0, route="webcodecs", chunks=2, options={"testFrameDelay": 20}))
+        both = _wait(runner, job_id, lambda s: all(c["state"] == "running" for c in s["chunks"])
+                     or s["state"] in ("done", "failed"))
+        assert both["state"] == "running", "the two chunks did not run at the same time"
+        status = _wait(runner, job_id, lambda s: s["state"] in ("done", "failed", "cancelled"))
+        assert status["state"] == "done" and ffprobe(runner.file(job_id))["frames"] == 30
+        assert len(runner.sessions) == 2 and all(s.launches == 1 for s in runner.sessions)
+        assert not list((tmp_path / "jobs").glob(".*")), "chunk segments left behind"
+    finally:
+        runner.close()
+
+
+def test_a_retried_chunk_starts_its_progress_over(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1, retries=1)
+    try:
+        job_id = runner.submit(page_request(DURATION, route="webcodecs"))
+        _wait(runner, job_id, lambda s: s["frames_done"] >= 20)
+        runner.sessions[0].kill()
+        seen = _wait(runner, job_id, lambda s: s["attempts"] == 2 or s["state"] in ("done", "failed"))
+        assert seen["frames_done"] < 20, seen  # not the first attempt's count carried over
+        assert _wait(runner, job_id, lambda s: s["state"] in ("done", "failed"))["state"] == "done"
+    finally:
+        runner.close()
+
+
+def test_web_processes_sharing_a_work_dir_see_each_others_jobs(tmp_path):
+    """Two apps on one work folder (as gunicorn workers): status, cancel and files of a job the other runs."""
+    work = tmp_path / "shared"
+    a = create_app({"work_dir": str(work), "render_page": str(PAGE)})
+    b = create_app({"work_dir": str(work), "render_page": str(PAGE)})
+    try:
+        from server.video.service import runner_of
+
+        run_a, run_b = runner_of(a, a.extensions["mms_player"]), runner_of(b, b.extensions["mms_player"])
+        done_id = run_a.submit(page_request(1.0, route="ffmpeg"))
+        _wait(run_a, done_id, lambda s: s["state"] == "done")
+        assert b.test_client().get(f"/api/video/{done_id}").get_json()["state"] == "done"
+        assert b.test_client().get(f"/api/video/{done_id}/file").status_code == 200
+        long_id = run_a.submit(page_request(DURATION, route="webcodecs", options={"testFrameDelay": 50}))
+        _wait(run_a, long_id, lambda s: s["frames_done"] > 0)
+        assert b.test_client().get(f"/api/video/{long_id}").get_json()["state"] == "running"
+        assert b.test_client().delete(f"/api/video/{long_id}").get_json()["cancel_requested"] is True
+        assert _wait(run_a, long_id, lambda s: s["state"] != "running")["state"] == "cancelled"
+        assert run_b.status(long_id)["state"] == "cancelled"
+        assert not list(work.glob(f"{long_id}.mp4"))
+    finally:
+        close_app(a)
+        close_app(b)
+
+
+def test_webcodecs_exports_are_byte_identical(app, tmp_path):
+    runner = InProcessRunner(app, tmp_path / "jobs", workers=1)
+    try:
+        blobs = []
+        for _ in range(2):
+            job_id = runner.submit(page_request(1.0, route="webcodecs"))
+            assert _wait(runner, job_id, lambda s: s["state"] in ("done", "failed"))["state"] == "done"
+            blobs.append(runner.file(job_id).read_bytes())
+        assert blobs[0] == blobs[1]
+    finally:
+        runner.close()
