@@ -1,0 +1,52 @@
+"""Cleaning tracked landmarks: filling lost frames from their neighbours, and the One Euro filter.
+
+Both are vectorised over channels; the filter runs along time (a recursion, one step per frame).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def fill_gaps(values: np.ndarray, known: np.ndarray) -> np.ndarray:
+    """values (T, ...) with known (T,) bool: unknown frames linearly interpolated between the nearest
+    known ones, held at the ends. Needs at least one known frame."""
+    T = values.shape[0]
+    t = np.arange(T)
+    k = np.flatnonzero(known)
+    if k.size == T:
+        return values.copy()
+    flat = values.reshape(T, -1)
+    out = np.empty_like(flat)
+    for c in range(flat.shape[1]):  # channels of one component: small (21 x 2 at most per call)
+        out[:, c] = np.interp(t, k, flat[k, c])
+    return out.reshape(values.shape)
+
+
+def _alpha(cutoff: np.ndarray, fps: float) -> np.ndarray:
+    tau = 1.0 / (2 * np.pi * cutoff)
+    return 1.0 / (1.0 + tau * fps)
+
+
+def one_euro(x: np.ndarray, fps: float, min_cutoff: float = 1.5, beta: float = 0.3,
+             d_cutoff: float = 1.0) -> np.ndarray:
+    """The One Euro filter (Casiez, Roussel and Vogel, CHI 2012) along axis 0 of x (T, ...): a low
+    pass whose cutoff rises with speed (min_cutoff + beta * |dx/dt|, Hz), so still poses lose their
+    jitter while fast movements keep their timing. Run forwards, then backwards, and averaged: no lag."""
+    def run(seq: np.ndarray) -> np.ndarray:
+        out = np.empty_like(seq)
+        prev = seq[0]
+        dprev = np.zeros_like(seq[0])
+        out[0] = prev
+        for t in range(1, len(seq)):
+            dx = (seq[t] - prev) * fps
+            dprev = dprev + _alpha(np.asarray(d_cutoff), fps) * (dx - dprev)
+            a = _alpha(min_cutoff + beta * np.abs(dprev), fps)
+            prev = prev + a * (seq[t] - prev)
+            out[t] = prev
+        return out
+
+    x = np.asarray(x, float)
+    if len(x) < 3:
+        return x.copy()
+    return 0.5 * (run(x) + run(x[::-1])[::-1])
