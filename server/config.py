@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 @dataclass(frozen=True)
 class ServerConfig:
-    dictionary: str | None = None  # None = the built-in demo dictionary
+    dictionary: str | list[str] | None = None  # folder(s), stacked first match wins; None = built-in stack
     web_dist: str = str(ROOT / "web" / "dist")  # the web build (npm run build)
     render_page: str | None = None  # the video render page; None = <web_dist>/render.html
     # Request limits (a request beyond them gets a 4xx, never touches the engine).

@@ -127,9 +127,11 @@ class Engine:
         return {
             "name": self.dictionary.name,
             "count": len(entries),
+            "recorded": sum(e.recorded for e in entries),
+            "layers": list(self.dictionary.meta.get("layers", [self.dictionary.name])),
             "glosses": [{"gloss": str(e.gloss), "class": e.gloss.cls, "name": e.gloss.name,
                          "duration": round(e.duration, 6), "frames": e.frames, "fps": e.fps,
-                         "source": e.source, "licence": e.licence} for e in entries],
+                         **e.provenance()} for e in entries],
         }
 
     def lookup(self, text: str) -> GlossRef:

@@ -34,7 +34,7 @@ def write(tmp_path: Path, text: str) -> str:
 def test_valid_file_prints_the_plan_and_exits_0(lexicon, capsys) -> None:
     code = main(["check", str(EXAMPLES / "compounds-and-arms.mms.csv"), "--dictionary", "DIR"])
     out = capsys.readouterr().out
-    assert code == 0 and lexicon == ["DIR"]
+    assert code == 0 and lexicon == [["DIR"]]  # --dictionary repeats (stacked), so a list
     lines = out.splitlines()
     assert lines[0].split() == ["row", "line", "gloss", "class", "start", "end", "speed", "inflections"]
     assert any(line.split()[:4] == ["2", "3", "num:1-5-9-7", "num"] for line in lines)

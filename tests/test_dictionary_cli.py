@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from converter.dictionary import load_dictionary
+from converter.dictionary.load import DEMO_DICTIONARY
 from converter.gloss import GlossRef
 from mms_player.cli import main
 
@@ -23,15 +24,23 @@ def test_list_json_shape(capsys) -> None:
     code, out, _ = _run(capsys, "dictionary", "list", "--json")
     assert code == 0
     data = json.loads(out)
-    assert data["synthetic"] is True and data["count"] == len(data["glosses"]) >= 102
+    assert data["synthetic"] is False and data["count"] == len(data["glosses"]) >= 102
     a = next(g for g in data["glosses"] if g["gloss"] == "fa:A")
     assert a["id"] == "A" and a["class"] == "fa" and a["frames"] == round(a["duration"] * 60) + 1
-    assert a["source"]
+    # the built-in stack: recorded letters (with their provenance) over the synthetic demo
+    assert a["recorded"] is True and a["dictionary"] == "fingerspelling-gsg"
+    assert a["source"]["package"] == "spoken-to-signed" and a["source"]["version"] == "0.4.0"
+    assert a["source"]["file"].endswith(".pose") and a["licence"].startswith("MIT")
+    sch = next(g for g in data["glosses"] if g["gloss"] == "fa:SCH")
+    assert sch["recorded"] is False and sch["dictionary"] == "demo-dgs" and sch["source"]["text"]
+    assert sum(g["recorded"] for g in data["glosses"]) == 30
 
 
-def test_list_table_says_synthetic(capsys) -> None:
+def test_list_table_says_recorded_or_synthetic(capsys) -> None:
     code, out, _ = _run(capsys, "dictionary", "list")
-    assert code == 0 and "SYNTHETIC" in out and "KOMMEN(-von-hinten)" in out
+    assert code == 0 and "KOMMEN(-von-hinten)" in out and "30 recorded, 72 synthetic" in out
+    code, out, _ = _run(capsys, "dictionary", "list", "--dictionary", str(DEMO_DICTIONARY))
+    assert code == 0 and "SYNTHETIC" in out and "0 recorded" in out
 
 
 def test_info_json(capsys) -> None:

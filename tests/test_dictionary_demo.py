@@ -14,7 +14,7 @@ from converter.dictionary import load_dictionary
 from converter.dictionary.demo import build_demo
 from converter.dictionary.demo.checks import MAX_DURATION, MIN_DURATION, clip_problems
 from converter.dictionary.demo.handshapes import HANDSHAPES, SW_REF
-from converter.dictionary.load import DEMO_DICTIONARY
+from converter.dictionary.load import BUILTIN_LAYERS, DEMO_DICTIONARY, FINGERSPELLING_GSG
 from converter.face import FACE_INDEX
 from converter.gloss import HOLD, GlossRef
 
@@ -25,7 +25,7 @@ GLOSS_COLUMNS = ("maingloss", "domarm", "ndomarm", "domgloss", "ndomgloss")
 
 @pytest.fixture(scope="module")
 def demo():
-    return load_dictionary()
+    return load_dictionary(DEMO_DICTIONARY)
 
 
 @pytest.fixture(scope="module")
@@ -38,9 +38,11 @@ def _committed_glosses() -> set[str]:
     return {line.strip() for line in lines if line.strip() and not line.startswith("#")}
 
 
-def test_demo_is_the_default_and_says_it_is_synthetic(demo) -> None:
+def test_demo_is_a_builtin_layer_and_says_it_is_synthetic(demo) -> None:
+    assert BUILTIN_LAYERS.index(FINGERSPELLING_GSG) < BUILTIN_LAYERS.index(DEMO_DICTIONARY)  # under the letters
     index = json.loads((DEMO_DICTIONARY / "index.json").read_text(encoding="utf-8"))
     assert index["synthetic"] is True and demo.meta["synthetic"] is True
+    assert all(e["recorded"] is False for e in index["entries"])
     assert "not validated by signers" in index["notes"].lower()
     assert index["licence"] and index["fps"] == 60.0
     assert all(e["source"] and e["licence"] and e["description"] for e in index["entries"])

@@ -11,13 +11,54 @@ from ..skeleton import Skeleton
 
 
 @dataclass(frozen=True)
+class Source:
+    """Where a clip comes from: a file (path inside its package, or on disk), the package that ships
+    it and its version; `text` is a free description (what older indexes held as `source`)."""
+
+    file: str = ""
+    package: str = ""
+    version: str = ""
+    text: str = ""
+
+    @classmethod
+    def of(cls, value: object) -> Source:
+        """A Source from a Source, a plain string (-> text) or a mapping with the four fields."""
+        if isinstance(value, Source):
+            return value
+        if isinstance(value, Mapping):
+            return cls(**{k: str(value.get(k) or "") for k in ("file", "package", "version", "text")})
+        return cls(text=str(value or ""))
+
+    def to_dict(self) -> dict[str, str]:
+        return {"file": self.file, "package": self.package, "version": self.version, "text": str(self)}
+
+    def __str__(self) -> str:
+        if not (self.file or self.package):
+            return self.text
+        where = " ".join(x for x in (self.package, self.version) if x)
+        return self.text or (f"{self.file} ({where})" if where and self.file else self.file or where)
+
+    def __bool__(self) -> bool:
+        return bool(self.file or self.package or self.text)
+
+
+@dataclass(frozen=True)
 class Entry:
     gloss: GlossRef
     frames: int
     fps: float
-    source: str = ""
+    source: Source | str = ""
     licence: str = ""
     extra: Mapping[str, object] = field(default_factory=dict)
+    recorded: bool = False  # recorded from a signer (True) or authored / synthesised (False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "source", Source.of(self.source))
+
+    def provenance(self) -> dict[str, object]:
+        """The entry's `source` (file, package, version, text), `licence` and `recorded`, for JSON."""
+        return {"source": self.source.to_dict(), "licence": self.licence, "recorded": self.recorded,
+                **({"dictionary": self.extra["dictionary"]} if "dictionary" in self.extra else {})}
 
     @property
     def duration(self) -> float:

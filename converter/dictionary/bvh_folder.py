@@ -47,7 +47,7 @@ def load_bvh_folder(
             frames, fps = peek_bvh(file)
         except BvhError as e:
             raise DictionaryError(str(e)) from None
-        entries.append(Entry(gloss, frames, fps, source=file.relative_to(root).as_posix()))
+        entries.append(Entry(gloss, frames, fps, source=file.relative_to(root).as_posix(), recorded=True))
     first = min(files)
     try:
         head = read_bvh(files[first], units=units, up=up, profile=profile)

@@ -33,7 +33,7 @@ from ..face import ARKIT_BLENDSHAPES
 from ..gloss import GlossRef
 from ..motion import Motion
 from ..skeleton import Skeleton
-from .base import Dictionary, Entry
+from .base import Dictionary, Entry, Source
 
 FORMAT = "mms-player-dictionary"
 VERSION = 1
@@ -56,10 +56,11 @@ class ClipRecord:
 
     gloss: GlossRef
     motion: Motion
-    source: str = ""
+    source: Source | str = ""
     licence: str = ""
     description: str = ""
     extra: Mapping[str, object] = field(default_factory=dict)
+    recorded: bool | None = None  # None: as the dictionary's `synthetic` flag says
 
 
 def clip_filename(gloss: GlossRef) -> str:
@@ -123,6 +124,7 @@ def write_dictionary(
     skeleton.save(root / SKELETON_FILE)
     entries = []
     fps_seen = set()
+    synthetic = bool(meta.get("synthetic", False))
     for rec in sorted(clips, key=lambda c: (c.gloss.cls, c.gloss.name)):
         m = rec.motion
         if m.skeleton is not skeleton and m.skeleton.names != skeleton.names:
@@ -139,8 +141,9 @@ def write_dictionary(
                 "frames": m.frames,
                 "fps": float(m.fps),
                 "duration": round(m.duration, 6),
-                "source": rec.source,
+                "source": _source_json(rec.source),
                 "licence": rec.licence,
+                "recorded": (not synthetic) if rec.recorded is None else bool(rec.recorded),
                 "description": rec.description,
                 **({"extra": dict(rec.extra)} if rec.extra else {}),
             }
@@ -151,7 +154,7 @@ def write_dictionary(
         "name": str(meta.get("name", root.name)),
         "description": str(meta.get("description", "")),
         "licence": str(meta.get("licence", "")),
-        "synthetic": bool(meta.get("synthetic", False)),
+        "synthetic": synthetic,
         "notes": str(meta.get("notes", "")),
         "source": str(meta.get("source", "")),
         "fps": fps_seen.pop() if len(fps_seen) == 1 else None,
@@ -168,6 +171,15 @@ def write_dictionary(
     return path
 
 
+def _source_json(source: Source | str) -> object:
+    """A plain description stays a string (as older indexes have it); file/package/version an object."""
+    src = Source.of(source)
+    if not (src.file or src.package or src.version):
+        return src.text
+    return {"file": src.file, "package": src.package, "version": src.version,
+            **({"text": src.text} if src.text else {})}
+
+
 # -- reading -------------------------------------------------------------------------------------------
 def _read_json(path: Path) -> object:
     try:
@@ -180,7 +192,7 @@ def _read_json(path: Path) -> object:
         raise DictionaryError(f"{path}: not valid JSON (line {exc.lineno}, column {exc.colno})") from None
 
 
-def _entry_from_json(item: object, k: int, root: Path, index_path: Path) -> Entry:
+def _entry_from_json(item: object, k: int, root: Path, index_path: Path, synthetic: bool) -> Entry:
     where = f"{index_path}: entries[{k}]"
     if not isinstance(item, dict):
         raise DictionaryError(f"{where}: expected an object")
@@ -204,13 +216,21 @@ def _entry_from_json(item: object, k: int, root: Path, index_path: Path) -> Entr
         "description": str(item.get("description", "")),
         **dict(item.get("extra") or {}),
     }
+    source = item.get("source", "")
+    if not isinstance(source, str | dict):
+        raise DictionaryError(f"{where} ({cls}:{name}): 'source' must be text or an object "
+                              "with file, package, version")
+    recorded = item.get("recorded", not synthetic)  # older indexes: the dictionary-level flag
+    if not isinstance(recorded, bool):
+        raise DictionaryError(f"{where} ({cls}:{name}): 'recorded' must be true or false")
     return Entry(
         gloss=GlossRef(cls, name),
         frames=frames,
         fps=fps,
-        source=str(item.get("source", "")),
+        source=Source.of(source),
         licence=str(item.get("licence", "")),
         extra=extra,
+        recorded=recorded,
     )
 
 
@@ -283,7 +303,8 @@ def read_dictionary(folder: str | Path) -> Dictionary:
         skeleton = Skeleton.from_dict(skel_data)  # type: ignore[arg-type]
     except (KeyError, TypeError, ValueError) as exc:
         raise DictionaryError(f"{skel_path}: not a valid skeleton: {exc}") from None
-    entries = [_entry_from_json(item, k, root, index_path) for k, item in enumerate(items)]
+    synthetic = bool(index.get("synthetic", False))
+    entries = [_entry_from_json(item, k, root, index_path, synthetic) for k, item in enumerate(items)]
     seen: set[GlossRef] = set()
     for e in entries:
         if e.gloss in seen:

@@ -287,7 +287,8 @@ def _swap_face_sides(face: np.ndarray) -> np.ndarray:
     for name in ARKIT_BLENDSHAPES:
         if name.endswith("Left"):
             other = name[:-4] + "Right"
-            out[:, FACE_INDEX[name]], out[:, FACE_INDEX[other]] = face[:, FACE_INDEX[other]], face[:, FACE_INDEX[name]]
+            a, b = FACE_INDEX[name], FACE_INDEX[other]
+            out[:, a], out[:, b] = face[:, b], face[:, a]
     return out
 
 

@@ -30,14 +30,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run, mode="auto")
 
 
-def _lexicon(path: str | None):
+def _lexicon(path: list[str] | None):
     """(dictionary, None) or (None, error diagnostic) when the folder cannot be read."""
     from converter.dictionary import load_dictionary
 
     try:
         return load_dictionary(path), None
     except ValueError as exc:  # DictionaryError is a ValueError
-        return None, error("dictionary", str(exc), value=path, hint="give a dictionary folder")
+        value = ", ".join(path) if path else None
+        return None, error("dictionary", str(exc), value=value, hint="give a dictionary folder")
 
 
 def run(args: argparse.Namespace, out: TextIO | None = None) -> int:

@@ -10,8 +10,11 @@ if TYPE_CHECKING:
     from converter.timeline.result import PlanOptions
 
 def add_dictionary_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--dictionary", metavar="DIR", default=None,
-                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); default: the demo")
+    """--dictionary DIR, repeatable: the folders are stacked, the first that has a gloss wins."""
+    p.add_argument("--dictionary", metavar="DIR", action="append", default=None,
+                   help="sign dictionary folder (index.json or <class>/<GLOSS>.bvh); repeat to stack them, "
+                        "first match wins; @builtin stands for the built-in stack (recorded finger "
+                        "alphabet over the demo), the default")
 
 
 def add_plan_options(p: argparse.ArgumentParser) -> None:
