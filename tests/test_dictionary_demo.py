@@ -39,7 +39,7 @@ def _committed_glosses() -> set[str]:
 
 
 def test_demo_is_a_builtin_layer_and_says_it_is_synthetic(demo) -> None:
-    assert BUILTIN_LAYERS.index(FINGERSPELLING_GSG) < BUILTIN_LAYERS.index(DEMO_DICTIONARY)  # under the letters
+    assert BUILTIN_LAYERS.index(FINGERSPELLING_GSG) < BUILTIN_LAYERS.index(DEMO_DICTIONARY)
     index = json.loads((DEMO_DICTIONARY / "index.json").read_text(encoding="utf-8"))
     assert index["synthetic"] is True and demo.meta["synthetic"] is True
     assert all(e["recorded"] is False for e in index["entries"])

@@ -38,7 +38,7 @@ WRIST_BEND = np.radians(88.0)  # largest swing of the hand off the forearm (flex
 FOREARM_TWIST = np.radians(110.0)  # largest pronation/supination from the rig's rest
 # One Euro settings for solved angles at recording rate: jitter of a still hand goes, a letter's
 # transition (~0.2 s) keeps its timing (cutoff rises with speed).
-FILTER_MIN_CUTOFF, FILTER_BETA = 2.0, 0.4
+FILTER_MIN_CUTOFF, FILTER_BETA = 3.5, 1.0
 
 
 class PoseSolveError(ValueError):
@@ -211,7 +211,7 @@ def _solve_arm(p: _Prepared, sk: Skeleton, side: str):
     else:
         _, rest = sk.rest_world()
         elbow_xy = np.broadcast_to(rest[sk.role_index(side + "LowerArm")][:2], (T, 2)).copy()
-    wrist_xy = one_euro(image_to_world(p.hands[side][:, 0], shoulder_px, m_per_px, mid_world), fps, 1.5, 0.3)
+    wrist_xy = one_euro(image_to_world(p.hands[side][:, 0], shoulder_px, m_per_px, mid_world), fps, 3.0, 2.0)
     depth = None
     if p.world_depth is not None:  # metres of the signer, scaled to the avatar's shoulders
         sh = p.world_depth[:, lm.SHOULDER[side]]
