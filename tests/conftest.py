@@ -24,6 +24,23 @@ def shared_dir() -> Path:
 
 
 @pytest.fixture(scope="session")
+def spoken_to_signed_wheel():
+    """The spoken-to-signed 0.4.0 wheel as a zip (cached; pip-downloaded once). Skips only when the
+    registry cannot be reached."""
+    import subprocess
+    import zipfile
+
+    from converter.dictionary.fingerspelling import wheel_path
+
+    try:
+        path = wheel_path(download=True)
+    except (subprocess.CalledProcessError, OSError) as exc:
+        pytest.skip(f"the spoken-to-signed wheel is not cached and pip cannot download it: {exc}")
+    with zipfile.ZipFile(path) as z:
+        yield z
+
+
+@pytest.fixture(scope="session")
 def browser():
     """One headless Chromium (Debian's when installed) for every browser test of the session."""
     sync_api = pytest.importorskip("playwright.sync_api")

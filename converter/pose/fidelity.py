@@ -102,7 +102,8 @@ def segment_reference(poses: Sequence[PoseFile], side: str = "right") -> np.ndar
     for pose in poses:
         h, ok = _hand_landmarks(pose, side)
         size = np.linalg.norm(h[ok, 9] - h[ok, 0], axis=-1)[:, None]
-        lengths.append(np.stack([np.linalg.norm(h[ok, b] - h[ok, a], axis=-1) for a, b in SEGMENTS], 1) / size)
+        seg = [np.linalg.norm(h[ok, b] - h[ok, a], axis=-1) for a, b in SEGMENTS]
+        lengths.append(np.stack(seg, 1) / size)
     return np.quantile(np.concatenate(lengths), 0.9, axis=0)
 
 
