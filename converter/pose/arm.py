@@ -26,6 +26,15 @@ _SWIVELS = np.radians(np.arange(0.0, 360.0, 10.0))
 DEPTH_SPEED = 0.4  # m/s of wrist depth change that costs as much as a poor elbow fit
 
 
+ELBOW_MAX_FLEX = np.radians(150.0)  # between upper arm and forearm directions
+
+
+def min_distance(L1: float, L2: float) -> float:
+    """Shoulder-to-wrist distance of the most flexed elbow (law of cosines)."""
+    inner = np.pi - ELBOW_MAX_FLEX
+    return float(np.sqrt(L1 ** 2 + L2 ** 2 - 2 * L1 * L2 * np.cos(inner)))
+
+
 @dataclass(frozen=True)
 class ArmSolution:
     shoulder: np.ndarray  # (T, 3) world
@@ -68,6 +77,9 @@ def solve_arm(sk: Skeleton, side: str, elbow_xy: np.ndarray, wrist_xy: np.ndarra
         pole = one_euro(pole, fps, min_cutoff=1.0, beta=0.3) + S
     radial = np.sqrt(np.maximum(reach ** 2 - np.sum(planar ** 2, axis=-1), 0.0))
     zw = np.clip(zw, -radial, radial)
+    # nor closer than the elbow's largest flexion allows: then the wrist goes forwards, not through
+    near = np.sqrt(np.maximum(min_distance(L1, L2) ** 2 - np.sum(planar ** 2, axis=-1), 0.0))
+    zw = np.where(np.abs(zw) < near, np.where(zw < 0, -near, near), zw)
     wrist = np.concatenate([S[:2] + planar, S[2] + zw[:, None]], axis=1)
     sol = solve_two_bone(np.broadcast_to(S, (T, 3)), wrist, L1, L2, pole, fallback_pole=(0.0, -1.0, -0.3))
     bend = _unit(np.cross(np.cross(E0 - S, W0 - E0), E0 - S)) if np.linalg.norm(
@@ -86,7 +98,7 @@ def _choose_depth(S: np.ndarray, L1: float, L2: float, wrist_planar: np.ndarray,
     W = np.concatenate([np.broadcast_to(wrist_planar[:, None], (T, len(Z), 2)),
                         np.broadcast_to(Z[None, :, None], (T, len(Z), 1))], axis=-1)  # (T, Z, 3)
     d = np.linalg.norm(W, axis=-1)
-    ok = d < REACH * (L1 + L2)
+    ok = (d < REACH * (L1 + L2)) & (d > min_distance(L1, L2))
     dc = np.clip(d, 1e-6, REACH * (L1 + L2))
     axis = W / dc[..., None]
     a = (L1 ** 2 - L2 ** 2 + dc ** 2) / (2 * dc)  # distance along the axis to the elbow circle's centre

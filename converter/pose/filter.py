@@ -49,4 +49,34 @@ def one_euro(x: np.ndarray, fps: float, min_cutoff: float = 1.5, beta: float = 0
     x = np.asarray(x, float)
     if len(x) < 3:
         return x.copy()
-    return 0.5 * (run(x) + run(x[::-1])[::-1])
+    # Odd reflection at both ends (as filtfilt pads), so the first and last frames are filtered too.
+    n = min(len(x) - 1, 10)
+    padded = np.concatenate([2 * x[:1] - x[n:0:-1], x, 2 * x[-1:] - x[-2:-n - 2:-1]])
+    both = 0.5 * (run(padded) + run(padded[::-1])[::-1])
+    return both[n:n + len(x)]
+
+
+def median3(x: np.ndarray) -> np.ndarray:
+    """Three-frame running median along axis 0: removes one-frame spikes (a fit that
+    flipped to another solution for a single frame) without smoothing real movement."""
+    x = np.asarray(x, float)
+    if len(x) < 3:
+        return x.copy()
+    padded = np.concatenate([2 * x[:1] - x[1:2], x, 2 * x[-1:] - x[-2:-1]])  # odd reflection
+    return np.median(np.stack([padded[:-2], padded[1:-1], padded[2:]]), axis=0)
+
+
+def rate_limit(x: np.ndarray, fps: float, max_rate: float) -> np.ndarray:
+    """x (T, ...) changed by at most max_rate per second per channel: the mean of a forwards and a
+    backwards rate-limited pass (each bounded, so their mean is too; no lag in either direction)."""
+    x = np.asarray(x, float)
+    step = max_rate / fps
+
+    def run(seq: np.ndarray) -> np.ndarray:
+        out = np.empty_like(seq)
+        out[0] = seq[0]
+        for t in range(1, len(seq)):
+            out[t] = out[t - 1] + np.clip(seq[t] - out[t - 1], -step, step)
+        return out
+
+    return 0.5 * (run(x) + run(x[::-1])[::-1]) if len(x) > 1 else x.copy()

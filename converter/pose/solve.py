@@ -27,7 +27,7 @@ from ..skeleton import Skeleton
 from . import landmarks as lm
 from .arm import image_to_world, solve_arm
 from .face import solve_face
-from .filter import fill_gaps, one_euro
+from .filter import fill_gaps, median3, one_euro, rate_limit
 from .format import PoseFile
 from .hand import HandFit, HandModel, fit_hand
 
@@ -39,6 +39,9 @@ FOREARM_TWIST = np.radians(110.0)  # largest pronation/supination from the rig's
 # One Euro settings for solved angles at recording rate: jitter of a still hand goes, a letter's
 # transition (~0.2 s) keeps its timing (cutoff rises with speed).
 FILTER_MIN_CUTOFF, FILTER_BETA = 3.5, 1.0
+# Finger joint parameters change at most this fast (rad/s): fast voluntary finger flexion peaks at
+# about 1000-2000 deg/s (17-35 rad/s); blurred entry frames of a recording would otherwise flick.
+FINGER_RATE = 18.0
 
 
 class PoseSolveError(ValueError):
@@ -139,7 +142,7 @@ def _prepare(pose: PoseFile, options: SolveOptions) -> _Prepared:
 
 def _filter_hand(fit: HandFit, fps: float) -> tuple[np.ndarray, np.ndarray]:
     """Smoothed finger parameters and hand orientations (as quaternions, one hemisphere)."""
-    P = one_euro(fit.params, fps, FILTER_MIN_CUTOFF, FILTER_BETA)
+    P = rate_limit(one_euro(median3(fit.params), fps, FILTER_MIN_CUTOFF, FILTER_BETA), fps, FINGER_RATE)
     q = Rotation.from_matrix(fit.orientation).as_quat()
     flip = np.concatenate([[1.0], np.sign(np.sum(q[1:] * q[:-1], axis=1))])
     q = q * np.cumprod(flip)[:, None]  # continuous sign
