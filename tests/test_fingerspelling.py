@@ -64,7 +64,8 @@ def test_build_reproduces_the_committed_letters(tmp_path: Path, spoken_to_signed
     assert (out / "skeleton.json").read_bytes() == (FINGERSPELLING_GSG / "skeleton.json").read_bytes()
     names = sorted(p.name for p in (FINGERSPELLING_GSG / "clips").iterdir())
     assert names == sorted(p.name for p in (out / "clips").iterdir())
-    same = [n for n in names if filecmp.cmp(out / "clips" / n, FINGERSPELLING_GSG / "clips" / n, shallow=False)]
+    same = [n for n in names
+            if filecmp.cmp(out / "clips" / n, FINGERSPELLING_GSG / "clips" / n, shallow=False)]
     if len(same) < len(names):  # another CPU may round differently: then within a small angle
         built, committed = load_dictionary(out), load_dictionary(FINGERSPELLING_GSG)
         for g in committed.glosses():
@@ -95,7 +96,8 @@ def test_letters_are_plausible(letters) -> None:
 def test_handshapes_are_pairwise_distinct(letters) -> None:
     shapes = {e.gloss: handshape(letters.clip(e.gloss)) for e in letters.entries()}
     keys = list(shapes)
-    dist = [(handshape_distance(shapes[a], shapes[b]), a, b) for i, a in enumerate(keys) for b in keys[i + 1:]]
+    dist = [(handshape_distance(shapes[a], shapes[b]), a, b)
+            for i, a in enumerate(keys) for b in keys[i + 1:]]
     closest = min(dist)
     assert closest[0] > 3.0, closest  # U and UUM (U with a movement) are the closest pair
 
