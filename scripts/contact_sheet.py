@@ -58,13 +58,15 @@ def pose_at(d: Dictionary, gloss: GlossRef, k: int) -> tuple[dict[str, list[floa
     return pose, face
 
 
-def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int, cell: int,
-                 azimuth: float, elevation: float, full: bool, strip: int = 0) -> Path:
+def render_cells(d: Dictionary, requests: list[tuple[GlossRef, int]], cell: int, azimuth: float,
+                 elevation: float, full: bool, page_html=None) -> list[str]:
+    """PNG data URLs of the avatar in frame k of each (gloss, k), framed on the right hand (or the upper
+    body); then, when `page_html(urls)` is given, that page's screenshot as PNG bytes (last item)."""
     from playwright.sync_api import sync_playwright
 
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(ROOT)))
     threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    images = []
+    urls: list = []
     try:
         with sync_playwright() as pw:
             browser = launch_chromium(pw)
@@ -73,41 +75,55 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
             page.evaluate("() => viewer.ready")
             page.evaluate("() => { document.getElementById('status').style.display = 'none'; }")
             hand = d.skeleton.roles.get("rightMiddleProximal", "middle_01_r")
-            for g, k in [(gl, k) for gl in glosses for k in frames_to_show(d, gl, strip)]:
+            for g, k in requests:
                 pose, face = pose_at(d, g, k)
-                url = page.evaluate(
+                urls.append(page.evaluate(
                     """([p, f, full, hand, az, el]) => {
                         viewer.reset(); viewer.setPose(p); if (Object.keys(f).length) viewer.setMorphs(f);
                         if (full) viewer.setView("upper"); else viewer.frameJoint(hand, 0.22, az, el);
                         return document.getElementById("viewer").toDataURL("image/png");
                     }""",
                     [pose, face, full, hand, azimuth, elevation],
-                )
-                images.append((f"{g} @{k}" if strip else str(g), url))
-            cells = "".join(
-                f'<figure><img src="{u}"><figcaption>{html.escape(n)}</figcaption></figure>'
-                for n, u in images
-            )
-            sheet = (
-                "<style>body{margin:0;background:#fff;font:600 15px system-ui,sans-serif}"
-                f"main{{display:grid;grid-template-columns:repeat({columns},{cell}px);gap:4px;padding:6px}}"
-                "figure{margin:0;position:relative}img{display:block;width:100%}"
-                "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
-                "padding:1px 5px;border-radius:3px}"
-                "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
-                f"<main>{cells}</main><p>{html.escape(d.name)}"
-                f"{' (synthetic, not validated by signers)' if d.meta.get('synthetic') else ''}: "
-                f"{'frames over each clip' if strip else 'mid-stroke frame of each gloss'} "
-                "on the default avatar.</p>"
-            )
-            rows = -(-len(images) // columns)
-            page.set_viewport_size({"width": columns * (cell + 4) + 12, "height": rows * (cell + 4) + 40})
-            page.set_content(sheet)
-            out.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(out), full_page=True)
+                ))
+            if page_html is not None:
+                html_text, width, height = page_html(urls)
+                page.set_viewport_size({"width": width, "height": height})
+                page.set_content(html_text)
+                urls.append(page.screenshot(full_page=True))
             browser.close()
     finally:
         httpd.shutdown()
+    return urls
+
+
+def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int, cell: int,
+                 azimuth: float, elevation: float, full: bool, strip: int = 0) -> Path:
+    requests = [(gl, k) for gl in glosses for k in frames_to_show(d, gl, strip)]
+    names = [f"{g} @{k}" if strip else str(g) for g, k in requests]
+
+    def sheet(urls: list[str]) -> tuple[str, int, int]:
+        cells = "".join(
+            f'<figure><img src="{u}"><figcaption>{html.escape(n)}</figcaption></figure>'
+            for n, u in zip(names, urls, strict=True)
+        )
+        text = (
+            "<style>body{margin:0;background:#fff;font:600 15px system-ui,sans-serif}"
+            f"main{{display:grid;grid-template-columns:repeat({columns},{cell}px);gap:4px;padding:6px}}"
+            "figure{margin:0;position:relative}img{display:block;width:100%}"
+            "figcaption{position:absolute;left:5px;top:4px;color:#fff;background:#0009;"
+            "padding:1px 5px;border-radius:3px}"
+            "p{margin:4px 8px 8px;font-weight:400;font-size:12px;color:#444}</style>"
+            f"<main>{cells}</main><p>{html.escape(d.name)}"
+            f"{' (synthetic, not validated by signers)' if d.meta.get('synthetic') else ''}: "
+            f"{'frames over each clip' if strip else 'mid-stroke frame of each gloss'} "
+            "on the default avatar.</p>"
+        )
+        rows = -(-len(urls) // columns)
+        return text, columns * (cell + 4) + 12, rows * (cell + 4) + 40
+
+    png = render_cells(d, requests, cell, azimuth, elevation, full, sheet)[-1]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_bytes(png)
     return out
 
 

@@ -239,6 +239,10 @@ def _param_layout() -> tuple[np.ndarray, np.ndarray]:
 
 
 PIVOT, MOVES = _param_layout()
+# The (at most three) points each parameter moves, padded with its pivot (which it does not move).
+MOVED = np.array([list(np.flatnonzero(row)) + [PIVOT[k]] * (3 - row.sum()) for k, row in enumerate(MOVES)])
+MOVED_MASK = np.take_along_axis(MOVES, MOVED, axis=1).astype(float)
+_ROWS = np.arange(PARAMS)[:, None]
 
 
 def parent_points() -> np.ndarray:
@@ -305,7 +309,8 @@ class _Problem:
 
     Unknowns per frame: a turn of the hand (3, left-multiplied onto G), the finger parameters (22,
     unless only the palm is fitted) and the log of the 2D scale relative to `base_scale`. The 2D
-    translation is solved in closed form (weighted centroids)."""
+    translation is solved in closed form (weighted centroids). The priors are linear in the
+    unknowns: their part of the normal equations is a constant matrix."""
 
     def __init__(self, model: HandModel, target: np.ndarray, weights: np.ndarray, depth: np.ndarray | None,
                  base_scale: np.ndarray, scale_prior: bool, fit_fingers: bool = True,
@@ -314,27 +319,32 @@ class _Problem:
         self.size = hand_size(target) if size is None else size
         self.base_scale, self.scale_prior, self.fit_fingers = base_scale, scale_prior, fit_fingers
         self.n = 3 + (PARAMS if fit_fingers else 0) + 1
+        sw = weights.sum(1, keepdims=True)
+        self.tc = target - (weights[..., None] * target).sum(1, keepdims=True) / sw[..., None]
+        self.k2 = (weights / self.size[:, None])[..., None]  # (B, N, 1)
+        self.wn = (weights / sw)[:, None, :, None]  # centroid weights (B, 1, N, 1)
+        # the priors: r = Jp x_params + const, Jp constant
+        rows = []
+        if fit_fingers:
+            rows.append(np.eye(PARAMS) * (PRIOR_WEIGHT / PRIOR_SOFTNESS))
+            Jd = np.zeros((4, PARAMS))
+            for k in range(4):
+                Jd[k, 4 * k + 3] = DIP_COUPLING
+                Jd[k, 4 * k + 2] = -DIP_COUPLING * DIP_RATIO
+            rows.append(Jd)
+        Jp = np.zeros((sum(len(r) for r in rows) + (1 if scale_prior else 0), self.n))
+        at = 0
+        for r in rows:
+            Jp[at:at + len(r), 3:3 + PARAMS] = r
+            at += len(r)
+        if scale_prior:
+            Jp[at, -1] = SCALE_WEIGHT / SCALE_SOFTNESS
+        self.Jp = Jp
+        self.Hp = Jp.T @ Jp
 
-    def evaluate(self, params: np.ndarray, G: np.ndarray, log_s: np.ndarray,
-                 jacobian: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
-        m, w = self.model, self.weights
-        B = params.shape[0]
-        if self.fit_fingers:
-            pts, axes = m.forward(params, G)
-        else:  # the palm points are rigid: wrist, thumb base and knuckles hang off the wrist only
-            pts, axes = np.einsum("bij,nj->bni", G, m.palm_offsets), None
-        s = self.base_scale * np.exp(log_s)
-        sw = w.sum(1, keepdims=True)
-        proj = project(pts)
-        pc = proj - (w[..., None] * proj).sum(1, keepdims=True) / sw[..., None]
-        tc = self.target - (w[..., None] * self.target).sum(1, keepdims=True) / sw[..., None]
-        k2 = (w / self.size[:, None])[..., None]  # (B, 21, 1)
-        parts = [(k2 * (s[:, None, None] * pc - tc)).reshape(B, -1)]
-        if self.depth is not None:  # target z (pixels, towards the camera = +z) relative to the mean
-            zc = pts[..., 2] - pts[..., 2].mean(1, keepdims=True)
-            dc = self.depth - self.depth.mean(1, keepdims=True)
-            kz = DEPTH_WEIGHT * w / self.size[:, None]
-            parts.append(kz * (s[:, None] * zc - dc))
+    def prior_residual(self, params: np.ndarray, log_s: np.ndarray) -> np.ndarray:
+        m = self.model
+        parts = []
         if self.fit_fingers:
             parts.append((params - m.neutral) * (PRIOR_WEIGHT / PRIOR_SOFTNESS))
             pip = params[:, [2, 6, 10, 14]] + m.geo.finger_rest_curl[:, 1]
@@ -342,41 +352,66 @@ class _Problem:
             parts.append(DIP_COUPLING * (dip - DIP_RATIO * pip))
         if self.scale_prior:
             parts.append(log_s[:, None] * (SCALE_WEIGHT / SCALE_SOFTNESS))
-        r = np.concatenate(parts, axis=1)
-        if not jacobian:
-            return r, None
-        # d points / d unknowns: (B, n, 21, 3)
-        dp = np.zeros((B, self.n) + pts.shape[1:])
-        e = np.eye(3)
-        dp[:, :3] = cross(e[None, :, None, :], pts[:, None, :, :])
+        return np.concatenate(parts, axis=1) if parts else np.zeros((len(params), 0))
+
+    def evaluate(self, params: np.ndarray, G: np.ndarray, log_s: np.ndarray,
+                 jacobian: bool = True) -> tuple:
+        """-> (cost (B,), gradient J^T r (B, n), Gauss-Newton matrix J^T J (B, n, n)) or the cost alone."""
+        m, w = self.model, self.weights
+        B = params.shape[0]
         if self.fit_fingers:
-            lever = pts[:, None, :, :] - pts[:, PIVOT][:, :, None, :]  # (B, P, 21, 3)
-            dp[:, 3:3 + PARAMS] = cross(axes[:, :, None, :], lever) * MOVES[None, :, :, None]
-        dproj = project(dp)  # (B, n, 21, 2)
-        dproj -= (w[:, None, :, None] * dproj).sum(2, keepdims=True) / sw[:, None, :, None]
-        J_pts = k2[:, None] * s[:, None, None, None] * dproj  # (B, n, 21, 2)
-        J_pts[:, -1] = (k2 * s[:, None, None] * pc)  # d / d log s
-        cols = [J_pts.reshape(B, self.n, -1)]
+            pts, axes = m.forward(params, G)
+        else:  # the palm points are rigid: wrist, thumb base and knuckles hang off the wrist only
+            pts, axes = np.einsum("bij,nj->bni", G, m.palm_offsets), None
+        s = self.base_scale * np.exp(log_s)
+        proj = project(pts)
+        pc = proj - (self.wn[:, 0] * proj).sum(1, keepdims=True)
+        r_pts = (self.k2 * (s[:, None, None] * pc - self.tc)).reshape(B, -1)
+        residuals = [r_pts]
+        if self.depth is not None:  # target z (pixels, towards the camera = +z) relative to the mean
+            zc = pts[..., 2] - pts[..., 2].mean(1, keepdims=True)
+            dc = self.depth - self.depth.mean(1, keepdims=True)
+            kz = DEPTH_WEIGHT * w / self.size[:, None]
+            residuals.append(kz * (s[:, None] * zc - dc))
+        r_prior = self.prior_residual(params, log_s)
+        cost = sum((r * r).sum(1) for r in residuals) + (r_prior * r_prior).sum(1)
+        if not jacobian:
+            return cost, None, None
+        # d points / d unknowns, x and y only unless there is depth: (B, n, N, 2 or 3)
+        dims = 3 if self.depth is not None else 2
+        dp = np.zeros((B, self.n, pts.shape[1], dims))
+        # turn of the whole hand: e_k x p
+        dp[:, 0, :, 1], dp[:, 1, :, 0] = -pts[..., 2], pts[..., 2]
+        dp[:, 2, :, 0], dp[:, 2, :, 1] = -pts[..., 1], pts[..., 0]
+        if dims == 3:
+            dp[:, 0, :, 2], dp[:, 1, :, 2] = pts[..., 1], -pts[..., 0]
+        if self.fit_fingers:  # each parameter moves at most three points: axis x (point - pivot)
+            lever = pts[:, MOVED] - pts[:, PIVOT][:, :, None]  # (B, P, 3, 3)
+            ax = axes[:, :, None, :]
+            d = np.empty(lever.shape[:3] + (dims,))
+            d[..., 0] = ax[..., 1] * lever[..., 2] - ax[..., 2] * lever[..., 1]
+            d[..., 1] = ax[..., 2] * lever[..., 0] - ax[..., 0] * lever[..., 2]
+            if dims == 3:
+                d[..., 2] = ax[..., 0] * lever[..., 1] - ax[..., 1] * lever[..., 0]
+            d *= MOVED_MASK[None, :, :, None]
+            dp[:, 3 + _ROWS, MOVED] = d
+        dxy = dp[..., :2] * _FLIP_Y
+        dxy -= (self.wn * dxy).sum(2, keepdims=True)
+        J = self.k2[:, None] * s[:, None, None, None] * dxy  # (B, n, N, 2)
+        J[:, -1] = self.k2 * s[:, None, None] * pc  # d / d log s
+        J = J.reshape(B, self.n, -1)
+        grad = np.matmul(J, r_pts[..., None])[..., 0]
+        H = np.matmul(J, np.swapaxes(J, 1, 2))
         if self.depth is not None:
             dz = dp[..., 2] - dp[..., 2].mean(2, keepdims=True)
             Jz = kz[:, None] * s[:, None, None] * dz
             Jz[:, -1] = kz * s[:, None] * zc
-            cols.append(Jz)
-        if self.fit_fingers:
-            Jp = np.zeros((B, self.n, PARAMS))
-            Jp[:, 3:3 + PARAMS] = np.eye(PARAMS) * (PRIOR_WEIGHT / PRIOR_SOFTNESS)
-            cols.append(Jp)
-            Jd = np.zeros((B, self.n, 4))
-            for k in range(4):
-                Jd[:, 3 + 4 * k + 3, k] = DIP_COUPLING
-                Jd[:, 3 + 4 * k + 2, k] = -DIP_COUPLING * DIP_RATIO
-            cols.append(Jd)
-        if self.scale_prior:
-            Js = np.zeros((B, self.n, 1))
-            Js[:, -1, 0] = SCALE_WEIGHT / SCALE_SOFTNESS
-            cols.append(Js)
-        J = np.concatenate(cols, axis=2).transpose(0, 2, 1)  # (B, m, n)
-        return r, J
+            grad += np.matmul(Jz, residuals[1][..., None])[..., 0]
+            H += np.matmul(Jz, np.swapaxes(Jz, 1, 2))
+        if r_prior.shape[1]:
+            grad += r_prior @ self.Jp
+            H += self.Hp
+        return cost, grad, H
 
 
 def _lm(problem: _Problem, params: np.ndarray, G: np.ndarray, iterations: int,
@@ -393,24 +428,20 @@ def _lm(problem: _Problem, params: np.ndarray, G: np.ndarray, iterations: int,
             P = np.clip(params + dx[:, 3:3 + PARAMS], m.lower, m.upper)
         return P, rotation_matrices(dx[:, :3]) @ G, np.clip(log_s + dx[:, -1], -1.5, 1.5)
 
-    r, J = problem.evaluate(params, G, log_s)
-    cost = (r * r).sum(1)
+    cost, grad, H = problem.evaluate(params, G, log_s)
     eye = np.eye(n)
     for _ in range(iterations):
-        JtJ = np.einsum("bmi,bmj->bij", J, J)
-        Jtr = np.einsum("bmi,bm->bi", J, r)
-        diag = np.einsum("bii->bi", JtJ)
-        A = JtJ + mu[:, None, None] * (diag[:, :, None] * eye + 1e-9 * eye)
-        dx = -np.linalg.solve(A, Jtr[..., None])[..., 0]
+        diag = np.einsum("bii->bi", H)
+        A = H + mu[:, None, None] * (diag[:, :, None] * eye + 1e-9 * eye)
+        dx = -np.linalg.solve(A, grad[..., None])[..., 0]
         P2, G2, s2 = step(dx)
-        r2, J2 = problem.evaluate(P2, G2, s2)
-        c2 = (r2 * r2).sum(1)
+        c2, g2, H2 = problem.evaluate(P2, G2, s2)
         better = c2 < cost
         params = np.where(better[:, None], P2, params)
         G = np.where(better[:, None, None], G2, G)
         log_s = np.where(better, s2, log_s)
-        r = np.where(better[:, None], r2, r)
-        J = np.where(better[:, None, None], J2, J)
+        grad = np.where(better[:, None], g2, grad)
+        H = np.where(better[:, None, None], H2, H)
         cost = np.where(better, c2, cost)
         mu = np.clip(np.where(better, mu * 0.3, mu * 8.0), 1e-9, 1e9)
     return params, G, log_s, cost

@@ -1,10 +1,18 @@
 // Dictionary browser: search the server's glosses; insert a row or preview the sign alone.
 import { el } from './dom.js';
 
-/** GET /api/dictionary's {glosses: [{gloss, class, duration, source, ...}]} as the panel's entries. */
+/** A gloss's provenance as one line: its source (text, or file with package and version) and licence. */
+export function describeSource(item) {
+  const src = item.source;
+  const text = typeof src === 'string' ? src : (src?.text || [src?.file, src?.package, src?.version].filter(Boolean).join(' '));
+  return [text, item.licence].filter(Boolean).join(' · ');
+}
+
+/** GET /api/dictionary's {glosses: [{gloss, class, duration, source, licence, recorded, ...}]} as the
+ * panel's entries; `recorded` is false for authored or synthesised clips. */
 export function normaliseDictionary(data) {
   return (data?.glosses || []).map((item) => ({ gloss: String(item.gloss), duration: item.duration,
-    source: item.source, cls: item.class }));
+    source: describeSource(item), recorded: item.recorded === true, cls: item.class }));
 }
 
 export class DictionaryPanel extends EventTarget {
@@ -36,7 +44,9 @@ export class DictionaryPanel extends EventTarget {
     const shown = hits.slice(0, 300);
     this.count.textContent = `${hits.length} of ${this.entries.length} glosses${hits.length > shown.length ? ` (first ${shown.length} shown)` : ''}`;
     this.list.replaceChildren(...shown.map((e) => el('li', { class: 'dict-item', dataset: { gloss: e.gloss } },
-      el('span', { class: 'dict-gloss', text: e.gloss, title: e.gloss }),
+      el('span', { class: 'dict-gloss', text: e.gloss, title: e.source ? `${e.gloss}\n${e.source}` : e.gloss }),
+      el('span', { class: `dict-kind ${e.recorded ? 'recorded' : 'synthetic'}`, text: e.recorded ? 'rec' : 'syn',
+        title: `${e.recorded ? 'recorded from a signer' : 'synthetic (authored, not recorded)'}${e.source ? `: ${e.source}` : ''}` }),
       el('span', { class: 'dict-dur', text: Number.isFinite(e.duration) ? `${e.duration.toFixed(2)} s` : '' }),
       el('button', { class: 'icon-btn', title: `Preview ${e.gloss}`, 'aria-label': `preview ${e.gloss}`, text: '▶',
         onclick: () => this.dispatchEvent(new CustomEvent('preview', { detail: e })) }),
