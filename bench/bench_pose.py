@@ -86,7 +86,8 @@ def main() -> int:
         wrist.append(float(np.median(f.wrist_error)))
         wrist_max.append(float(f.wrist_error.max()))
         synth.append(float(np.median(clip_fidelity(demo.clip(g), pose, ref).hand_error)))
-        others = [float(np.median(clip_fidelity(letters.clip(o), pose, ref).hand_error)) for o in rec if o != g]
+        others = [float(np.median(clip_fidelity(letters.clip(o), pose, ref).hand_error))
+                  for o in rec if o != g]
         wrong.append(min(others))
         print(f"{str(g):<7} {hand[-1]:8.3f} {mean[-1]:6.3f} {np.median(f.direction_error):7.1f}"
               f" {wrist[-1]:9.3f} {wrist_max[-1]:5.2f} {synth[-1]:8.3f} {wrong[-1]:6.3f}")

@@ -69,7 +69,8 @@ def landmark_svg(hand: np.ndarray, elbow: np.ndarray, size: int) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-o", "--output", type=Path, default=ROOT / "docs" / "img" / "fingerspelling-recorded.png")
+    ap.add_argument("-o", "--output", type=Path,
+                    default=ROOT / "docs" / "img" / "fingerspelling-recorded.png")
     ap.add_argument("--dictionary", type=Path, default=FINGERSPELLING_GSG)
     ap.add_argument("--columns", type=int, default=6, help="letters per row")
     ap.add_argument("--cell", type=int, default=170, help="pixels per picture")

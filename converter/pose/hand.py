@@ -25,7 +25,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dictionary.demo.hand import HandGeometry
-from ..quat import cross
 from ..skeleton import Skeleton
 
 LONG_FINGERS = ("Index", "Middle", "Ring", "Little")
@@ -89,6 +88,17 @@ class HandModel:
     neutral: np.ndarray  # (PARAMS,) a relaxed hand, relative to rest
     thumb_axes: np.ndarray  # (3, 3) MCP flexion, MCP abduction, IP flexion axes (rest)
     roles: tuple[str, ...]  # roles of the 16 jointed points, in point order (tips excluded)
+
+    def finger_starts(self) -> np.ndarray:
+        """Finger parameters the full fit starts from (FINGER_STARTS, P): relaxed, and curled (a finger
+        pointing at the camera looks alike flexed or straight: both are tried)."""
+        curled = self.neutral.copy()
+        rest = self.geo.finger_rest_curl  # (4, 3)
+        for k in range(4):
+            curled[4 * k + 0] = np.radians(65.0) - rest[k, 0]
+            curled[4 * k + 2] = np.radians(75.0) - rest[k, 1]
+            curled[4 * k + 3] = np.radians(45.0) - rest[k, 2]
+        return np.stack([self.neutral, curled])[:FINGER_STARTS]
 
     @property
     def palm_offsets(self) -> np.ndarray:
@@ -268,7 +278,7 @@ PRIOR_SOFTNESS = np.radians(60.0)  # pull towards a relaxed hand: only decides w
 PRIOR_WEIGHT = 0.03
 DIP_COUPLING = 0.1  # DIP follows 2/3 of the PIP (the tendons couple them) unless the points disagree
 DIP_RATIO = 2.0 / 3.0
-SCALE_SOFTNESS = 0.08  # per-frame hand scale may differ by ~8 % from the clip's (foreshortening)
+SCALE_SOFTNESS = 0.15  # per-frame hand scale may differ by ~8 % from the clip's (foreshortening)
 SCALE_WEIGHT = 0.05
 DEPTH_WEIGHT = 0.35  # MediaPipe's own hand z is noisy: it informs, the 2D points decide
 
@@ -484,7 +494,7 @@ def fit_hand(model: HandModel, target: np.ndarray, weights: np.ndarray | None = 
     N = target.shape[0]
     segments = segments or [(0, N)]
     w = np.ones((N, 21)) if weights is None else np.clip(weights, 0.0, 1.0)
-    w = np.where(w > 0, 0.5 + 0.5 * w, 0.0)
+    w = np.where(w > 0, 0.5 + 0.5 * w, 0.0) * POINT_WEIGHTS
     size = hand_size(target)
     starts = _start_orientations()
     S = len(starts)
@@ -509,10 +519,14 @@ def fit_hand(model: HandModel, target: np.ndarray, weights: np.ndarray | None = 
         hyp.append(np.where(near, np.inf, cp).argmin(1))
         taken = np.concatenate([taken, Gp[idx, hyp[-1]][:, None]], axis=1)
     K = HYPOTHESES
-    # 2. full fit of every hypothesis
+    # 2. full fit of every hypothesis, each from a relaxed and from a curled hand
+    starts_p = model.finger_starts()
+    F = len(starts_p)
+    taken = np.repeat(taken, F, axis=1)
+    K = K * F
     tgt, wk = np.repeat(target, K, axis=0), np.repeat(w, K, axis=0)
     Gk = taken.reshape(-1, 3, 3)
-    Pk = np.tile(model.neutral, (N * K, 1))
+    Pk = np.tile(starts_p, (N * K // F, 1))
     s0 = _similarity_residual(project(model.points(Pk, Gk)), tgt, wk, np.repeat(size, K), None)[1]
     prob = _Problem(model, tgt, wk, None if depth is None else np.repeat(depth, K, axis=0), s0,
                     scale_prior=False)
@@ -538,7 +552,12 @@ def fit_hand(model: HandModel, target: np.ndarray, weights: np.ndarray | None = 
     return HandFit(P, G, scale, cost)
 
 
-HYPOTHESES = 4  # palm orientations carried into the full fit
+# Fingertips count less: MediaPipe places them least surely, and there the avatar's proportions
+# (shorter fingers for its palm than most hands) differ most.
+TIP_WEIGHT = 0.5
+POINT_WEIGHTS = np.where(np.isin(np.arange(21), [4, 8, 12, 16, 20]), TIP_WEIGHT, 1.0)
+HYPOTHESES = 2  # palm orientations carried into the full fit
+FINGER_STARTS = 2  # finger configurations each is fitted from
 WRIST_FREE = np.radians(75.0)  # wrist bend (flexion/extension, deviation) that costs nothing
 TWIST_FREE = np.radians(90.0)  # forearm twist from rest (pronation/supination) that costs nothing
 WRIST_PRICE = 2.0  # cost units per radian^2 beyond them

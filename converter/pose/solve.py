@@ -38,10 +38,10 @@ WRIST_BEND = np.radians(88.0)  # largest swing of the hand off the forearm (flex
 FOREARM_TWIST = np.radians(110.0)  # largest pronation/supination from the rig's rest
 # One Euro settings for solved angles at recording rate: jitter of a still hand goes, a letter's
 # transition (~0.2 s) keeps its timing (cutoff rises with speed).
-FILTER_MIN_CUTOFF, FILTER_BETA = 3.5, 1.0
+FILTER_MIN_CUTOFF, FILTER_BETA = 5.0, 1.0
 # Finger joint parameters change at most this fast (rad/s): fast voluntary finger flexion peaks at
 # about 1000-2000 deg/s (17-35 rad/s); blurred entry frames of a recording would otherwise flick.
-FINGER_RATE = 18.0
+FINGER_RATE = 16.0
 
 
 class PoseSolveError(ValueError):
