@@ -11,12 +11,10 @@ from __future__ import annotations
 
 import csv
 import io
-import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
-from ..avatar.source import cache_dir
+from ..avatar.source import cached_wheel
 from ..gloss import GlossRef
 from ..pose.format import parse_pose
 from ..pose.importer import PoseItem, import_items
@@ -36,15 +34,7 @@ _LETTER_NAMES = {"Ä": "AUM", "Ö": "OUM", "Ü": "UUM", "ß": "SS", "ẞ": "SS"}
 
 def wheel_path(download: bool = True) -> Path:
     """The cached wheel, fetched with pip when missing and `download` is true."""
-    target = cache_dir() / WHEEL_NAME
-    if target.exists():
-        return target
-    if not download:
-        raise FileNotFoundError(f"{target} is missing; give --wheel or allow the download")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    subprocess.run([sys.executable, "-m", "pip", "download", "--no-deps", "--quiet",
-                    f"{PACKAGE}=={VERSION}", "-d", str(target.parent)], check=True)
-    return target
+    return cached_wheel(f"{PACKAGE}=={VERSION}", WHEEL_NAME, download, "give --wheel or allow the download")
 
 
 def letter_gloss(text: str) -> GlossRef:

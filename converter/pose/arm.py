@@ -17,7 +17,7 @@ import numpy as np
 
 from ..ik import solve_two_bone
 from ..skeleton import Skeleton
-from .filter import one_euro
+from .filter import one_euro, viterbi
 
 REACH = 0.97  # fraction of the arm's length the wrist may be from the shoulder
 FRONT = 0.12  # metres in front of the shoulder joint where the grid prefers the wrist (signing space)
@@ -118,16 +118,6 @@ def _choose_depth(S: np.ndarray, L1: float, L2: float, wrist_planar: np.ndarray,
     ai = cost.argmin(2)  # (T, Z) best swivel per depth
     best = np.take_along_axis(cost, ai[..., None], 2)[..., 0]
     speed = (Z[:, None] - Z[None, :]) * fps  # m/s between depth candidates
-    price = (speed / DEPTH_SPEED) ** 2
-    acc = best[0].copy()
-    back = np.zeros((T, len(Z)), dtype=int)
-    for t in range(1, T):  # Viterbi over depth candidates: one small table per frame
-        tot = acc[:, None] + price
-        back[t] = tot.argmin(0)
-        acc = tot.min(0) + best[t]
-    zi = np.zeros(T, dtype=int)
-    zi[-1] = int(acc.argmin())
-    for t in range(T - 1, 0, -1):
-        zi[t - 1] = back[t, zi[t]]
+    zi = viterbi(best, (speed / DEPTH_SPEED) ** 2)
     idx = np.arange(T)
     return Z[zi], E[idx, zi, ai[idx, zi]]

@@ -80,3 +80,21 @@ def rate_limit(x: np.ndarray, fps: float, max_rate: float) -> np.ndarray:
         return out
 
     return 0.5 * (run(x) + run(x[::-1])[::-1]) if len(x) > 1 else x.copy()
+
+
+def viterbi(unary: np.ndarray, pairwise: np.ndarray) -> np.ndarray:
+    """The state per frame (T,) minimising sum of unary[t, state] (T, K) plus pairwise[t, prev, cur]
+    between consecutive frames ((T-1, K, K), or (K, K) for every step): dynamic programming."""
+    T, K = unary.shape
+    pair = np.broadcast_to(pairwise, (max(T - 1, 0), K, K))
+    acc = unary[0].copy()
+    back = np.zeros((T, K), dtype=int)
+    for t in range(1, T):  # a K x K table per frame: the only loop over frames, over scalars
+        tot = acc[:, None] + pair[t - 1]
+        back[t] = tot.argmin(0)
+        acc = tot.min(0) + unary[t]
+    path = np.zeros(T, dtype=int)
+    path[-1] = int(acc.argmin())
+    for t in range(T - 1, 0, -1):
+        path[t - 1] = back[t, path[t]]
+    return path

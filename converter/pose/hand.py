@@ -26,6 +26,7 @@ import numpy as np
 
 from ..dictionary.demo.hand import HandGeometry
 from ..skeleton import Skeleton
+from .filter import viterbi
 
 LONG_FINGERS = ("Index", "Middle", "Ring", "Little")
 _JOINTS = ("Proximal", "Intermediate", "Distal")
@@ -578,16 +579,6 @@ TURN_PRICE = 4.0  # cost units per radian^2 of hand turn between frames (the DP'
 
 def _smooth_choice(G: np.ndarray, cost: np.ndarray) -> np.ndarray:
     """Per frame, which of K hypotheses (G (T, K, 3, 3), cost (T, K)) minimises the clip's total fit
-    cost plus TURN_PRICE * turn^2 between consecutive frames (Viterbi)."""
-    T, K = cost.shape
-    acc = cost[0].copy()
-    back = np.zeros((T, K), dtype=int)
-    for t in range(1, T):  # a K x K table per frame: the only loop over frames, over scalars
-        tot = acc[:, None] + TURN_PRICE * _angle_between(G[t - 1][:, None], G[t][None, :]) ** 2
-        back[t] = tot.argmin(0)
-        acc = tot.min(0) + cost[t]
-    choice = np.zeros(T, dtype=int)
-    choice[-1] = int(acc.argmin())
-    for t in range(T - 1, 0, -1):
-        choice[t - 1] = back[t, choice[t]]
-    return choice
+    cost plus TURN_PRICE * turn^2 between consecutive frames."""
+    turns = _angle_between(G[:-1, :, None], G[1:, None, :])  # (T-1, prev, cur)
+    return viterbi(cost, TURN_PRICE * turns ** 2)
