@@ -5,7 +5,7 @@
 
 Each cell poses the avatar in the gloss's mid-stroke frame (the middle of its key poses, index.json
 `extra.stroke`), or with --strip N in N frames spread over the clip, and frames the right hand (or,
-with --full, the upper body). Default: the DGS finger alphabet of the built-in demo dictionary.
+with --full, the upper body). Default: the DGS finger alphabet of the built-in stack.
 """
 
 from __future__ import annotations
@@ -130,7 +130,7 @@ def render_sheet(out: Path, d: Dictionary, glosses: list[GlossRef], columns: int
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-o", "--output", type=Path, default=ROOT / "docs" / "img" / "finger-alphabet.png")
-    ap.add_argument("--dictionary", default=None, help="dictionary folder (default: the built-in demo)")
+    ap.add_argument("--dictionary", default=None, help="dictionary folder (default: the built-in stack)")
     ap.add_argument("--glosses", default=None, help="comma-separated glosses (default: the finger alphabet)")
     ap.add_argument("--columns", type=int, default=8)
     ap.add_argument("--cell", type=int, default=200, help="cell size in pixels")
