@@ -100,12 +100,12 @@ def _prepare(pose: PoseFile, options: SolveOptions) -> _Prepared:
         for a, b in ((11, 12), (13, 14), (15, 16), (17, 18), (19, 20), (21, 22), (23, 24)):
             swap[a], swap[b] = b, a
         body, body_conf = body[:, swap], body_conf[:, swap]
-    for side in ("left", "right"):
-        for idx in (lm.SHOULDER[side],):
-            known = body_conf[:, idx] > 0
-            if not known.any():
-                raise PoseSolveError(f"{where}: the {side} shoulder is never tracked")
-            body[:, idx] = fill_gaps(body[:, idx], known)
+    for side in ("left", "right"):  # the shoulders scale and place everything
+        idx = lm.SHOULDER[side]
+        known = body_conf[:, idx] > 0
+        if not known.any():
+            raise PoseSolveError(f"{where}: the {side} shoulder is never tracked")
+        body[:, idx] = fill_gaps(body[:, idx], known)
     hands, conf, depth = {}, {}, {}
     for side, comp in hands_present.items():
         target = ("left" if side == "right" else "right") if mirror else side
