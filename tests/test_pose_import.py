@@ -186,5 +186,7 @@ def test_left_handed_recording_is_mirrored_onto_the_right_hand(skeleton) -> None
     direct = solve_pose(parse_pose(synthetic_pose(10), "right.pose"), skeleton)
     j = skeleton.role_index("rightIndexIntermediate")
     assert np.abs(np.abs(np.sum(mirrored.rotations[:, j] * direct.rotations[:, j], -1)) - 1).max() < 1e-3
+    auto = solve_pose(pose, skeleton, options=SolveOptions(signer_hand="auto"))  # the hand it tracks
+    assert np.array_equal(auto.rotations, mirrored.rotations)
     with pytest.raises(PoseSolveError, match="never tracked"):
         solve_pose(pose, skeleton)  # read as right-handed, its right hand is lost

@@ -100,5 +100,6 @@ def build_fingerspelling(language: str = "gsg", out: str | Path | None = None,
                  "the avatar's hand and arm, see docs/dictionary.md). Built by `mms-player dictionary "
                  f"build-fingerspelling --language {language}`.",
     }
-    import_items(items, folder, skeleton, meta, SolveOptions(fps=fps), base=rest)
+    # Some lexicons were recorded left-handed (ise): each file signs with the hand it tracks most.
+    import_items(items, folder, skeleton, meta, SolveOptions(fps=fps, signer_hand="auto"), base=rest)
     return folder

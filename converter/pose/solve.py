@@ -51,7 +51,9 @@ class PoseSolveError(ValueError):
 @dataclass(frozen=True)
 class SolveOptions:
     fps: float = 60.0
-    signer_hand: str = "right"  # the recording's dominant hand; "left" mirrors it onto the avatar's right
+    # The recording's dominant hand: "left" mirrors it onto the avatar's right hand; "auto" takes
+    # the hand tracked in more frames of each file.
+    signer_hand: str = "right"
 
 
 def _is_flat(values: np.ndarray, known: np.ndarray) -> bool:
@@ -79,9 +81,23 @@ class _Prepared:
     mirror: bool
 
 
+def _tracked_frames(pose: PoseFile, side: str) -> int:
+    comp = pose.component(lm.HANDS[side])
+    if comp is None or comp.data.shape[1] != lm.HAND_POINTS:
+        return 0
+    return int(((comp.confidence > 0).sum(axis=1) >= 15).sum())
+
+
+def _signing_hand(pose: PoseFile, choice: str) -> str:
+    """"right" or "left"; "auto" picks the hand tracked in more frames (right when equal)."""
+    if choice != "auto":
+        return choice
+    return "left" if _tracked_frames(pose, "left") > _tracked_frames(pose, "right") else "right"
+
+
 def _prepare(pose: PoseFile, options: SolveOptions) -> _Prepared:
     where = pose.path
-    mirror = options.signer_hand == "left"
+    mirror = _signing_hand(pose, options.signer_hand) == "left"
     sx = -1.0 if mirror else 1.0
     body_c = pose.component(lm.POSE)
     if body_c is None:

@@ -144,8 +144,9 @@ def register_pose_commands(dsub: argparse._SubParsersAction) -> None:
     ip.add_argument("--index", type=Path, default=None,
                     help="CSV with columns path, glosses (gloss names; default: the file stems)")
     ip.add_argument("--fps", type=float, default=60.0, help="frame rate of the clips (default 60)")
-    ip.add_argument("--signer-hand", choices=("right", "left"), default="right",
-                    help="the recording's dominant hand; left is mirrored onto the avatar's right")
+    ip.add_argument("--signer-hand", choices=("right", "left", "auto"), default="right",
+                    help="the recording's dominant hand; left is mirrored onto the avatar's right; "
+                         "auto: the hand each file tracks most")
     ip.add_argument("--licence", default="", help="licence of the recordings, stored per entry")
     ip.set_defaults(func=run_import_pose)
     bf = dsub.add_parser("build-fingerspelling",
