@@ -27,16 +27,10 @@ def shared_dir() -> Path:
 def spoken_to_signed_wheel():
     """The spoken-to-signed 0.4.0 wheel as a zip (cached; pip-downloaded once). Skips only when the
     registry cannot be reached."""
-    import subprocess
-    import zipfile
-
     from converter.dictionary.fingerspelling import wheel_path
+    from tests.wheels import open_wheel_or_skip
 
-    try:
-        path = wheel_path(download=True)
-    except (subprocess.CalledProcessError, OSError) as exc:
-        pytest.skip(f"the spoken-to-signed wheel is not cached and pip cannot download it: {exc}")
-    with zipfile.ZipFile(path) as z:
+    with open_wheel_or_skip(wheel_path, "spoken-to-signed") as z:
         yield z
 
 

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import struct
-import subprocess
-import zipfile
 import zlib
 
 import numpy as np
@@ -21,16 +19,13 @@ from converter.avatar.png import encode_png
 from converter.avatar.skin_weights import dense_weights, top_influences
 from converter.avatar.source import anny_wheel
 from converter.avatar.targets import read_target
+from tests.wheels import open_wheel_or_skip
 
 
 @pytest.fixture(scope="module")
 def wheel():
     """The anny wheel (cached; pip-downloaded once). Skips only when the registry cannot be reached."""
-    try:
-        path = anny_wheel(download=True)
-    except (subprocess.CalledProcessError, OSError) as exc:
-        pytest.skip(f"the anny wheel is not cached and pip cannot download it: {exc}")
-    with zipfile.ZipFile(path) as z:
+    with open_wheel_or_skip(anny_wheel, "anny") as z:
         yield z
 
 
