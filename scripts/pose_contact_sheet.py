@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from contact_sheet import render_cells  # noqa: E402
+from contact_sheet import pose_at, viewer_page  # noqa: E402
 
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.dictionary.fingerspelling import wheel_path  # noqa: E402
@@ -89,12 +89,21 @@ def main(argv: list[str] | None = None) -> int:
         elbow = pose.components[lm.POSE].data[k, lm.ELBOW["right"], :2]
         cells.append((f"{g} frame {k}: {f.hand_error[k]:.3f}", landmark_svg(hand[k], elbow, args.cell)))
 
-    def sheet(urls: list[str]) -> tuple[str, int, int]:
+    with viewer_page(args.cell) as page:
+        hand = d.skeleton.roles.get("rightMiddleProximal", "middle_01_r")
+        urls = []
+        for g, k in requests:  # the front view (azimuth 0), as the recording's camera saw the hand
+            pose, face = pose_at(d, g, k)
+            urls.append(page.evaluate(
+                """([p, f, hand]) => {
+                    viewer.reset(); viewer.setPose(p); if (Object.keys(f).length) viewer.setMorphs(f);
+                    viewer.frameJoint(hand, 0.22, 0, 0);
+                    return document.getElementById("viewer").toDataURL("image/png");
+                }""", [pose, face, hand]))
         figs = "".join(
             f'<figure><div class="pair"><img src="{u}" width="{args.cell}"><span>{svg}</span></div>'
             f"<figcaption>{html.escape(cap)}</figcaption></figure>"
             for u, (cap, svg) in zip(urls, cells, strict=True))
-        width = args.columns * (2 * args.cell + 10) + 12
         text = (
             "<style>body{margin:0;background:#fff;font:600 13px system-ui,sans-serif}"
             f"main{{display:grid;grid-template-columns:repeat({args.columns},{2 * args.cell + 4}px);"
@@ -105,9 +114,10 @@ def main(argv: list[str] | None = None) -> int:
             "default avatar (front view, left) beside the recording's 2D hand landmarks of the same frame "
             "(right; grey: forearm). Caption: recording frame and hand-joint error / hand size.</p>")
         rows = -(-len(urls) // args.columns)
-        return text, width, rows * (args.cell + 30) + 50
-
-    png = render_cells(d, requests, args.cell, 0.0, 0.0, False, sheet)[-1]
+        page.set_viewport_size({"width": args.columns * (2 * args.cell + 10) + 12,
+                                "height": rows * (args.cell + 30) + 50})
+        page.set_content(text)
+        png = page.screenshot(full_page=True)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_bytes(png)
     print(args.output)

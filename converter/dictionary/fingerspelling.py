@@ -14,7 +14,7 @@ import io
 import zipfile
 from pathlib import Path
 
-from ..avatar.source import cached_wheel
+from ..wheels import cached_wheel
 from ..gloss import GlossRef
 from ..pose.format import parse_pose
 from ..pose.importer import PoseItem, import_items
@@ -34,7 +34,7 @@ _LETTER_NAMES = {"Ä": "AUM", "Ö": "OUM", "Ü": "UUM", "ß": "SS", "ẞ": "SS"}
 
 def wheel_path(download: bool = True) -> Path:
     """The cached wheel, fetched with pip when missing and `download` is true."""
-    return cached_wheel(f"{PACKAGE}=={VERSION}", WHEEL_NAME, download, "give --wheel or allow the download")
+    return cached_wheel(PACKAGE, VERSION, download)
 
 
 def letter_gloss(text: str) -> GlossRef:
