@@ -14,12 +14,12 @@ import io
 import zipfile
 from pathlib import Path
 
-from ..wheels import cached_wheel
 from ..gloss import GlossRef
 from ..pose.format import parse_pose
 from ..pose.importer import PoseItem, import_items
 from ..pose.solve import SolveOptions
 from ..skeleton import Skeleton
+from ..wheels import cached_wheel
 from .base import Source
 from .load import ASSETS, DEMO_DICTIONARY
 from .store import DictionaryError
