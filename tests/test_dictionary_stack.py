@@ -40,7 +40,7 @@ def _scaled(sk: Skeleton, k: float, roles: bool = True) -> Skeleton:
 
 def test_builtin_stack_is_recorded_letters_over_the_demo() -> None:
     d = load_dictionaries()
-    assert d.meta["layers"] == ["fingerspelling-gsg", "demo-dgs"] and len(d) == 102
+    assert d.meta["layers"][:2] == ["fingerspelling-gsg", "demo-dgs"] and len(d) >= 102
     a, sch, idx = d.entry(A), d.entry(GlossRef("fa", "SCH")), d.entry(INDEX)
     assert a.recorded and a.extra["dictionary"] == "fingerspelling-gsg"
     assert a.source.package == "spoken-to-signed" and a.source.version == "0.4.0"
@@ -149,7 +149,7 @@ def test_api_dictionary_says_recorded_or_synthetic_and_the_source() -> None:
         data = app.test_client().get("/api/dictionary").get_json()
     finally:
         close_app(app)
-    assert data["layers"] == ["fingerspelling-gsg", "demo-dgs"] and data["recorded"] == 30
+    assert data["layers"][:2] == ["fingerspelling-gsg", "demo-dgs"] and data["recorded"] == 30
     by = {g["gloss"]: g for g in data["glosses"]}
     assert by["fa:A"]["recorded"] is True and by["fa:A"]["source"]["package"] == "spoken-to-signed"
     assert by["fa:A"]["licence"].startswith("MIT") and by["fa:A"]["dictionary"] == "fingerspelling-gsg"

@@ -12,7 +12,9 @@ def test_browser_shows_recorded_or_synthetic_and_the_source(browser, live_server
     page = browser.new_page(viewport={"width": 1400, "height": 860})
     try:
         page.goto(f"{live_server}/")
-        page.wait_for_selector('.dict-item[data-gloss="fa:A"]', timeout=30_000)
+        page.wait_for_selector(".dict-item", timeout=30_000)
+        page.fill(".dict-search", "fa:")  # the finger alphabet: recorded letters and the synthetic SCH
+        page.wait_for_selector('.dict-item[data-gloss="fa:A"]')
         letter = page.locator('.dict-item[data-gloss="fa:A"] .dict-kind')
         assert letter.inner_text() == "rec" and "recorded" in letter.get_attribute("class")
         assert "spoken-to-signed 0.4.0" in letter.get_attribute("title")
@@ -21,6 +23,6 @@ def test_browser_shows_recorded_or_synthetic_and_the_source(browser, live_server
         assert sch.inner_text() == "syn" and "synthetic" in sch.get_attribute("title")
         counts = page.evaluate("""() => [...document.querySelectorAll('.dict-kind')]
             .reduce((n, e) => (n[e.textContent] = (n[e.textContent] || 0) + 1, n), {})""")
-        assert counts == {"rec": 30, "syn": 72}
+        assert counts == {"rec": 30, "syn": 1}
     finally:
         page.close()
