@@ -10,15 +10,23 @@ from ..motion import Motion
 from ..skeleton import Skeleton
 
 
-@dataclass(frozen=True)
-class Source:
+class Source(str):
     """Where a clip comes from: a file (path inside its package, or on disk), the package that ships
-    it and its version; `text` is a free description (what older indexes held as `source`)."""
+    it and its version; `text` is a free description (what older indexes held as `source`).
 
-    file: str = ""
-    package: str = ""
-    version: str = ""
-    text: str = ""
+    It is also the readable one-line text (a str), so code that treats a source as text keeps working."""
+
+    file: str
+    package: str
+    version: str
+    text: str
+
+    def __new__(cls, file: str = "", package: str = "", version: str = "", text: str = "") -> Source:
+        where = " ".join(x for x in (package, version) if x)
+        readable = text or (f"{file} ({where})" if where and file else file or where)
+        obj = super().__new__(cls, readable)
+        obj.file, obj.package, obj.version, obj.text = file, package, version, text
+        return obj
 
     @classmethod
     def of(cls, value: object) -> Source:
@@ -32,14 +40,12 @@ class Source:
     def to_dict(self) -> dict[str, str]:
         return {"file": self.file, "package": self.package, "version": self.version, "text": str(self)}
 
-    def __str__(self) -> str:
-        if not (self.file or self.package):
-            return self.text
-        where = " ".join(x for x in (self.package, self.version) if x)
-        return self.text or (f"{self.file} ({where})" if where and self.file else self.file or where)
+    def __repr__(self) -> str:
+        return (f"Source(file={self.file!r}, package={self.package!r}, version={self.version!r}, "
+                f"text={self.text!r})")
 
-    def __bool__(self) -> bool:
-        return bool(self.file or self.package or self.text)
+    def __reduce__(self):  # pickling (the server's worker processes) keeps the fields
+        return (Source, (self.file, self.package, self.version, self.text))
 
 
 @dataclass(frozen=True)
