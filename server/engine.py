@@ -138,10 +138,11 @@ class Engine:
         return {
             "name": self.dictionary.name,
             "count": len(entries),
+            "recorded": sum(e.recorded for e in entries),
+            "layers": list(self.dictionary.meta.get("layers", [self.dictionary.name])),
             "glosses": [{"gloss": str(e.gloss), "class": e.gloss.cls, "name": e.gloss.name,
                          "duration": round(e.duration, 6), "frames": e.frames, "fps": e.fps,
-                         "source": e.source, "licence": e.licence, **notation_fields(e.extra)}
-                        for e in entries],
+                         **e.provenance(), **notation_fields(e.extra)} for e in entries],
         }
 
     def lookup(self, text: str) -> GlossRef:

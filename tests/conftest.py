@@ -24,6 +24,17 @@ def shared_dir() -> Path:
 
 
 @pytest.fixture(scope="session")
+def spoken_to_signed_wheel():
+    """The spoken-to-signed 0.4.0 wheel as a zip (cached; pip-downloaded once). Skips only when the
+    registry cannot be reached."""
+    from converter.dictionary.fingerspelling import wheel_path
+    from tests.wheels import open_wheel_or_skip
+
+    with open_wheel_or_skip(wheel_path, "spoken-to-signed") as z:
+        yield z
+
+
+@pytest.fixture(scope="session")
 def browser():
     """One headless Chromium (Debian's when installed) for every browser test of the session."""
     sync_api = pytest.importorskip("playwright.sync_api")

@@ -10,14 +10,61 @@ from ..motion import Motion
 from ..skeleton import Skeleton
 
 
+class Source(str):
+    """Where a clip comes from: a file (path inside its package, or on disk), the package that ships
+    it and its version; `text` is a free description (what older indexes held as `source`).
+
+    It is also the readable one-line text (a str), so code that treats a source as text keeps working."""
+
+    file: str
+    package: str
+    version: str
+    text: str
+
+    def __new__(cls, file: str = "", package: str = "", version: str = "", text: str = "") -> Source:
+        where = " ".join(x for x in (package, version) if x)
+        readable = text or (f"{file} ({where})" if where and file else file or where)
+        obj = super().__new__(cls, readable)
+        obj.file, obj.package, obj.version, obj.text = file, package, version, text
+        return obj
+
+    @classmethod
+    def of(cls, value: object) -> Source:
+        """A Source from a Source, a plain string (-> text) or a mapping with the four fields."""
+        if isinstance(value, Source):
+            return value
+        if isinstance(value, Mapping):
+            return cls(**{k: str(value.get(k) or "") for k in ("file", "package", "version", "text")})
+        return cls(text=str(value or ""))
+
+    def to_dict(self) -> dict[str, str]:
+        return {"file": self.file, "package": self.package, "version": self.version, "text": str(self)}
+
+    def __repr__(self) -> str:
+        return (f"Source(file={self.file!r}, package={self.package!r}, version={self.version!r}, "
+                f"text={self.text!r})")
+
+    def __reduce__(self):  # pickling (the server's worker processes) keeps the fields
+        return (Source, (self.file, self.package, self.version, self.text))
+
+
 @dataclass(frozen=True)
 class Entry:
     gloss: GlossRef
     frames: int
     fps: float
-    source: str = ""
+    source: Source | str = ""
     licence: str = ""
     extra: Mapping[str, object] = field(default_factory=dict)
+    recorded: bool = False  # recorded from a signer (True) or authored / synthesised (False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "source", Source.of(self.source))
+
+    def provenance(self) -> dict[str, object]:
+        """The entry's `source` (file, package, version, text), `licence` and `recorded`, for JSON."""
+        return {"source": self.source.to_dict(), "licence": self.licence, "recorded": self.recorded,
+                **({"dictionary": self.extra["dictionary"]} if "dictionary" in self.extra else {})}
 
     @property
     def duration(self) -> float:

@@ -2,10 +2,19 @@
 // insert a row or preview the sign alone; a sign made from HamNoSys shows its notation beside the preview.
 import { el } from './dom.js';
 
-/** GET /api/dictionary's {glosses: [{gloss, class, duration, source, ...}]} as the panel's entries. */
+/** A gloss's provenance as one line: its source (text, or file with package and version) and licence. */
+export function describeSource(item) {
+  const src = item.source;
+  const text = typeof src === 'string' ? src : (src?.text || [src?.file, src?.package, src?.version].filter(Boolean).join(' '));
+  return [text, item.licence].filter(Boolean).join(' · ');
+}
+
+/** GET /api/dictionary's {glosses: [{gloss, class, duration, source, licence, recorded, ...}]} as the
+ * panel's entries; `recorded` is false for authored or synthesised clips. */
 export function normaliseDictionary(data) {
   return (data?.glosses || []).map((item) => ({ gloss: String(item.gloss), duration: item.duration,
-    source: item.source, cls: item.class, words: Array.isArray(item.words) ? item.words.map(String) : [],
+    source: describeSource(item), recorded: item.recorded === true, cls: item.class,
+    words: Array.isArray(item.words) ? item.words.map(String) : [],
     hamnosys: item.hamnosys || '', hamnosysNames: item.hamnosys_names || '', signwriting: item.signwriting || '',
     description: item.description || '' }));
 }
@@ -68,6 +77,8 @@ export class DictionaryPanel extends EventTarget {
     this.count.textContent = `${hits.length} of ${this.entries.length} glosses${hits.length > shown.length ? ` (first ${shown.length} shown)` : ''}`;
     this.list.replaceChildren(...shown.map((e) => el('li', { class: 'dict-item', dataset: { gloss: e.gloss } },
       el('span', { class: 'dict-gloss', text: e.gloss, title: e.words.length ? `${e.gloss}: ${e.words.join(', ')}` : e.gloss }),
+      el('span', { class: `dict-kind ${e.recorded ? 'recorded' : 'synthetic'}`, text: e.recorded ? 'rec' : 'syn',
+        title: `${e.recorded ? 'recorded from a signer' : 'synthetic (authored, not recorded)'}${e.source ? `: ${e.source}` : ''}` }),
       el('span', { class: 'dict-dur', text: Number.isFinite(e.duration) ? `${e.duration.toFixed(2)} s` : '' }),
       el('button', { class: 'icon-btn', title: `Preview ${e.gloss}`, 'aria-label': `preview ${e.gloss}`, text: '▶',
         onclick: () => { this.showNotation(e); this.dispatchEvent(new CustomEvent('preview', { detail: e })); } }),
