@@ -11,9 +11,10 @@ from .store import INDEX_FILE, DictionaryError, read_dictionary
 ASSETS: Path = Path(__file__).resolve().parents[2] / "assets" / "dictionary"
 DEMO_DICTIONARY: Path = ASSETS / "demo"
 FINGERSPELLING_GSG: Path = ASSETS / "fingerspelling-gsg"
-# The built-in stack, first match wins: recorded DGS letters over the hand-authored demo. Another
-# built-in layer (e.g. a synthesised folder) is one more path appended here.
-BUILTIN_LAYERS: tuple[Path, ...] = (FINGERSPELLING_GSG, DEMO_DICTIONARY)
+HAMNOSYS_DGS: Path = ASSETS / "hamnosys"
+# The built-in stack, first match wins: recorded > hand-authored > synthesised from notation. The
+# recorded DGS letters go over the hand-authored demo, which goes over the HamNoSys vocabulary.
+BUILTIN_LAYERS: tuple[Path, ...] = (FINGERSPELLING_GSG, DEMO_DICTIONARY, HAMNOSYS_DGS)
 BUILTIN = "@builtin"  # names the built-in stack among --dictionary values
 
 
@@ -69,5 +70,6 @@ def load_dictionary(path: str | Path | Sequence[str | Path] | None = None) -> Di
         raise DictionaryError(f"{folder}: {exc}") from None
 
 
-__all__ = ["BUILTIN", "BUILTIN_LAYERS", "DEMO_DICTIONARY", "FINGERSPELLING_GSG", "DictionaryError",
+__all__ = ["BUILTIN", "BUILTIN_LAYERS", "DEMO_DICTIONARY", "FINGERSPELLING_GSG", "HAMNOSYS_DGS",
+           "DictionaryError",
            "load_dictionaries", "load_dictionary"]
