@@ -15,8 +15,10 @@ F0, F1 = 0, 48  # WAVE at nominal speed
 
 
 def _real(infl, gloss="WAVE"):
+    """The row's frames F0..F1 (the lead-out to the rest pose after it is not the row's)."""
     res = realize(plan(row(1, gloss, 0.0, 0.8, inflections=infl)), D)
-    return res, *res.motion.world()
+    q, p = res.motion.world()
+    return res, q[F0 : F1 + 1], p[F0 : F1 + 1]
 
 
 BASE, BASE_Q, BASE_P = _real({})
@@ -132,7 +134,7 @@ def test_torso_offset_moves_the_upper_chest_back():
 def test_head_rotation_reaches_the_asked_turn():
     head = SK.role_index("head")
     _, q, _ = _real({"headrot": (0, 0.785, 0)}, gloss="NOD")
-    base = realize(plan(row(1, "NOD", 0.0, 0.8)), D).motion.world()[0]
+    base = realize(plan(row(1, "NOD", 0.0, 0.8)), D).motion.world()[0][F0 : F1 + 1]
     F = Rotation.from_quat(base[:, head]) * AXES
     got = F.inv() * Rotation.from_quat(q[:, head]) * AXES  # the new head frame in the old one
     assert (got * mms_euler(0, 0.785, 0).inv()).magnitude().max() < 1e-9

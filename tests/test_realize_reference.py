@@ -1,7 +1,9 @@
 """Realisation against upstream's own output on the shared reference cases and dictionary.
 
 Upstream's BVH exports (cases/<case>.bvh, same rig) are compared row by row: rows within one frame;
-inside glosses, wrists in the Spine2 (upper chest) frame at the same phase of the row."""
+inside glosses, wrists in the Spine2 (upper chest) frame at the same phase of the row. Upstream lets
+the hands pass through each other; where our hand-contact guard (converter/realize/contact.py) moves a
+wrist for that reason, the frames are named (GUARDED) and checked for the reason instead."""
 
 import json
 from pathlib import Path
@@ -15,9 +17,22 @@ from converter.dictionary import load_dictionary
 from converter.mms import check
 from converter.realize import realize, row_frames
 from converter.realize.frames import AXES, mms_euler
+from converter.realize.plausibility import overlap
+from converter.realize.pose import Pose
+from converter.realize.rig import Rig
 from converter.timeline.planner import PlanOptions
 
 HAND_CASES = ("HandReloc-INDEX-X9", "HandRot-INDEX-X5", "HandsRelocAndScaled-NICHT-X3")
+MOVED = 0.001  # m: a guard that moved a wrist by more than this takes the frame out of the comparison
+# Rows where the hand-contact guard moves a wrist by more than MOVED: (rows in which the two hands
+# met, rows it eases into or out of while a transition next to them passes one hand through the
+# other). In rows 5-9 of HandReloc and 3-5 of HandRot the reference INDEX clip's two hands meet in
+# front of the belly (and an inflection moves them further into each other); upstream lets them pass.
+GUARDED = {
+    "HandReloc-INDEX-X9": ({5, 6, 8, 9}, {2, 3}),
+    "HandRot-INDEX-X5": ({3, 4, 5}, set()),
+    "HandsRelocAndScaled-NICHT-X3": (set(), set()),
+}
 
 
 @pytest.fixture(scope="module")
@@ -31,13 +46,26 @@ def dictionary(ref):
 
 
 def _case(ref: Path, dictionary, name: str):
+    plan, result, upstream, timeline = _case_result(ref, dictionary, name)
+    return plan, result.motion, upstream, timeline
+
+
+def _case_result(ref: Path, dictionary, name: str):
     timeline = json.loads((ref / "cases" / f"{name}.timeline.json").read_text())
     mode = "relative" if "--use-relative-time" in timeline["flags"] else "absolute"
     result = check(ref / "cases" / f"{name}.mms.csv", dictionary, PlanOptions(mode=mode))
     assert result.ok, [str(e) for e in result.errors]
-    motion = realize(result.plan, dictionary).motion
     upstream = read_bvh(ref / "cases" / f"{name}.bvh").motion
-    return result.plan, motion, upstream, timeline
+    return result.plan, realize(result.plan, dictionary), upstream, timeline
+
+
+def _moved(result, frames: int) -> dict[str, np.ndarray]:
+    """Per side ("right" = dom, "left" = ndom), the frames a guard moved that wrist by > MOVED."""
+    out = {"right": np.zeros(frames, bool), "left": np.zeros(frames, bool)}
+    for a in result.adjustments:
+        side = "right" if a.side == "dom" else "left"
+        out[side][a.first : a.last + 1] |= a.moved > MOVED
+    return out
 
 
 def _wrists_in_spine2(motion, frames):
@@ -69,19 +97,56 @@ def test_every_case_places_rows_within_one_frame(ref, dictionary):
 
 @pytest.mark.parametrize("name", HAND_CASES)
 def test_wrist_paths_match_upstream_inside_glosses(ref, dictionary, name):
-    plan, motion, upstream, timeline = _case(ref, dictionary, name)
+    plan, result, upstream, timeline = _case_result(ref, dictionary, name)
+    motion = result.motion
     first = int(timeline["action_frame_range"][0])
-    errors = []
+    moved = _moved(result, motion.frames)
+    needed = np.zeros(motion.frames, bool)
+    for adj in result.adjustments:
+        needed[adj.needed] = True
+    errors, met, eased = [], set(), set()
     for ours, row in zip(plan.rows, timeline["rows"], strict=True):
         a, b = int(row["start_frame"]), int(row["end_frame"])
         u = np.linspace(0, 1, b - a + 1)  # the same phase of the row in both
         o0, o1 = row_frames(ours, motion.fps)
-        mine = _wrists_in_spine2(motion, o0 + u * (o1 - o0))
+        at = o0 + u * (o1 - o0)
+        mine = _wrists_in_spine2(motion, at)
         theirs = _wrists_in_spine2(upstream, np.arange(a, b + 1) - first)
         for side in mine:
-            errors.append(np.sum((mine[side] - theirs[side]) ** 2, axis=1))
+            guarded = moved[side][np.round(at).astype(int)]
+            errors.append(np.sum((mine[side] - theirs[side]) ** 2, axis=1)[~guarded])
+            if guarded.any():
+                (met if needed[o0 : o1 + 1].any() else eased).add(ours.row)
+    assert (met, eased) == GUARDED[name], (
+        f"{name}: the hand-contact guard moves the wrists in rows {sorted(met)} (the hands meet there) "
+        f"and {sorted(eased)} (eased in or out next to a transition where they meet)")
     rms = float(np.sqrt(np.mean(np.concatenate(errors))))
-    assert rms < 0.005, f"{name}: wrist RMS {rms * 100:.2f} cm"
+    assert rms < 0.005, f"{name}: wrist RMS {rms * 100:.2f} cm (frames not moved by a guard)"
+
+
+@pytest.mark.parametrize("name", HAND_CASES)
+def test_where_the_guard_moves_a_wrist_upstream_passes_one_hand_through_the_other(ref, dictionary, name):
+    """The reason for every guarded frame: in the rows the guard moves, upstream's own hands overlap
+    (capsules, converter/realize/body.py) and ours do not; each moved run names the frames where our
+    hands met before it moved them."""
+    plan, result, upstream, timeline = _case_result(ref, dictionary, name)
+    first = int(timeline["action_frame_range"][0])
+    rig = Rig(upstream.skeleton)
+
+    def hands_overlap(motion):
+        pose = Pose(motion.skeleton, motion.rotations, motion.root_translation)
+        return overlap(rig.body.hand(pose, "dom"), rig.body.hand(pose, "ndom"))
+
+    theirs, ours = hands_overlap(upstream), hands_overlap(result.motion)
+    rows = dict(zip([r.row for r in plan.rows], timeline["rows"], strict=True))
+    for row in GUARDED[name][0]:
+        a, b = int(rows[row]["start_frame"]) - first, int(rows[row]["end_frame"]) - first
+        assert theirs[a : b + 1].max() > 0.003, (name, row, "upstream's hands do not overlap here")
+    assert ours.max() < 0.003, (name, "our hands overlap", int(np.argmax(ours)))
+    for adj in result.adjustments:
+        if adj.shift > MOVED:
+            assert adj.reason == "hand-hand" and len(adj.needed), adj.to_dict()
+            assert np.all((adj.needed >= adj.first) & (adj.needed <= adj.last)), adj.to_dict()
 
 
 def test_hand_rotation_deltas_match_upstream(ref, dictionary):
@@ -106,19 +171,25 @@ def test_hand_rotation_deltas_match_upstream(ref, dictionary):
             assert err < 0.1, (ours.row, side, err)  # rad (a frame of phase difference included)
 
 
-def _plan_text(dictionary, text):
-    result = check(text.encode(), dictionary, PlanOptions(mode="relative"))
-    assert result.ok, [str(e) for e in result.errors]
-    return realize(result.plan, dictionary).motion
+def _plan_text(dictionary, text, result=False):
+    """The motion of the rows (the lead-out to the rest pose after them cut off); with `result`, the
+    realisation's result too."""
+    checked = check(text.encode(), dictionary, PlanOptions(mode="relative"))
+    assert checked.ok, [str(e) for e in checked.errors]
+    res = realize(checked.plan, dictionary)
+    sl = slice(res.spans[0][0], res.spans[-1][1] + 1)
+    m = res.motion
+    m = m.with_(rotations=m.rotations[sl], root_translation=m.root_translation[sl], face=m.face[sl])
+    return (m, res) if result else m
 
 
-def _one_row(dictionary, columns, values):
+def _one_row(dictionary, columns, values, result=False):
     head = "maingloss,duration,transition," + ",".join(columns)
-    return _plan_text(dictionary, f"{head}\nINDEX,0.8,0,{','.join(str(v) for v in values)}\n")
+    return _plan_text(dictionary, f"{head}\nINDEX,0.8,0,{','.join(str(v) for v in values)}\n", result)
 
 
-def _base(dictionary):
-    return _plan_text(dictionary, "maingloss,duration,transition\nINDEX,0.8,0\n")
+def _base(dictionary, result=False):
+    return _plan_text(dictionary, "maingloss,duration,transition\nINDEX,0.8,0\n", result)
 
 
 def test_directions_measured_upstream_torso_head_shoulder(dictionary):
@@ -168,12 +239,18 @@ def test_directions_measured_upstream_torso_head_shoulder(dictionary):
 
 
 def test_hand_translation_on_the_reference_rig_moves_the_wrist_along_spine2_y(dictionary):
+    """Frames where the hand-contact guard moved the right wrist in either motion (the INDEX clip's
+    hands meet at its start and end) are left out; they are fewer than a third of the row."""
     cols = [f"domhandreloc{c}" for c in ("x", "y", "z", "ax", "ay", "az", "sx", "sy", "sz")]
-    m = _one_row(dictionary, cols, [0, 10, 0, 0, 0, 0, 1, 1, 1])
-    base = _base(dictionary)
+    m, m_res = _one_row(dictionary, cols, [0, 10, 0, 0, 0, 0, 1, 1, 1], result=True)
+    base, base_res = _base(dictionary, result=True)
     frames = np.arange(base.frames)
+    guarded = _moved(m_res, m_res.motion.frames)["right"][frames] | \
+        _moved(base_res, base_res.motion.frames)["right"][frames]
+    assert guarded.mean() < 1 / 3, np.flatnonzero(guarded)
     shift = _wrists_in_spine2(m, frames)["right"] - _wrists_in_spine2(base, frames)["right"]
-    np.testing.assert_allclose(shift, np.broadcast_to([0, 0.1, 0], shift.shape), atol=2e-3)
+    kept = shift[~guarded]
+    np.testing.assert_allclose(kept, np.broadcast_to([0, 0.1, 0], kept.shape), atol=2e-3)
 
 
 def test_every_upstream_example_realises(shared_dir, dictionary):

@@ -6,7 +6,7 @@ from scipy.spatial.transform import Rotation
 from test_realize_support import ArmOverride, plan, row, synthetic_dictionary, two_rows
 
 from converter.gloss import GlossRef
-from converter.realize import RealizeOptions, realize, row_frames
+from converter.realize import LEAD_OUT, RealizeOptions, realize, row_frames
 from converter.realize.mirror import mirror_motion
 from converter.realize.rig import Rig
 from converter.realize.transitions import end_velocity
@@ -26,7 +26,7 @@ def test_rows_are_placed_on_the_output_frames_with_clip_ends_at_row_ends():
     assert (f0, f1) == (12, 60)
     assert _angle(m.rotations[f0], clip.rotations[0]).magnitude().max() < 1e-9
     assert _angle(m.rotations[f1], clip.rotations[-1]).magnitude().max() < 1e-9
-    assert m.frames == 151
+    assert m.frames == 151 + round(LEAD_OUT * 60)  # the plan's 2.5 s, then the return to the rest pose
     assert [a.row for a in m.annotations] == [1, 2]
     np.testing.assert_allclose(m.face[f0], clip.face[0])
 
@@ -116,7 +116,7 @@ def test_unknown_gloss_names_the_row():
 
 def test_fps_option_changes_the_frame_grid():
     m = realize(two_rows(), D, RealizeOptions(fps=30)).motion
-    assert m.fps == 30 and m.frames == 76
+    assert m.fps == 30 and m.frames == 76 + round(LEAD_OUT * 30)
 
 
 def test_mirror_swaps_sides_and_reflects():

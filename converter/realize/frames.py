@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..quat import cross, norm, quat_mul
+from ..ik import swing_q  # noqa: F401  (the realisation steps take it from here)
+from ..quat import quat_mul
 
 # Columns: where the MMS x (back), y (up), z (left) axes point in the world at rest.
 AXES_MATRIX = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
@@ -45,18 +46,3 @@ def power(rot: Rotation, fraction: float | np.ndarray) -> Rotation:
 def mms_frame_q(world_q: np.ndarray) -> np.ndarray:
     """`mms_frame` as xyzw arrays (the hot paths avoid building Rotation objects)."""
     return quat_mul(world_q, AXES_Q)
-
-
-def swing_q(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Minimal rotations (..., 4) carrying directions a onto b (..., 3) (cf. converter.ik.swing)."""
-    a = a / norm(a)
-    b = b / norm(b)
-    axis = cross(a, b)
-    s = norm(axis)
-    c = np.einsum("...i,...i->...", a, b)[..., None]
-    half = 0.5 * np.arctan2(s, c)
-    if np.any((s < 1e-12) & (c < 0)):  # antiparallel: the general routine picks an axis
-        from ..ik import swing
-
-        return swing(a, b).as_quat().reshape(a.shape[:-1] + (4,))
-    return np.concatenate([axis / np.maximum(s, 1e-300) * np.sin(half), np.cos(half)], axis=-1)

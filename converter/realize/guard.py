@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..quat import quat_inv, quat_mul
+
 # Largest rotation an inflection may add (radians). Beyond these a human joint chain breaks.
 MAX_DELTA = {"torsoreloc": 0.9, "headrot": 1.4, "domhandrot": 1.75, "ndomhandrot": 1.75}
 WRIST_BEND = 1.6  # rad: hand vs forearm, bending (flexion, deviation); the recording may go further
@@ -23,15 +25,19 @@ def clamp_rotation(rot: Rotation, limit: float) -> tuple[Rotation, bool]:
     return Rotation.from_rotvec(rv * (limit / angle)), True
 
 
+def swing_twist_q(q: np.ndarray, axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """xyzw rotations (..., 4) split as q = swing * twist, twist about the unit `axis` (local)."""
+    proj = np.sum(q[..., :3] * axis, axis=-1, keepdims=True) * axis
+    tw = np.concatenate([proj, q[..., 3:]], axis=-1)
+    n = np.linalg.norm(tw, axis=-1, keepdims=True)
+    tw = np.where(n > 1e-12, tw / np.maximum(n, 1e-300), [0.0, 0.0, 0.0, 1.0])
+    return quat_mul(q, quat_inv(tw)), tw
+
+
 def swing_twist(rot: Rotation, axis: np.ndarray) -> tuple[Rotation, Rotation]:
     """rot = swing * twist, twist about the unit `axis` (local), swing perpendicular to it."""
-    q = rot.as_quat()
-    proj = np.sum(q[:, :3] * axis, axis=1, keepdims=True) * axis
-    tw = np.concatenate([proj, q[:, 3:]], axis=1)
-    n = np.linalg.norm(tw, axis=1, keepdims=True)
-    tw = np.where(n > 1e-12, tw / np.maximum(n, 1e-300), [0.0, 0.0, 0.0, 1.0])
-    twist = Rotation.from_quat(tw)
-    return rot * twist.inv(), twist
+    sw, tw = swing_twist_q(rot.as_quat(), axis)
+    return Rotation.from_quat(sw), Rotation.from_quat(tw)
 
 
 def _cap(rot: Rotation, recorded: Rotation, limit: float) -> tuple[Rotation, np.ndarray]:

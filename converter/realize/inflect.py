@@ -13,10 +13,11 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..ik import solve_two_bone, swing
+from ..ik import swing
 from ..quat import quat_inv, quat_mul, quat_rotate
 from ..timeline.plan import INFLECTION_GROUPS
-from .frames import CM, mms_euler, mms_frame, mms_frame_q, power, swing_q, world_delta
+from .arm import reach
+from .frames import CM, mms_euler, mms_frame, mms_frame_q, power, world_delta
 from .guard import MAX_DELTA, WRIST_BEND, WRIST_TWIST, Capsule, clamp_rotation, clamp_wrist
 from .pose import Pose
 from .report import warning
@@ -112,16 +113,16 @@ def shoulder(pose: Pose, rig: Rig, side: str, values: tuple[float, ...], row: in
 
 def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,
               warnings: list[dict]) -> None:
-    """Wrist path p' = t + p0 + R S (p - p0) in the torso frame of each frame; two-bone IK for the arm
-    keeping the recorded elbow swivel; the hand keeps its recorded orientation relative to the torso."""
+    """Wrist path p' = t + p0 + R S (p - p0) in the torso frame of each frame; the arm reaches it
+    (arm.py: the recorded swivel where it has one, else a natural one, never behind the back); the
+    hand keeps its recorded orientation relative to the torso."""
     arm = rig.arm(side)
     group = side + "handreloc"
     top = rig.joint("upperChest")
     if not rig.arm_ready(side) or top is None:
         warnings.append(warning("unsupported", row, f"{group}: this rig lacks arm roles", group))
         return
-    up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
-    sk = rig.skeleton
+    hand = arm["Hand"]
     rec_frame, cur_frame = mms_frame_q(baseline.world_quat(top)), mms_frame_q(pose.world_quat(top))
     p = quat_rotate(quat_inv(rec_frame), baseline.position(hand) - baseline.position(top))
     p0 = p[0]
@@ -141,29 +142,16 @@ def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[flo
                 "body-guard", row, f"{group}: the hand path went {pushed * 100:.1f} cm into the body; "
                 "kept outside the torso", column=group, hint="move the hand further from the body"))
 
-    root = pose.position(up)
-    l1 = float(np.linalg.norm(sk.offsets[lo]))
-    l2 = float(np.linalg.norm(sk.offsets[hand]))
-    recorded_ratio = np.linalg.norm(pose.position(hand) - root, axis=1) / (l1 + l2)
-    soft = float(np.clip(recorded_ratio.max(), 0.97, 0.998))
-    sol = solve_two_bone(root, target, l1, l2, pose.position(lo), soft_start=soft, max_extension=0.999)
+    # the hand keeps its recorded orientation relative to the torso
+    hand_world = quat_mul(quat_mul(cur_frame, quat_inv(rec_frame)), baseline.world_quat(hand))
+    sol = reach(pose, rig, side, target, hand_world)
     if not sol.reached.all():
         miss = float(np.linalg.norm(sol.wrist - target, axis=1).max())
         if miss > 0.005:
             warnings.append(warning(
                 "reach", row, f"{group}: the hand path leaves the arm's reach by up to {miss * 100:.1f} cm; "
                 "the arm stops just short of full extension", column=group))
-    # the hand keeps its recorded orientation relative to the torso
-    hand_world = quat_mul(quat_mul(cur_frame, quat_inv(rec_frame)), baseline.world_quat(hand))
-    up_q, lo_q = pose.world_quat(up), pose.world_quat(lo)
-    upper_world = quat_mul(swing_q(quat_rotate(up_q, _tile(sk.offsets[lo], up_q)), sol.upper_dir), up_q)
-    lower_world = quat_mul(swing_q(quat_rotate(lo_q, _tile(sk.offsets[hand], lo_q)), sol.lower_dir), lo_q)
-    pose.set_world_chain_q([up, lo, hand], [upper_world, lower_world, hand_world])
     _check_wrist(pose, baseline, hand, row, group, warnings)
-
-
-def _tile(v: np.ndarray, like: np.ndarray) -> np.ndarray:
-    return np.broadcast_to(v, like.shape[:-1] + (3,))
 
 
 def hand_rotation(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[float, ...], row: int,

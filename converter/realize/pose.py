@@ -13,10 +13,12 @@ class Pose:
     """Frames (n) x joints of one row. Edits set local rotations; world rotations and positions are
     computed on demand, per joint from its ancestors, and remembered until the next edit."""
 
-    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> None:
+    def __init__(self, skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray,
+                 copy: bool = True) -> None:
+        """`copy=False` reads the arrays as they are (for measuring only: the pose must not be edited)."""
         self.skeleton = skeleton
-        self.rotations = np.array(rotations, dtype=float)
-        self.root = np.array(root, dtype=float)
+        self.rotations = np.array(rotations, dtype=float, copy=copy or None)
+        self.root = np.array(root, dtype=float, copy=copy or None)
         self._q: dict[int, np.ndarray] = {}
         self._p: dict[int, np.ndarray] = {}
 
@@ -64,6 +66,11 @@ class Pose:
 
     def set_local(self, j: int, local: Rotation) -> None:
         self.rotations[:, j] = local.as_quat()
+        self._edited(j)
+
+    def set_local_q(self, j: int, local: np.ndarray) -> None:
+        """`set_local` with xyzw arrays (n, 4) or (4,)."""
+        self.rotations[:, j] = local
         self._edited(j)
 
     def set_world_chain(self, chain: list[int], new_world: list[Rotation]) -> None:

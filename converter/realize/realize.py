@@ -13,20 +13,26 @@ from ..face import ARKIT_BLENDSHAPES
 from ..gloss import GlossRef
 from ..motion import Annotation, Motion
 from ..timeline.plan import Plan, PlannedRow
+from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
+from .limits import keep_wrists, limit_elbows
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
 from .resample import clip_times, sample_many
+from .rest import rest_pose
 from .rig import Rig
 from .transitions import blend_windows, fill_gaps
 
 MIN_BLEND = 0.05  # s: the shortest transition; rows that meet are blended over their first frames
+LEAD_IN_MIN = 0.2  # s: with less time before the first row, it starts in its own first pose
+LEAD_OUT = 0.5  # s: the return to the rest pose after the last row (the motion ends this much later)
 
 
 @dataclass(frozen=True)
 class RealizeOptions:
     fps: float = 60.0
     mirror: bool = False  # left-handed signer: the sides swap
+    lead_out: float = LEAD_OUT  # s after the last row to return to the rest pose (0: hold the last pose)
 
 
 @dataclass(frozen=True)
@@ -56,6 +62,7 @@ class RealizeResult:
     inflected_paths: tuple[HandPath, ...] = ()  # rows whose wrists an inflection moved
     mirrored: bool = False
     spans: tuple[tuple[int, int], ...] = ()  # output frames (first, last) of each annotation
+    adjustments: tuple[Adjustment, ...] = ()  # frames the hand-contact guard moved (contact.py)
 
     @cached_property
     def hand_paths(self) -> list[HandPath]:
@@ -183,6 +190,36 @@ def _gap_bounds(spans: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
     return ends, starts + borrow
 
 
+def _rest_ends(spans, dictionary, rig, fps, rot, root, face) -> np.ndarray:
+    """Lead-in and lead-out: the rest pose at the first frame (when the first row leaves LEAD_IN_MIN
+    before it) and at the last (when the timeline runs on after the last row), as one-frame rows
+    the transitions join like any other; otherwise the first and last rows' poses are held.
+    Returns the spans with these rest rows."""
+    first, last, end = int(spans[0, 0]), int(spans[-1, 1]), len(rot) - 1
+    rest_rot, rest_root, rest_face = rest_pose(dictionary, rig, rot[first], root[first])
+    joined = [spans]
+    for values in (rot, root, face):  # held first and last poses (rest frames replace them below)
+        values[:first] = values[first]
+        values[last + 1 :] = values[last]
+    if first >= LEAD_IN_MIN * fps:
+        rot[0], root[0], face[0] = rest_rot, rest_root, rest_face
+        joined.insert(0, np.array([[0, 0]]))
+    if end > last + 1:
+        rot[end], root[end], face[end] = rest_rot, rest_root, rest_face
+        joined.append(np.array([[end, end]]))
+    return np.concatenate(joined)
+
+
+def _made_up(total: int, after: np.ndarray, before: np.ndarray) -> np.ndarray:
+    """(total,) bool: the frames strictly between after[g] and before[g] for every g (the frames the
+    transitions wrote)."""
+    mark = np.zeros(total + 1, dtype=np.int64)
+    ok = before - after > 1
+    np.add.at(mark, after[ok] + 1, 1)
+    np.add.at(mark, before[ok], -1)
+    return np.cumsum(mark[:-1]) > 0
+
+
 def _record_paths(row, first, fps, baseline, rig, done, paths) -> None:
     times = (first + np.arange(baseline.frames)) / fps
     for side in ("dom", "ndom"):
@@ -221,6 +258,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     rows = sorted(plan.rows, key=lambda r: (r.start, r.part or 0))
     spans = _spans(rows, fps)
     total = int(max(spans[-1, 1] + 1, math.floor(plan.duration * fps + 1e-6) + 1))
+    total += round(max(options.lead_out, 0.0) * fps)
     J = skeleton.joint_count
     rot = np.empty((total, J, 4))
     root = np.empty((total, 3))
@@ -228,14 +266,15 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     _sample_rows(rows, spans, dictionary, fps, rot, root, face)
     for k in range(len(rows)):
         _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths)
-    first, last = spans[0, 0], spans[-1, 1]
-    for values in (rot, root, face):  # before the first row its first pose, after the last its last
-        values[:first] = values[first]
-        values[last + 1 :] = values[last]
-    ends, starts = _gap_bounds(spans, fps)
-    lead, trail = blend_windows(rot, ends, starts, spans[:-1, 0], spans[1:, 1], fps)
-    fill_gaps(rot, root, face, ends, starts, spans[:-1, 1] > spans[:-1, 0], starts < spans[1:, 1], fps,
+    joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face)
+    ends, starts = _gap_bounds(joined, fps)
+    lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
+    fill_gaps(rot, root, face, ends, starts, joined[:-1, 1] > joined[:-1, 0], starts < joined[1:, 1], fps,
               lead, trail)
+    made = _made_up(len(rot), ends - lead, starts + trail)
+    limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
+    keep_wrists(rot, rig, np.flatnonzero(made))
+    adjustments = keep_hands_apart(rot, root, rig, fps)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
@@ -245,4 +284,4 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
         paths = [HandPath(p.row, p.side, p.times, mirror_points(p.before), mirror_points(p.after))
                  for p in paths]
     spans_t = tuple((int(a), int(b)) for a, b in spans)
-    return RealizeResult(motion, warnings, tuple(paths), options.mirror, spans_t)
+    return RealizeResult(motion, warnings, tuple(paths), options.mirror, spans_t, tuple(adjustments))

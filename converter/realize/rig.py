@@ -84,6 +84,13 @@ class Rig:
         return out
 
     @cached_property
+    def body(self):
+        """The body's solids and planes on this rig (converter.realize.body.Body), built once."""
+        from .body import Body
+
+        return Body(self)
+
+    @cached_property
     def body_radius(self) -> float:
         """Radius of the torso capsule of the body guard, from the shoulder width."""
         _, pos = self.skeleton.rest_world()

@@ -1,0 +1,313 @@
+"""Capsules and their contacts, batched over frames (pure geometry, numpy; no skeleton, no MMS).
+
+A capsule is a segment with a radius: every point within `radius` of the segment a-b. Capsule sets
+are arrays: `a`, `b` (..., n, 3) and `radius` (n,); the leading axes are frames.
+
+API
+---
+`closest_points(p0, p1, q0, q1) -> (s, t, cp, cq)`
+    Closest points between segments p0-p1 and q0-q1 (broadcast over leading axes): parameters s, t in
+    [0, 1] and the points cp = p0 + s (p1 - p0), cq = q0 + t (q1 - q0). Degenerate segments (points)
+    are handled.
+`Capsules(a, b, radius)`: a capsule set; `.select(frames)`, `.shifted(offset)`.
+`contacts(A, B) -> Contact`
+    The pairs (A_i, B_j) that may touch, per frame (only pairs whose bounding spheres meet): `depth`
+    = how far they overlap (radius sum minus the distance of the
+    segments; > 0 is penetration, <= 0 a gap), `normal` the unit direction in which A_i must move to
+    leave B_j the shortest way (from B's closest point to A's). `Contact.deepest()` -> (depth (T,),
+    normal (T, 3)) of each frame's deepest pair (-inf where nothing is near).
+`separation(A, B) -> (T, 3)`
+    A translation per frame that moves the whole set A out of B the short way (zero where they do
+    not overlap). Move A by half of it and B by minus half to part both.
+`bounding_spheres(C) -> (centre (T, 3), radius (T,))`: a sphere holding every capsule of a set.
+`near(A, B, margin=0) -> (T,) bool`: frames where some capsule of B comes within `margin` of A's
+    bounding sphere: the cheap test before the pairwise one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+_EPS = 1e-12
+
+
+def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.einsum("...i,...i->...", u, v)
+
+
+def closest_points(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Closest points of segments p0-p1 and q0-q1, batched (see the module docstring)."""
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a, e, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
+    c, b = _dot(d1, r), _dot(d1, d2)
+    a_ok, e_ok = a > _EPS, e > _EPS
+    denom = a * e - b * b
+    safe_a, safe_e = np.where(a_ok, a, 1.0), np.where(e_ok, e, 1.0)
+    # s on the infinite lines (parallel lines: any s; take 0), clamped, then t for that s
+    crossing = denom > _EPS * np.maximum(a * e, _EPS)
+    s = np.where(crossing, (b * f - c * e) / np.where(denom > 0, denom, 1.0), 0.0)
+    s = np.clip(s, 0.0, 1.0)
+    t = (b * s + f) / safe_e
+    # t outside [0, 1]: clamp it and recompute s for the clamped t
+    t_lo, t_hi = t < 0.0, t > 1.0
+    s = np.where(t_lo, np.clip(-c / safe_a, 0.0, 1.0), s)
+    s = np.where(t_hi, np.clip((b - c) / safe_a, 0.0, 1.0), s)
+    t = np.clip(t, 0.0, 1.0)
+    # degenerate segments: a point against a segment, or two points
+    s = np.where(a_ok, s, 0.0)
+    t = np.where(a_ok, t, np.clip(f / safe_e, 0.0, 1.0))
+    t = np.where(e_ok, t, 0.0)
+    s = np.where(a_ok & ~e_ok, np.clip(-c / safe_a, 0.0, 1.0), s)
+    cp = p0 + s[..., None] * d1
+    cq = q0 + t[..., None] * d2
+    return s, t, cp, cq
+
+
+@dataclass(frozen=True)
+class Capsules:
+    """A set of n capsules per frame: segments a-b (T, n, 3) with radii (n,). `groups` (n,), optional,
+    puts neighbouring capsules together (e.g. one finger's three): groups whose bounding spheres
+    stay apart are not looked into, which saves most of the pairs of two hands side by side."""
+
+    a: np.ndarray
+    b: np.ndarray
+    radius: np.ndarray
+    groups: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.a.shape != self.b.shape or self.a.shape[-1] != 3:
+            raise ValueError("capsule ends must be arrays (..., n, 3) of the same shape")
+        if np.shape(self.radius) != self.a.shape[-2:-1]:
+            raise ValueError("one radius per capsule")
+
+    @property
+    def count(self) -> int:
+        return int(self.a.shape[-2])
+
+    def select(self, frames: np.ndarray) -> Capsules:
+        return Capsules(self.a[frames], self.b[frames], self.radius, self.groups)
+
+    def shifted(self, offset: np.ndarray) -> Capsules:
+        """Every capsule of frame k moved by offset[k] (T, 3)."""
+        o = np.asarray(offset, float)[..., None, :]
+        return Capsules(self.a + o, self.b + o, self.radius, self.groups)
+
+    def spheres(self) -> tuple[np.ndarray, np.ndarray]:
+        """A sphere around each capsule: centre (T, n, 3), radius (T, n)."""
+        return 0.5 * (self.a + self.b), 0.5 * np.linalg.norm(self.b - self.a, axis=-1) + self.radius
+
+    def group_spheres(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Group ids (g,), and a sphere around each group: centre (T, g, 3), radius (T, g). The
+        capsules of a group must be contiguous (sorted by group)."""
+        starts = np.flatnonzero(np.r_[True, self.groups[1:] != self.groups[:-1]])
+        ids = self.groups[starts]
+        if len(np.unique(ids)) != len(ids):
+            raise ValueError("the capsules of a group must be contiguous")
+        counts = np.diff(np.r_[starts, len(self.groups)])
+        centre, radius = self.spheres()
+        gc = np.add.reduceat(centre, starts, axis=-2) / counts[:, None]
+        dist = np.linalg.norm(centre - np.repeat(gc, counts, axis=-2), axis=-1) + radius
+        return ids, gc, np.maximum.reduceat(dist, starts, axis=-1)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """The capsule pairs (A_i, B_j) of each frame that come near at all, flattened: frame index
+    `frame`, capsule indices `i`, `j`, `depth` (> 0 penetrating) and the unit `normal` moving A_i out
+    of B_j (from B's closest point to A's). Pairs too far apart to touch are left out."""
+
+    frames: int
+    frame: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    depth: np.ndarray
+    normal: np.ndarray
+
+    def moved(self, A: Capsules, B: Capsules, shift: np.ndarray, frames: np.ndarray | None = None
+              ) -> Contact:
+        """The same pairs measured again with A's frames moved by shift (T, 3), only in `frames`
+        (default all; pairs that were left out stay out: ask `contacts` with a margin as large as
+        the move)."""
+        frame, i, j, old = self.frame, self.i, self.j, self.normal
+        if frames is not None:
+            keep = np.zeros(self.frames, bool)
+            keep[frames] = True
+            sel = keep[frame]
+            frame, i, j, old = frame[sel], i[sel], j[sel], old[sel]
+        o = np.asarray(shift, float)[frame]
+        pa, pb = A.a[frame, i] + o, A.b[frame, i] + o
+        _, _, cp, cq = closest_points(pa, pb, B.a[frame, j], B.b[frame, j])
+        gap = cp - cq
+        dist = np.linalg.norm(gap, axis=-1)
+        depth = A.radius[i] + B.radius[j] - dist
+        normal = gap / np.maximum(dist, 1e-12)[:, None]
+        normal = np.where((dist > 1e-9)[:, None], normal, old)
+        return Contact(self.frames, frame, i, j, depth, normal)
+
+    def per_frame_max(self, values: np.ndarray) -> np.ndarray:
+        """The largest of `values` (one per pair) in each frame (-inf where no pair)."""
+        out = np.full(self.frames, -np.inf)
+        np.maximum.at(out, self.frame, values)
+        return out
+
+    def deepest(self) -> tuple[np.ndarray, np.ndarray]:
+        """Depth (T,) and normal (T, 3) of each frame's deepest pair (-inf and 0 where none)."""
+        depth = self.per_frame_max(self.depth)
+        normal = np.zeros((self.frames, 3))
+        if len(self.depth):
+            order = np.lexsort((self.depth, self.frame))  # per frame, deepest last
+            last = order[np.r_[self.frame[order][1:] != self.frame[order][:-1], True]]
+            normal[self.frame[last]] = self.normal[last]
+        return depth, normal
+
+
+def contacts(A: Capsules, B: Capsules, margin: float | np.ndarray = 0.0) -> Contact:
+    """The pairs of A's and B's capsules per frame that may touch (module docstring): a pair is
+    measured only where the spheres around its two capsules meet, so two hands side by side cost a
+    few pairs, not all n x m. `margin` (scalar or (T,)) keeps pairs that far apart too (those a move
+    of up to `margin` could bring into contact: `Contact.moved` measures them again). Where two
+    segments cross exactly, the normal points from B's centre to A's."""
+    T = A.a.shape[0]
+    m = np.broadcast_to(np.asarray(margin, float), (T,))
+    # each capsule in a sphere (its midpoint; half its length plus its radius): only pairs whose
+    # spheres meet are measured; with groups on both sides, only inside groups whose spheres meet
+    ma, ra = A.spheres()
+    mb, rb = B.spheres()
+    if A.groups is not None and B.groups is not None:
+        ga, ca, sa = A.group_spheres()
+        gb, cb, sb = B.group_spheres()
+        d = ca[:, :, None, :] - cb[:, None, :, :]
+        meet = np.einsum("tgkx,tgkx->tgk", d, d) < (sa[:, :, None] + sb[:, None, :] + m[:, None, None]) ** 2
+        ia, ib = np.searchsorted(ga, A.groups), np.searchsorted(gb, B.groups)
+        frame, i, j = np.nonzero(meet[:, ia][:, :, ib])
+        d = ma[frame, i] - mb[frame, j]
+        keep = np.einsum("pk,pk->p", d, d) < (ra[frame, i] + rb[frame, j] + m[frame]) ** 2
+        frame, i, j = frame[keep], i[keep], j[keep]
+    elif A.groups is not None:  # a grouped set against a few plain capsules (a hand and the body)
+        ga, ca, sa = A.group_spheres()
+        c = np.broadcast_to(ca[:, :, None, :], ca.shape[:2] + (B.count, 3))
+        _, _, _, q = closest_points(c, c, B.a[:, None], B.b[:, None])
+        meet = np.linalg.norm(q - c, axis=-1) < sa[:, :, None] + B.radius + m[:, None, None]
+        frame, i, j = np.nonzero(meet[:, np.searchsorted(ga, A.groups)])
+    else:
+        d = ma[:, :, None, :] - mb[:, None, :, :]
+        reach = ra[:, :, None] + rb[:, None, :] + m[:, None, None]
+        frame, i, j = np.nonzero(np.einsum("tnmk,tnmk->tnm", d, d) < reach * reach)
+    return _measure(A, B, T, frame, i, j, ma.mean(axis=1) - mb.mean(axis=1))
+
+
+def _measure(A: Capsules, B: Capsules, T: int, frame, i, j, apart: np.ndarray) -> Contact:
+    _, _, cp, cq = closest_points(A.a[frame, i], A.b[frame, i], B.a[frame, j], B.b[frame, j])
+    gap = cp - cq
+    dist = np.linalg.norm(gap, axis=-1)
+    depth = A.radius[i] + B.radius[j] - dist
+    fb = apart[frame]
+    fb = np.where(np.linalg.norm(fb, axis=-1, keepdims=True) > 1e-9, fb, [0.0, 1.0, 0.0])
+    normal = np.where((dist > 1e-9)[:, None], gap, fb)
+    normal = normal / np.maximum(np.linalg.norm(normal, axis=-1, keepdims=True), 1e-12)
+    return Contact(T, frame, i, j, depth, normal)
+
+
+def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float = 1e-4,
+               within: np.ndarray | None = None) -> np.ndarray:
+    """A translation (T, 3) per frame moving the set A out of the set B: along the deepest pair's own
+    way out, or, where that does not clear within twice the depth (sets folded into each other),
+    straight away from B's centre if that is shorter. The distance along a direction comes from
+    Newton steps on the overlapping pairs (`_clearing_distance`), until nothing overlaps by more
+    than `tolerance`. `within` (T, 3) unit normals, optional: both directions are taken in the plane
+    across that normal (e.g. two hands parted sideways or up and down, not into the body)."""
+    T = A.a.shape[0]
+    depth, normal = contacts(A, B).deepest()
+    out = np.zeros((T, 3))
+    live = np.flatnonzero(depth > tolerance)
+    if not len(live):
+        return out
+    # held poses repeat the same frame: solve each distinct one once (to 0.1 mm)
+    key = np.round(np.concatenate([A.a[live], A.b[live], B.a[live], B.b[live]], axis=1).reshape(len(live), -1)
+                   * 1e4)
+    _, first, back = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    back = back.ravel()
+    live, repeat = live[first], live
+    a, b = A.select(live), B.select(live)
+    ca, _ = bounding_spheres(a)
+    cb, _ = bounding_spheres(b)
+    away, first_way = ca - cb, normal[live]
+    if within is not None:
+        n = np.asarray(within, float)[live]
+        away = away - np.sum(away * n, -1, keepdims=True) * n
+        first_way = first_way - np.sum(first_way * n, -1, keepdims=True) * n
+        first_way = np.where(np.linalg.norm(first_way, axis=-1, keepdims=True) > 0.2, first_way, away)
+    away = np.where(np.linalg.norm(away, axis=-1, keepdims=True) > 1e-9, away, first_way)
+    away /= np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-12)
+    first_way = first_way / np.maximum(np.linalg.norm(first_way, axis=-1, keepdims=True), 1e-12)
+    # one enumeration of the pairs a move of up to a few depths can bring into contact
+    pairs = contacts(a, b, margin=3.0 * depth[live] + 0.01)
+    t = _clearing_distance(pairs, a, b, first_way, min(iterations, 3), tolerance)
+    way = first_way * np.where(np.isfinite(t), t, 0.0)[:, None]
+    # where the deepest pair's way did not clear quickly (hands folded into each other), try
+    # straight away from the other set and keep the shorter
+    hard = np.flatnonzero(~np.isfinite(t) | (t > 2.0 * depth[live] + 1e-3))
+    if len(hard):
+        t2 = _clearing_distance(pairs, a, b, away, iterations, tolerance, hard)
+        better = t2[hard] < t[hard]
+        way[hard[better]] = away[hard[better]] * t2[hard[better], None]
+    out[repeat] = way[back]
+    return out
+
+
+def _clearing_distance(pairs: Contact, a: Capsules, b: Capsules, u: np.ndarray, iterations: int,
+                       tolerance: float, todo: np.ndarray | None = None) -> np.ndarray:
+    """How far (n,) to move each frame's set a along u (n, 3) until it clears b (inf where it does
+    not get there in `iterations` steps), measured on the enumerated `pairs`. Each step is Newton's
+    on every overlapping pair, the deepest need winning: a pair's distance is convex in t, so a step
+    clears it (overshooting by the curvature only); pairs it newly brings into contact take the next
+    step. Only the frames still overlapping count (`todo`: the frames to solve, default all)."""
+    n = len(u)
+    t, lo = np.zeros(n), np.zeros(n)
+    todo = np.arange(n) if todo is None else np.asarray(todo)
+    asked = todo
+    for _ in range(iterations):
+        c = pairs.moved(a, b, u * t[:, None], todo)
+        opens = np.maximum(np.sum(c.normal * u[c.frame], axis=-1), 0.05)
+        need = np.maximum(c.per_frame_max(np.where(c.depth > tolerance, c.depth / opens, 0.0)), 0.0)
+        going = np.zeros(n, bool)
+        going[todo] = need[todo] > 0
+        lo[going] = t[going]
+        t[going] += need[going]
+        todo = np.flatnonzero(going)
+        if not len(todo):
+            break
+    t[todo] = np.inf
+    # a step along a direction that opens a pair slowly overshoots: halve the bracket between the
+    # last overlapping and the first clear t three times (contact, not a gap)
+    ok = asked[np.isfinite(t[asked]) & (t[asked] > lo[asked] + 1e-4)]
+    for _ in range(3):
+        if not len(ok):
+            break
+        mid = 0.5 * (lo + t)
+        c = pairs.moved(a, b, u * mid[:, None], ok)
+        clear = c.per_frame_max(c.depth)[ok] <= tolerance
+        t[ok] = np.where(clear, mid[ok], t[ok])
+        lo[ok] = np.where(clear, lo[ok], mid[ok])
+    return t
+
+
+def bounding_spheres(C: Capsules) -> tuple[np.ndarray, np.ndarray]:
+    """Centre (T, 3) and radius (T,) of a sphere around every capsule of each frame."""
+    ends = np.concatenate([C.a, C.b], axis=-2)
+    r = np.concatenate([C.radius, C.radius])
+    centre = ends.mean(axis=-2)
+    radius = (np.linalg.norm(ends - centre[..., None, :], axis=-1) + r).max(axis=-1)
+    return centre, radius
+
+
+def near(A: Capsules, B: Capsules, margin: float = 0.0) -> np.ndarray:
+    """(T,) bool: some capsule of B within `margin` of A's bounding sphere."""
+    centre, radius = bounding_spheres(A)
+    c = np.broadcast_to(centre[..., None, :], B.a.shape)
+    _, _, _, cq = closest_points(c, c, B.a, B.b)
+    gap = np.linalg.norm(cq - c, axis=-1) - B.radius - radius[..., None]
+    return np.any(gap < margin, axis=-1)

@@ -1,0 +1,184 @@
+"""Hands that touch but never pass through each other, the torso, the neck or the head.
+
+`keep_hands_apart(rot, root, rig) -> list[Adjustment]` runs on a whole timeline (local rotations
+(T, J, 4), root (T, 3)), in place, after the transitions are filled:
+1. Each hand is a set of capsules (palm and finger segments, body.py); the body is the torso, neck and
+   head capsules. Per frame the overlap is measured (only where the solids are near at all), and the
+   shortest way out found (converter.collision.separation): the two hands part by half of it each,
+   sideways or up and down (in the torso's frontal plane, so that parting never pushes a hand into
+   the body), a hand inside the body moves out by all of it. Contact is allowed (depth 0), penetration is not.
+2. The pushes are spread over time so that the hands ease apart and back (never pop): per hand the
+   push's size is the upper envelope of bumps of half-width SPREAD seconds around every frame that
+   needs one (at least what each frame needs), its direction the bump-weighted mean of the pushes.
+3. Each moved hand is reached by the arm solver (arm.py): the wrist to its pushed position, the hand
+   keeping its world orientation, the elbow its swivel; fingers unchanged, so the capsules move as
+   the wrist does. What the first pass leaves (e.g. a pushed hand meeting the other) a second and
+   third pass take.
+Recorded clips are treated like everything else: the hands are the avatar's, and what overlaps on
+them overlaps whatever the recording's own hands did. The frames it moved are reported as
+`Adjustment`s (side, reason, first and last frame, the largest shift).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..collision import Capsules, near, separation
+from .arm import reach
+from .pose import Pose
+from .rig import SIDES, Rig
+
+SPREAD = 0.2  # s: pushes ease in and out over this long around the frames that need them
+TOLERANCE = 0.001  # m: overlaps this small are contact
+PASSES = 5
+
+
+@dataclass(frozen=True)
+class Adjustment:
+    """A run of frames first..last in which a guard moved one hand's wrist (by up to `shift` m;
+    `moved` (last - first + 1,) per frame), because in the frames `needed` (timeline indices) the
+    hand overlapped the other hand ("hand-hand") or the body ("hand-body")."""
+
+    side: str  # "dom" or "ndom" (before any mirroring)
+    reason: str
+    first: int
+    last: int
+    shift: float
+    moved: np.ndarray = field(repr=False, compare=False, default_factory=lambda: np.zeros(0))
+    needed: np.ndarray = field(repr=False, compare=False, default_factory=lambda: np.zeros(0, int))
+
+    def to_dict(self) -> dict:
+        return {"side": self.side, "reason": self.reason, "first": self.first, "last": self.last,
+                "shift": round(self.shift, 5), "needed": len(self.needed)}
+
+
+def _bump(width: int) -> np.ndarray:
+    """1 at 0 falling to 0 at +-width (minimum-jerk shaped), length 2 width + 1."""
+    u = np.abs(np.arange(-width, width + 1)) / (width + 1)
+    return 1 - u**3 * (10 - 15 * u + 6 * u * u)
+
+
+def spread(push: np.ndarray, width: int) -> np.ndarray:
+    """Pushes (T, 3) eased over time (module docstring, step 2): the size is the envelope
+    max_k |push(k)| bump(t - k) >= |push(t)|, the direction the bump-weighted sum of the pushes
+    (where that turns away from a frame's own push, the next pass adds what is missing)."""
+    T = len(push)
+    if width < 1 or not np.any(push):
+        return push.copy()
+    size = np.linalg.norm(push, axis=-1)
+    bump = _bump(width)
+    pad_s = np.pad(size, width)
+    pad_v = np.pad(push, ((width, width), (0, 0)))
+    env = np.zeros(T)
+    direction = np.zeros((T, 3))
+    for k, b in enumerate(bump):  # 2 width + 1 shifted copies, each over every frame
+        env = np.maximum(env, pad_s[k : k + T] * b)
+        direction += pad_v[k : k + T] * b
+    length = np.linalg.norm(direction, axis=-1, keepdims=True)
+    unit = direction / np.maximum(length, 1e-12)
+    return np.where(length > 1e-9, unit * env[:, None], push)
+
+
+def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> np.ndarray:
+    """The frames (a subset of `frames`) where a hand may touch the other or the body at all: a
+    sphere around each hand (from the wrist alone) against the other's and the solids' capsules."""
+    body = rig.body
+    every = len(frames) == len(rot)  # all frames: read the timeline itself, no copy
+    pose = Pose(rig.skeleton, rot if every else rot[frames], root if every else root[frames], copy=False)
+    ball = {s: body.hand_sphere(pose, s) for s in SIDES}
+    (cd, rd), (cn, rn) = ball["dom"], ball["ndom"]
+    hit = np.linalg.norm(cd - cn, axis=-1) < rd + rn
+    solids = body.solids(pose)
+    if solids is not None:
+        for s in SIDES:
+            centre, radius = ball[s]
+            hit |= near(Capsules(centre[:, None], centre[:, None], np.array([radius])), solids)
+    return frames[hit]
+
+
+def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
+            ) -> dict[tuple[str, str], np.ndarray]:
+    """Per (side, reason), the push (len(frames), 3) each hand needs in the given frames."""
+    body = rig.body
+    pose = Pose(rig.skeleton, rot[frames], root[frames], copy=False)
+    hands = {s: body.hand(pose, s) for s in SIDES}
+    solids = body.solids(pose)
+    out: dict[tuple[str, str], np.ndarray] = {}
+    axes = body.axes(pose)
+    forward = None if axes is None else -axes[2]  # the hands part sideways or up and down, not into the body
+    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward)
+    out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
+    if solids is not None:
+        for side in SIDES:
+            out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE)
+    return out
+
+
+def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) -> list[Adjustment]:
+    """See the module docstring. Edits `rot` in place; returns what it moved."""
+    if not all(rig.arm_ready(s) for s in SIDES):
+        return []
+    T = len(rot)
+    width = max(1, round(SPREAD * fps))
+    sk = rig.skeleton
+    touched = np.zeros(T, bool)
+    reasons: dict[tuple[str, str], np.ndarray] = {}
+    hands = {s: rig.arm(s)["Hand"] for s in SIDES}
+    before: dict[str, np.ndarray] = {}
+    frames = _candidates(rot, root, rig, np.arange(T))
+    for _ in range(PASSES):
+        if not len(frames):
+            break
+        pushes = _pushes(rot, root, rig, frames)
+        moved = False
+        for side in SIDES:
+            need = sum((v for (s, _), v in pushes.items() if s == side), np.zeros((len(frames), 3)))
+            if not np.any(np.linalg.norm(need, axis=-1) > TOLERANCE):
+                continue
+            full = np.zeros((T, 3))
+            full[frames] = need
+            for (s, reason), v in pushes.items():
+                if s == side and np.any(v):
+                    hit = np.zeros(T, bool)
+                    hit[frames] = np.linalg.norm(v, axis=-1) > TOLERANCE
+                    reasons[(side, reason)] = reasons.get((side, reason), np.zeros(T, bool)) | hit
+            eased = spread(full, width)
+            live = np.flatnonzero(np.linalg.norm(eased, axis=-1) > 1e-6)
+            sub = Pose(sk, rot[live], root[live])
+            if side not in before:
+                before[side] = np.full((T, 3), np.nan)
+            first_time = np.isnan(before[side][live, 0])
+            before[side][live[first_time]] = sub.position(hands[side])[first_time]
+            runs = np.cumsum(np.r_[True, np.diff(live) != 1])
+            reach(sub, rig, side, sub.position(hands[side]) + eased[live], segments=runs)
+            rot[live] = sub.rotations
+            touched[live] = True
+            moved = True
+        if not moved:
+            break
+        # the next pass looks again at what was moved (a pushed hand may meet the other)
+        frames = _candidates(rot, root, rig, np.flatnonzero(touched))
+    return _report(rot, root, rig, before, reasons)
+
+
+def _report(rot: np.ndarray, root: np.ndarray, rig: Rig, before: dict[str, np.ndarray],
+            reasons: dict[tuple[str, str], np.ndarray]) -> list[Adjustment]:
+    """Runs of frames whose wrist moved, per hand and reason (each with the frames that needed it)."""
+    out = []
+    for side, start in before.items():
+        frames = np.flatnonzero(~np.isnan(start[:, 0]))
+        after = Pose(rig.skeleton, rot[frames], root[frames], copy=False).position(rig.arm(side)["Hand"])
+        moved = np.zeros(len(start))
+        moved[frames] = np.linalg.norm(after - start[frames], axis=-1)
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], (moved > 1e-6).astype(int), [0]])))
+        for (s, reason), hit in sorted(reasons.items()):
+            if s != side:
+                continue
+            for a, b in zip(edges[::2], edges[1::2] - 1, strict=True):
+                needed = a + np.flatnonzero(hit[a : b + 1])
+                if len(needed):
+                    out.append(Adjustment(side, reason, int(a), int(b), float(moved[a : b + 1].max()),
+                                          moved[a : b + 1].copy(), needed))
+    return out

@@ -1,0 +1,193 @@
+"""Elbows kept human in the frames realisation makes up (transitions, lead-in and lead-out).
+
+A transition carries each joint's end velocity on from a clip (transitions.py); after a fast row the
+forearm can swing on through the straight arm into a bend no elbow has, or out of the plane its hinge
+allows. `limit_elbows` brings such frames back, per arm, vectorised over the frames:
+- the hinge axis is the upper arm's own (in its local frame), measured on the frames the clips play:
+  the mean bend axis, weighted by how bent the arm is;
+- the forearm's direction is split into its flexion about that hinge (angle from the upper arm) and
+  its angle out of the hinge plane; the flexion is kept within [FLEX_MIN, FLEX_MAX] and the angle
+  out of the plane within OFF_PLANE, each by a soft knee (identity up to SOFT before the bound, then
+  a C1 curve towards it); a run's bounds widen to what the kept frames on either side of it do, so
+  its ends keep their pose and velocity;
+- the forearm then turns by the minimal swing onto the corrected direction (its twist kept); the hand
+  and fingers keep their local rotations.
+Frames the recordings play are never touched; inflected rows are already hinged by the IK (arm.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..ik import signed_angle, swing_q
+from ..quat import quat_exp, quat_inv, quat_mul, quat_rotate
+from .pose import Pose
+from .rig import SIDES, Rig
+
+FLEX_MIN = np.radians(0.0)  # no hyperextension
+FLEX_MAX = np.radians(155.0)
+OFF_PLANE = np.radians(12.0)  # the carrying angle and some slack
+SOFT = np.radians(4.0)  # width of the soft edge
+HINGE_SAMPLES = 200  # played frames the hinge axis is measured on
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-12)
+
+
+def _knee_floor(x: np.ndarray, lo: np.ndarray, s: float) -> np.ndarray:
+    """x where x >= lo + s; below, lo + s exp((x - lo - s) / s): C1 at the knee, never below lo."""
+    knee = lo + s
+    return np.where(x >= knee, x, lo + s * np.exp(np.minimum(x - knee, 0.0) / s))
+
+
+def _knee_ceiling(x: np.ndarray, hi: np.ndarray, s: float) -> np.ndarray:
+    return -_knee_floor(-x, -hi, s)
+
+
+def hinge_axis(pose: Pose, rig: Rig, side: str) -> np.ndarray | None:
+    """The elbow's hinge axis (3,) in the upper arm's frame, from the pose's bent frames (None if the
+    arm is never bent by more than 20 degrees)."""
+    arm = rig.arm(side)
+    up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
+    s, e, w = pose.position(up), pose.position(lo), pose.position(hand)
+    n = np.cross(_unit(e - s), _unit(w - e))
+    weight = np.linalg.norm(n, axis=-1)
+    if not np.any(weight > np.sin(np.radians(20.0))):
+        return None
+    local = quat_rotate(quat_inv(pose.world_quat(up)), n)  # |n| = sin(flexion): bent frames weigh more
+    return _unit(local.sum(axis=0))
+
+
+def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray) -> int:
+    """Correct the elbows of `frames` (indices into the timeline rot (T, J, 4), root (T, 3)) in place,
+    with each arm's hinge measured on the `played` frames. Returns how many frames changed."""
+    frames = np.asarray(frames, dtype=np.int64)
+    frames = frames[(frames > 0) & (frames < len(rot) - 1)]  # every run lies between two kept frames
+    if not len(frames) or not len(played):
+        return 0
+    sk = rig.skeleton
+    played = played[:: max(1, len(played) // HINGE_SAMPLES)]  # the hinge is one axis: a sample does
+    reference = Pose(sk, rot[played], root[played], copy=False)
+    lo_run, hi_run = _runs(frames)
+    run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
+    ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
+    pose = Pose(sk, rot[frames], root[frames], copy=False)
+    kept = Pose(sk, rot[ends], root[ends], copy=False)
+    changed = np.zeros(len(frames), bool)
+    for side in SIDES:
+        if not rig.arm_ready(side):
+            continue
+        hinge = hinge_axis(reference, rig, side)
+        if hinge is None:
+            continue
+        u_p, h, low, lq, uq, flex, off = _elbow(pose, rig, side, hinge)
+        *_, e_flex, e_off = _elbow(kept, rig, side, hinge)
+        # a run's bounds widen to what the frames around it do, so the run's ends stay as they are
+        n = len(lo_run)
+        flex_lo = np.minimum(FLEX_MIN, np.minimum(e_flex[:n], e_flex[n:]) - SOFT)[run]
+        flex_hi = np.maximum(FLEX_MAX, np.maximum(e_flex[:n], e_flex[n:]) + SOFT)[run]
+        off_cap = np.maximum(OFF_PLANE, np.maximum(np.abs(e_off[:n]), np.abs(e_off[n:])) + SOFT)[run]
+        flex2 = _knee_ceiling(_knee_floor(flex, flex_lo, SOFT), flex_hi, SOFT)
+        off2 = np.sign(off) * _knee_ceiling(np.abs(off), off_cap, SOFT)
+        fix = (np.abs(flex2 - flex) > 1e-6) | (np.abs(off2 - off) > 1e-6)
+        if not fix.any():
+            continue
+        k = np.flatnonzero(fix)
+        c, s_ = np.cos(flex2[k])[:, None], np.sin(flex2[k])[:, None]
+        plane_dir = c * u_p[k] + s_ * np.cross(h[k], u_p[k])
+        wanted = np.cos(off2[k])[:, None] * plane_dir + np.sin(off2[k])[:, None] * h[k]
+        new_world = quat_mul(swing_q(low[k], wanted), lq[k])
+        rot[frames[k], rig.arm(side)["LowerArm"]] = quat_mul(quat_inv(uq[k]), new_world)
+        changed[k] = True
+    return int(changed.sum())
+
+
+def _elbow(pose: Pose, rig: Rig, side: str, hinge: np.ndarray):
+    """Per frame: the upper arm across the hinge, the hinge, the forearm direction, the two world
+    rotations, the flexion about the hinge and the forearm's angle out of the hinge plane."""
+    sk = rig.skeleton
+    arm = rig.arm(side)
+    up, lo = arm["UpperArm"], arm["LowerArm"]
+    uq, lq = pose.world_quat(up), pose.world_quat(lo)
+    u = _unit(quat_rotate(uq, np.broadcast_to(sk.offsets[lo], uq.shape[:-1] + (3,))))
+    low = _unit(quat_rotate(lq, np.broadcast_to(sk.offsets[arm["Hand"]], lq.shape[:-1] + (3,))))
+    h = _unit(quat_rotate(uq, np.broadcast_to(hinge, uq.shape[:-1] + (3,))))
+    u_p = _unit(u - np.sum(u * h, -1, keepdims=True) * h)
+    off = np.arcsin(np.clip(np.sum(low * h, -1), -1.0, 1.0))
+    flex = signed_angle(u_p, _unit(low - np.sum(low * h, -1, keepdims=True) * h), h)
+    return u_p, h, low, lq, uq, flex, off
+
+
+def _runs(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end (inclusive) of each run of consecutive frame indices."""
+    cut = np.flatnonzero(np.diff(frames) != 1)
+    return np.concatenate([[0], cut + 1]), np.concatenate([cut, [len(frames) - 1]])
+
+
+def keep_wrists(rot: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
+    """Wrists kept within their range in the runs of made-up `frames` (indices into rot (T, J, 4),
+    in place), each run between two frames the clips play (or the rest pose). Returns the runs
+    changed. Two things a transition's slerp of the hand can do that a wrist cannot:
+    - roll: between two rolls about the forearm nearly half a turn apart, the short way can pass the
+      wrist through a roll beyond WRIST_TWIST; the run's roll then takes the other way round (turned
+      back by a full turn, eased in by the minimum-jerk weight over the run, so both ends keep their
+      pose and velocity);
+    - bend: carried on past its end, a bend can grow beyond WRIST_BEND; it is capped softly at
+      the larger of WRIST_BEND and the bends at the run's two ends (identity up to SOFT below)."""
+    from .guard import WRIST_BEND, WRIST_TWIST, swing_twist_q
+
+    frames = np.asarray(frames, dtype=np.int64)
+    frames = frames[(frames > 0) & (frames < len(rot) - 1)]
+    if not len(frames):
+        return 0
+    sk = rig.skeleton
+    lo, hi = _runs(frames)
+    changed = 0
+    for side in SIDES:
+        hand = rig.arm(side)["Hand"]
+        if hand is None:
+            continue
+        axis = _unit(sk.offsets[hand])
+        # cheap test first, over every made-up frame at once: which runs come near a limit at all
+        q = rot[frames, hand]
+        swing_all, tw_all = swing_twist_q(q, axis)
+        # a roll the short way past half a turn shows as a wrapped roll beyond the limit somewhere
+        near_limit = 2 * np.arctan2(np.abs(tw_all[:, :3] @ axis), np.abs(tw_all[:, 3])) > WRIST_TWIST
+        near_limit |= 2 * np.arccos(np.clip(np.abs(swing_all[:, 3]), 0.0, 1.0)) > WRIST_BEND - SOFT
+        suspect = np.flatnonzero(np.maximum.reduceat(near_limit, lo))
+        for a, b in zip(lo[suspect], hi[suspect], strict=True):
+            span = np.arange(frames[a] - 1, frames[b] + 2)
+            swing, tw = swing_twist_q(rot[span, hand], axis)
+            roll = np.unwrap(2 * np.arctan2(tw[:, :3] @ axis, tw[:, 3]))
+            bend_vec = _rotvec(swing)
+            bend = np.linalg.norm(bend_vec, axis=-1)
+            cap = max(WRIST_BEND, bend[0], bend[-1])
+            over_roll = np.abs(roll).max() > WRIST_TWIST
+            over_bend = bend.max() > cap - SOFT
+            if not (over_roll or over_bend):
+                continue
+            if over_roll:
+                other = roll - 2 * np.pi * np.sign(roll[-1] - roll[0]) * _ease(len(span))
+                if np.abs(other).max() < np.abs(roll).max():
+                    roll = other
+            knee = cap - SOFT
+            bend2 = np.where(bend > knee, knee + SOFT * -np.expm1(-(bend - knee) / SOFT), bend)
+            bend_vec = bend_vec * (bend2 / np.maximum(bend, 1e-12))[:, None]
+            half = 0.5 * roll
+            twist = np.concatenate([axis * np.sin(half)[:, None], np.cos(half)[:, None]], axis=-1)
+            inner = slice(1, -1)
+            rot[span[inner], hand] = quat_mul(quat_exp(bend_vec[inner]), twist[inner])
+            changed += 1
+    return changed
+
+
+def _rotvec(q: np.ndarray) -> np.ndarray:
+    q = np.where(q[..., 3:4] < 0, -q, q)
+    angle = 2 * np.arctan2(np.linalg.norm(q[..., :3], axis=-1), q[..., 3])
+    return _unit(q[..., :3]) * angle[..., None]
+
+
+def _ease(n: int) -> np.ndarray:
+    u = np.linspace(0.0, 1.0, n)
+    return u**3 * (10 - 15 * u + 6 * u * u)
