@@ -217,8 +217,9 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     way out, or, where that does not clear within twice the depth (sets folded into each other),
     straight away from B's centre if that is shorter. The distance along a direction comes from
     Newton steps on the overlapping pairs (`_clearing_distance`), until nothing overlaps by more
-    than `tolerance`. `within` (T, 3) unit normals, optional: both directions are taken in the plane
-    across that normal (e.g. two hands parted sideways or up and down, not into the body)."""
+    than `tolerance`. `within` (T, 3), optional: both directions lose their component along these unit
+    normals (e.g. two hands parted sideways or up and down, not into the body); shorter vectors
+    remove that much less of it (n . n of the component), zero ones nothing."""
     T = A.a.shape[0]
     depth, normal = contacts(A, B).deepest()
     out = np.zeros((T, 3))

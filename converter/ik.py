@@ -393,22 +393,25 @@ def solve_two_bone_swivel(
     keep_out: HalfSpace | None = None,
     keep_bend: tuple[float, float] = (0.03, 0.12),
     keep_near: float = 0.1,
+    follow_natural: float = 1.0,
     segments: np.ndarray | None = None,
     max_extension: float = 0.999,
     soft_start: float = 0.97,
 ) -> SwivelSolution:
     """Two-bone IK that chooses the swivel like a person (batched over consecutive frames).
 
-    1. The recorded swivel is kept as its offset from the natural swivel: the angle from the natural
-       bend direction (`natural_bend` with `pole`, `fallback_pole`) at the recorded wrist to the
-       recorded elbow (`recorded_elbow` across the root-`recorded_wrist` axis) is laid off from the
-       natural bend direction at the target. The natural rule carries the elbow along as the wrist
-       moves, the recording's own deviation from it stays, and the recorded pose comes back exactly
-       when the target is the recorded wrist.
+    1. The recorded swivel is kept: the recorded bend direction (the elbow of `recorded_elbow` across
+       the root-`recorded_wrist` axis) is carried to the new axis by the minimal rotation between the
+       axes, then turned on by as much as the natural bend direction (`natural_bend` with `pole`,
+       `fallback_pole`) turns between the two axes (`follow_natural`, 1: the recording's offset from
+       the natural swivel is kept; faded out where the pole lies nearly along either axis and the
+       natural direction is ill-defined). The recorded pose comes back exactly when the target is
+       the recorded wrist.
     2. Where the recorded arm was (nearly) straight its swivel says nothing: between the recorded
        bend strengths `keep_bend` (sine of the angle between the upper bone and the root-wrist line)
        the offset fades to 0 (the natural swivel), the more so the further the wrist moves (fully from
-       `keep_near` metres on): a small move keeps the recorded swivel, no move gives the recorded arm.
+       `keep_near` metres on; 0: by the bend alone): a small move keeps the recorded swivel, no move
+       gives the recorded arm.
     3. `keep_out`: the elbow stays inside a half-space (e.g. in front of the back plane); an elbow
        beyond it turns towards the natural swivel just far enough (softly, `HalfSpace.soft`), or to
        the least-deep swivel where even the natural one is beyond.
@@ -445,14 +448,23 @@ def solve_two_bone_swivel(
     side = cross(axis, nat)  # swivel +90 degrees
     rec_across = _perp(rec_elbow - root, rec_axis)
     strength = np.linalg.norm(rec_across, axis=-1) / l1
-    # the recorded swivel, measured from the natural one at the recorded wrist: kept as that offset
+    # The recorded swivel carried to the new axis: by the minimal rotation between the axes (always
+    # well defined), turned further by however much the natural swivel turns between the two axes
+    # (the offset from the natural one is kept) where the natural direction is well defined at both.
     pole = np.broadcast_to(np.asarray(pole, float), (T, 3))
     rec_nat = _bend_direction(pole, rec_axis, fallback, np.ones(T))
     rec_bend = _bend_direction(rec_across, rec_axis, rec_nat, np.full(T, 0.05))
+    carried = signed_angle(nat, _unit(_perp(transport(rec_bend, rec_axis, axis), axis)), axis)
+    offset = signed_angle(rec_nat, rec_bend, rec_axis)
+    size = np.linalg.norm(pole, axis=-1)
+    defined = np.minimum(np.linalg.norm(_perp(pole, rec_axis), axis=-1),
+                         np.linalg.norm(_perp(pole, axis), axis=-1))
+    follow = follow_natural * _smoothstep(defined / (0.35 * size))
+    turn = (offset - carried + np.pi) % (2 * np.pi) - np.pi
     seg = np.zeros(T, dtype=np.int64) if segments is None else np.asarray(segments)
-    recorded = _unwrap(signed_angle(rec_nat, rec_bend, rec_axis), seg)
+    recorded = _unwrap(carried + follow * turn, seg)
     # the recorded swivel stays where the recorded arm was bent or the wrist hardly moves
-    moved = _smoothstep(np.linalg.norm(target - rec_wrist, axis=-1) / keep_near)
+    moved = _smoothstep(np.linalg.norm(target - rec_wrist, axis=-1) / keep_near) if keep_near > 0 else 1.0
     keep = 1 - moved * (1 - _smoothstep((strength - keep_bend[0]) / (keep_bend[1] - keep_bend[0])))
     phi = keep * recorded
 

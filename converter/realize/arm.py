@@ -5,8 +5,11 @@
 positions, one per frame of the pose (consecutive frames, or runs of them numbered by `segments`:
 the swivel is kept continuous along them):
 - the swivel (the elbow's turn about the shoulder-wrist axis) of the pose's current arm is kept where
-  that arm is bent enough to have one, else it moves smoothly to the natural swivel: the elbow down
-  and out of the body (NATURAL_OUT, docs/realization.md "Elbow swivel");
+  that arm is bent enough to have one or the wrist moves little, else it moves smoothly to the
+  natural swivel: the elbow down, out of the body and a little back (NATURAL_OUT, NATURAL_BACK;
+  docs/realization.md "Elbow swivel"); `keep_swivel=True` (small corrections such as parting the
+  hands) keeps it wherever the arm is bent, however far the wrist moves, and takes the natural one
+  where the arm is straight and its swivel means nothing;
 - the elbow never goes behind the back plane (body.py) while the wrist is in front of it, unless the
   current arm already did;
 - the elbow stays a hinge: the upper arm turns with the swivel (its twist follows), the forearm's
@@ -37,7 +40,7 @@ def arm_lengths(rig: Rig, side: str) -> tuple[float, float]:
 
 
 def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.ndarray | None = None,
-          segments: np.ndarray | None = None) -> SwivelSolution:
+          segments: np.ndarray | None = None, keep_swivel: bool = False) -> SwivelSolution:
     """See the module docstring. The arm must be an IK chain (`rig.arm_ready(side)`)."""
     arm = rig.arm(side)
     up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
@@ -64,7 +67,8 @@ def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.nd
     pole = down + NATURAL_OUT * out + NATURAL_BACK * back
     sol = solve_two_bone_swivel(
         root, target, l1, l2, recorded_elbow=elbow, recorded_wrist=wrist, pole=pole, fallback_pole=back,
-        keep_out=keep_out, soft_start=soft, max_extension=0.999, segments=segments)
+        keep_out=keep_out, soft_start=soft, max_extension=0.999, segments=segments,
+        keep_near=0.0 if keep_swivel else 0.1)
     lower_q, hand_q = pose.world_quat(lo), pose.world_quat(hand)
     upper_w, lower_w = sol.carry(pose.world_quat(up), lower_q, elbow - root, wrist - elbow)
     hand_w = hand_q if hand_world is None else np.asarray(hand_world, float)

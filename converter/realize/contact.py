@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..collision import Capsules, near, separation
-from .arm import reach
+from .arm import arm_lengths, reach
 from .pose import Pose
 from .rig import SIDES, Rig
 
@@ -112,8 +112,21 @@ def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
     if solids is not None:
         for side in SIDES:
-            out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE)
+            out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE,
+                                                  within=_stretched(pose, rig, side))
     return out
+
+
+def _stretched(pose: Pose, rig: Rig, side: str) -> np.ndarray:
+    """(T, 3): the shoulder-to-wrist direction where the arm is (nearly) straight, fading to zero as
+    it bends: a push out of the body then goes across the arm, which can move that way, not along
+    it, which it cannot."""
+    arm = rig.arm(side)
+    s, w = pose.position(arm["UpperArm"]), pose.position(arm["Hand"])
+    l1, l2 = arm_lengths(rig, side)
+    d = np.linalg.norm(w - s, axis=-1, keepdims=True)
+    straight = np.clip((d / (l1 + l2) - 0.9) / 0.06, 0.0, 1.0)
+    return (w - s) / np.maximum(d, 1e-9) * straight
 
 
 def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) -> list[Adjustment]:
@@ -152,7 +165,7 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) ->
             first_time = np.isnan(before[side][live, 0])
             before[side][live[first_time]] = sub.position(hands[side])[first_time]
             runs = np.cumsum(np.r_[True, np.diff(live) != 1])
-            reach(sub, rig, side, sub.position(hands[side]) + eased[live], segments=runs)
+            reach(sub, rig, side, sub.position(hands[side]) + eased[live], segments=runs, keep_swivel=True)
             rot[live] = sub.rotations
             touched[live] = True
             moved = True
