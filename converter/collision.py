@@ -126,32 +126,9 @@ class Contact:
     depth: np.ndarray
     normal: np.ndarray
 
-    def moved(self, A: Capsules, B: Capsules, shift: np.ndarray, frames: np.ndarray | None = None
-              ) -> Contact:
-        """The same pairs measured again with A's frames moved by shift (T, 3), only in `frames`
-        (default all; pairs that were left out stay out: ask `contacts` with a margin as large as
-        the move)."""
-        frame, i, j, old = self.frame, self.i, self.j, self.normal
-        if frames is not None:
-            keep = np.zeros(self.frames, bool)
-            keep[frames] = True
-            sel = keep[frame]
-            frame, i, j, old = frame[sel], i[sel], j[sel], old[sel]
-        o = np.asarray(shift, float)[frame]
-        pa, pb = A.a[frame, i] + o, A.b[frame, i] + o
-        _, _, cp, cq = closest_points(pa, pb, B.a[frame, j], B.b[frame, j])
-        gap = cp - cq
-        dist = np.linalg.norm(gap, axis=-1)
-        depth = A.radius[i] + B.radius[j] - dist
-        normal = gap / np.maximum(dist, 1e-12)[:, None]
-        normal = np.where((dist > 1e-9)[:, None], normal, old)
-        return Contact(self.frames, frame, i, j, depth, normal)
-
     def per_frame_max(self, values: np.ndarray) -> np.ndarray:
         """The largest of `values` (one per pair) in each frame (-inf where no pair)."""
-        out = np.full(self.frames, -np.inf)
-        np.maximum.at(out, self.frame, values)
-        return out
+        return _frame_max(self.frame, values, self.frames)
 
     def deepest(self) -> tuple[np.ndarray, np.ndarray]:
         """Depth (T,) and normal (T, 3) of each frame's deepest pair (-inf and 0 where none)."""
@@ -164,11 +141,49 @@ class Contact:
         return depth, normal
 
 
+def _frame_max(frame: np.ndarray, values: np.ndarray, frames: int) -> np.ndarray:
+    """Per frame the largest of `values` (frame indices sorted ascending; -inf where none)."""
+    out = np.full(frames, -np.inf)
+    if len(frame):
+        starts = np.flatnonzero(np.r_[True, frame[1:] != frame[:-1]])
+        out[frame[starts]] = np.maximum.reduceat(values, starts)
+    return out
+
+
+class _Pairs:
+    """Enumerated capsule pairs (their segments and radius sums gathered once), measured again and
+    again with the first set moved: the inner loop of `separation`."""
+
+    def __init__(self, A: Capsules, B: Capsules, c: Contact) -> None:
+        self.frames = c.frames
+        self.frame = c.frame
+        self.pa, self.pb = A.a[c.frame, c.i], A.b[c.frame, c.i]
+        self.qa, self.qb = B.a[c.frame, c.j], B.b[c.frame, c.j]
+        self.rsum = A.radius[c.i] + B.radius[c.j]
+        self.normal = c.normal
+
+    def need(self, u: np.ndarray, t: np.ndarray, todo: np.ndarray, tolerance: float) -> np.ndarray:
+        """Per frame the Newton step along u (n, 3) from t (n,) that clears every overlapping pair
+        (0 where none overlaps), only in the frames `todo`."""
+        sel = np.zeros(self.frames, bool)
+        sel[todo] = True
+        k = np.flatnonzero(sel[self.frame])
+        f = self.frame[k]
+        o = u[f] * t[f, None]
+        _, _, cp, cq = closest_points(self.pa[k] + o, self.pb[k] + o, self.qa[k], self.qb[k])
+        gap = cp - cq
+        dist = np.linalg.norm(gap, axis=-1)
+        depth = self.rsum[k] - dist
+        normal = np.where((dist > 1e-9)[:, None], gap / np.maximum(dist, 1e-12)[:, None], self.normal[k])
+        opens = np.maximum(np.sum(normal * u[f], axis=-1), 0.05)
+        return np.maximum(_frame_max(f, np.where(depth > tolerance, depth / opens, 0.0), self.frames), 0.0)
+
+
 def contacts(A: Capsules, B: Capsules, margin: float | np.ndarray = 0.0) -> Contact:
     """The pairs of A's and B's capsules per frame that may touch (module docstring): a pair is
     measured only where the spheres around its two capsules meet, so two hands side by side cost a
     few pairs, not all n x m. `margin` (scalar or (T,)) keeps pairs that far apart too (those a move
-    of up to `margin` could bring into contact: `Contact.moved` measures them again). Where two
+    of up to `margin` could bring into contact, for `separation` to measure again). Where two
     segments cross exactly, the normal points from B's centre to A's."""
     T = A.a.shape[0]
     m = np.broadcast_to(np.asarray(margin, float), (T,))
@@ -212,10 +227,11 @@ def _measure(A: Capsules, B: Capsules, T: int, frame, i, j, apart: np.ndarray) -
 
 
 def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float = 1e-4,
-               within: np.ndarray | None = None) -> np.ndarray:
-    """A translation (T, 3) per frame moving the set A out of the set B: along the deepest pair's own
-    way out, or, where that does not clear within twice the depth (sets folded into each other),
-    straight away from B's centre if that is shorter. The distance along a direction comes from
+               within: np.ndarray | None = None, way: str = "deepest") -> np.ndarray:
+    """A translation (T, 3) per frame moving the set A out of the set B. `way="deepest"`: along the
+    deepest pair's own way out, or, where that does not clear within twice the depth (sets folded
+    into each other), straight away from B's centre if that is shorter; `way="away"`: straight away
+    from B's centre (two hands parting). The distance along a direction comes from
     Newton steps on the overlapping pairs (`_clearing_distance`), until nothing overlaps by more
     than `tolerance`. `within` (T, 3), optional: both directions lose their component along these unit
     normals (e.g. two hands parted sideways or up and down, not into the body); shorter vectors
@@ -226,10 +242,12 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     live = np.flatnonzero(depth > tolerance)
     if not len(live):
         return out
-    # held poses repeat the same frame: solve each distinct one once (to 0.1 mm)
-    key = np.round(np.concatenate([A.a[live], A.b[live], B.a[live], B.b[live]], axis=1).reshape(len(live), -1)
-                   * 1e4)
-    _, first, back = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    # held poses repeat (nearly) the same frame: solve each distinct one once (to a millimetre; the
+    # caller's next look takes what that leaves); frames are told apart by a hash of their capsules
+    grid = np.round(np.concatenate([A.a[live], A.b[live], B.a[live], B.b[live]], axis=1) * 1e3)
+    weights = np.random.default_rng(0).integers(1, 2**31, size=grid.shape[1:]).astype(np.int64)
+    key = np.einsum("tnk,nk->t", grid.astype(np.int64), weights)
+    _, first, back = np.unique(key, return_index=True, return_inverse=True)
     back = back.ravel()
     live, repeat = live[first], live
     a, b = A.select(live), B.select(live)
@@ -245,52 +263,53 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     away /= np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-12)
     first_way = first_way / np.maximum(np.linalg.norm(first_way, axis=-1, keepdims=True), 1e-12)
     # one enumeration of the pairs a move of up to a few depths can bring into contact
-    pairs = contacts(a, b, margin=3.0 * depth[live] + 0.01)
-    t = _clearing_distance(pairs, a, b, first_way, min(iterations, 3), tolerance)
-    way = first_way * np.where(np.isfinite(t), t, 0.0)[:, None]
+    pairs = _Pairs(a, b, contacts(a, b, margin=1.5 * depth[live] + 0.003))
+    if way == "away":
+        t = _clearing_distance(pairs, away, iterations, tolerance)
+        out[repeat] = (away * np.where(np.isfinite(t), t, 0.0)[:, None])[back]
+        return out
+    t = _clearing_distance(pairs, first_way, min(iterations, 3), tolerance)
+    move = first_way * np.where(np.isfinite(t), t, 0.0)[:, None]
     # where the deepest pair's way did not clear quickly (hands folded into each other), try
     # straight away from the other set and keep the shorter
     hard = np.flatnonzero(~np.isfinite(t) | (t > 2.0 * depth[live] + 1e-3))
     if len(hard):
-        t2 = _clearing_distance(pairs, a, b, away, iterations, tolerance, hard)
+        t2 = _clearing_distance(pairs, away, iterations, tolerance, hard)
         better = t2[hard] < t[hard]
-        way[hard[better]] = away[hard[better]] * t2[hard[better], None]
-    out[repeat] = way[back]
+        move[hard[better]] = away[hard[better]] * t2[hard[better], None]
+    out[repeat] = move[back]
     return out
 
 
-def _clearing_distance(pairs: Contact, a: Capsules, b: Capsules, u: np.ndarray, iterations: int,
-                       tolerance: float, todo: np.ndarray | None = None) -> np.ndarray:
-    """How far (n,) to move each frame's set a along u (n, 3) until it clears b (inf where it does
-    not get there in `iterations` steps), measured on the enumerated `pairs`. Each step is Newton's
-    on every overlapping pair, the deepest need winning: a pair's distance is convex in t, so a step
-    clears it (overshooting by the curvature only); pairs it newly brings into contact take the next
-    step. Only the frames still overlapping count (`todo`: the frames to solve, default all)."""
+def _clearing_distance(pairs: _Pairs, u: np.ndarray, iterations: int, tolerance: float,
+                       todo: np.ndarray | None = None) -> np.ndarray:
+    """How far (n,) to move each frame's set along u (n, 3) until it clears the other (inf where it
+    does not get there in `iterations` steps), measured on the enumerated `pairs`. Each step is
+    Newton's on every overlapping pair, the deepest need winning: a pair's distance is convex in t,
+    so a step clears it; pairs it newly brings into contact take the next step. A step along a
+    direction that opens a pair slowly overshoots: the bracket between the last overlapping and the
+    first clear t is then halved twice (contact, not a gap). Only the frames `todo` (default
+    all) that still overlap are evaluated again."""
     n = len(u)
     t, lo = np.zeros(n), np.zeros(n)
     todo = np.arange(n) if todo is None else np.asarray(todo)
     asked = todo
     for _ in range(iterations):
-        c = pairs.moved(a, b, u * t[:, None], todo)
-        opens = np.maximum(np.sum(c.normal * u[c.frame], axis=-1), 0.05)
-        need = np.maximum(c.per_frame_max(np.where(c.depth > tolerance, c.depth / opens, 0.0)), 0.0)
-        going = np.zeros(n, bool)
-        going[todo] = need[todo] > 0
+        need = pairs.need(u, t, todo, tolerance)
+        going = todo[need[todo] > 0]
         lo[going] = t[going]
         t[going] += need[going]
-        todo = np.flatnonzero(going)
+        todo = going
         if not len(todo):
             break
     t[todo] = np.inf
-    # a step along a direction that opens a pair slowly overshoots: halve the bracket between the
-    # last overlapping and the first clear t three times (contact, not a gap)
     ok = asked[np.isfinite(t[asked]) & (t[asked] > lo[asked] + 1e-4)]
-    for _ in range(3):
+    for _ in range(2):
         if not len(ok):
             break
-        mid = 0.5 * (lo + t)
-        c = pairs.moved(a, b, u * mid[:, None], ok)
-        clear = c.per_frame_max(c.depth)[ok] <= tolerance
+        mid = t.copy()
+        mid[ok] = 0.5 * (lo[ok] + t[ok])
+        clear = pairs.need(u, mid, ok, tolerance)[ok] <= 0
         t[ok] = np.where(clear, mid[ok], t[ok])
         lo[ok] = np.where(clear, lo[ok], mid[ok])
     return t

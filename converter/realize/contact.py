@@ -1,22 +1,24 @@
 """Hands that touch but never pass through each other, the torso, the neck or the head.
 
-`keep_hands_apart(rot, root, rig) -> list[Adjustment]` runs on a whole timeline (local rotations
+`keep_hands_apart(rot, root, rig, fps) -> list[Adjustment]` runs on a whole timeline (local rotations
 (T, J, 4), root (T, 3)), in place, after the transitions are filled:
-1. Each hand is a set of capsules (palm and finger segments, body.py); the body is the torso, neck and
-   head capsules. Per frame the overlap is measured (only where the solids are near at all), and the
-   shortest way out found (converter.collision.separation): the two hands part by half of it each,
-   sideways or up and down (in the torso's frontal plane, so that parting never pushes a hand into
-   the body), a hand inside the body moves out by all of it. Contact is allowed (depth 0), penetration is not.
+1. Each hand is a set of capsules (palm and finger segments, body.py); the body is the torso, neck
+   and head capsules. Only frames where a sphere around a hand (from its wrist) comes near the other
+   hand or the body are looked at. There the overlap is measured and a way out found
+   (converter.collision.separation): the two hands part straight away from each other by half of
+   it each, sideways or up and down (in the torso's frontal plane, so that parting never pushes a
+   hand into the body); a hand inside the body moves out the shortest way (across a straight arm,
+   which cannot lengthen). Contact is allowed (depth 0), penetration is not.
 2. The pushes are spread over time so that the hands ease apart and back (never pop): per hand the
    push's size is the upper envelope of bumps of half-width SPREAD seconds around every frame that
    needs one (at least what each frame needs), its direction the bump-weighted mean of the pushes.
 3. Each moved hand is reached by the arm solver (arm.py): the wrist to its pushed position, the hand
-   keeping its world orientation, the elbow its swivel; fingers unchanged, so the capsules move as
-   the wrist does. What the first pass leaves (e.g. a pushed hand meeting the other) a second and
-   third pass take.
+   keeping its world orientation (unless that would bend the wrist beyond its range, guard.py), the
+   elbow its swivel; fingers unchanged, so the capsules move as the wrist does. What a pass leaves
+   (e.g. a pushed hand meeting the other) the next one takes, up to PASSES.
 Recorded clips are treated like everything else: the hands are the avatar's, and what overlaps on
 them overlaps whatever the recording's own hands did. The frames it moved are reported as
-`Adjustment`s (side, reason, first and last frame, the largest shift).
+`Adjustment`s (side, reason, the run of frames, how far the wrist moved, the frames that needed it).
 """
 
 from __future__ import annotations
@@ -24,9 +26,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from ..collision import Capsules, near, separation
 from .arm import arm_lengths, reach
+from .guard import clamp_wrist
 from .pose import Pose
 from .rig import SIDES, Rig
 
@@ -108,7 +112,7 @@ def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     out: dict[tuple[str, str], np.ndarray] = {}
     axes = body.axes(pose)
     forward = None if axes is None else -axes[2]  # the hands part sideways or up and down, not into the body
-    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward)
+    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away")
     out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
     if solids is not None:
         for side in SIDES:
@@ -165,7 +169,13 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) ->
             first_time = np.isnan(before[side][live, 0])
             before[side][live[first_time]] = sub.position(hands[side])[first_time]
             runs = np.cumsum(np.r_[True, np.diff(live) != 1])
+            wrist_before = sub.rotations[:, hands[side]].copy()
             reach(sub, rig, side, sub.position(hands[side]) + eased[live], segments=runs, keep_swivel=True)
+            # the hand keeps its orientation in the world, unless that bends the wrist beyond its range
+            fixed, clamped = clamp_wrist(Rotation.from_quat(sub.rotations[:, hands[side]]),
+                                         Rotation.from_quat(wrist_before), sk.offsets[hands[side]])
+            if clamped:
+                sub.set_local(hands[side], fixed)
             rot[live] = sub.rotations
             touched[live] = True
             moved = True
