@@ -8,6 +8,7 @@ import logging
 
 import pytest
 
+from converter.realize import LEAD_OUT
 from server import close_app, create_app
 from server.config import ServerConfig
 
@@ -97,7 +98,7 @@ def test_realize_glb_carries_rows_and_duration(client):
     doc, _ = read_glb(client.post("/api/realize?format=glb", data=SMALL_MMS).data)
     extras = doc["animations"][0]["extras"]
     assert [r["gloss"] for r in extras["rows"]] == ["INDEX", "NICHT"]
-    assert extras["duration"] == pytest.approx(1.3, abs=0.02)
+    assert extras["duration"] == pytest.approx(1.3 + LEAD_OUT, abs=0.02)  # the rows, then back to rest
 
 
 def test_realize_embed_avatar_makes_a_bigger_file(client):

@@ -13,6 +13,7 @@ import pytest
 from pages.video_media import ffprobe, frame_hashes
 from test_web_support import build_web
 
+from converter.realize import LEAD_OUT
 from server import close_app, create_app
 
 pytestmark = pytest.mark.e2e
@@ -93,7 +94,7 @@ def test_mp4_of_an_upstream_example_on_the_real_page(base_url, shared_dir, tmp_p
     info = ffprobe(path)
     assert info["codec"] == "h264" and (info["width"], info["height"]) == (160, 284)
     assert info["fps"] == pytest.approx(10.0)
-    assert abs(info["duration"] - duration) <= 1 / 10 + 1e-6
+    assert abs(info["duration"] - (duration + LEAD_OUT)) <= 1 / 10 + 1e-6  # the rows, then back to rest
     hashes = frame_hashes(path, 160, 284)
     assert len(set(hashes)) > len(hashes) // 3, "the avatar does not move"
     status, _, vtt = fetch(f"{base_url}/api/video/{job['id']}/vtt")
@@ -123,4 +124,4 @@ def test_real_page_renders_are_reproducible(base_url, shared_dir, tmp_path):
     query = "res-x=160&res-y=284&fps=10&camera=three-quarter"
     first, second = (frame_hashes(_render_over_http(base_url, data, query, tmp_path, f"{k}.mp4"), 160, 284)
                      for k in (1, 2))
-    assert first == second and len(first) == 35
+    assert first == second and len(first) == 35 + round(LEAD_OUT * 10)  # 3.4 s of rows, the return to rest

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 from test_web_support import example, grab, live_server, other_origin, web_build  # noqa: F401  (fixtures)
 
+from converter.realize import LEAD_OUT
+
 pytestmark = pytest.mark.e2e
 
 MMS_A = "maingloss,duration,transition\nINDEX,0.4,0.2\nNICHT,0.5,0.3\nINDEX,0.4,0.3\n"
@@ -58,7 +60,7 @@ def test_two_widgets_on_another_origin_play_and_report_glosses(embed, live_serve
     glosses = embed.evaluate("document.getElementById('a').glosses")
     assert [g["gloss"] for g in glosses] == ["INDEX", "NICHT", "INDEX"]
     duration = embed.evaluate("document.getElementById('a').duration")
-    assert duration == pytest.approx(max(g["end"] for g in glosses), abs=0.05)
+    assert duration == pytest.approx(max(g["end"] for g in glosses) + LEAD_OUT, abs=0.05)  # then back to rest
     assert embed.evaluate("document.getElementById('a').playbackRate") == 2
     embed.evaluate("document.getElementById('a').play()")
     embed.wait_for_function("window.events.some((e) => e.id === 'a' && e.type === 'ended')", timeout=30_000)
