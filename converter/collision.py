@@ -227,7 +227,7 @@ def _measure(A: Capsules, B: Capsules, T: int, frame, i, j, apart: np.ndarray) -
 
 
 def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float = 1e-4,
-               within: np.ndarray | None = None, way: str = "deepest") -> np.ndarray:
+               within: np.ndarray | None = None, way: str = "deepest", stride: int = 1) -> np.ndarray:
     """A translation (T, 3) per frame moving the set A out of the set B. `way="deepest"`: along the
     deepest pair's own way out, or, where that does not clear within twice the depth (sets folded
     into each other), straight away from B's centre if that is shorter; `way="away"`: straight away
@@ -235,12 +235,31 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     Newton steps on the overlapping pairs (`_clearing_distance`), until nothing overlaps by more
     than `tolerance`. `within` (T, 3), optional: both directions lose their component along these unit
     normals (e.g. two hands parted sideways or up and down, not into the body); shorter vectors
-    remove that much less of it (n . n of the component), zero ones nothing."""
+    remove that much less of it (n . n of the component), zero ones nothing. `stride` > 1: frames
+    are taken to follow on from each other; only every stride-th overlapping frame of a run is
+    solved, the others take their nearest solved neighbour's move scaled by their own depth (an
+    estimate: look again after moving)."""
     T = A.a.shape[0]
     depth, normal = contacts(A, B).deepest()
     out = np.zeros((T, 3))
     live = np.flatnonzero(depth > tolerance)
     if not len(live):
+        return out
+    if stride > 1:  # every stride-th frame of each run of overlapping frames (and the run's ends)
+        run_start = np.r_[True, np.diff(live) != 1]
+        pos = np.arange(len(live)) - np.maximum.accumulate(np.where(run_start, np.arange(len(live)), 0))
+        run_end = np.r_[run_start[1:], True]
+        picked = np.flatnonzero((pos % stride == 0) | run_end)
+        solved = separation(A.select(live[picked]), B.select(live[picked]), iterations, tolerance,
+                            None if within is None else np.asarray(within)[live[picked]], way)
+        # each other frame takes its nearest solved neighbour's way out, scaled to its own depth
+        near_k = np.clip(np.searchsorted(picked, np.arange(len(live))), 0, len(picked) - 1)
+        prev_k = np.clip(near_k - 1, 0, len(picked) - 1)
+        nearer = np.where(np.abs(picked[prev_k] - np.arange(len(live))) < np.abs(picked[near_k]
+                                                                                 - np.arange(len(live))),
+                          prev_k, near_k)
+        ratio = depth[live] / np.maximum(depth[live[picked]][nearer], tolerance)
+        out[live] = solved[nearer] * np.clip(ratio, 0.0, 2.0)[:, None]
         return out
     # held poses repeat (nearly) the same frame: solve each distinct one once (to a millimetre; the
     # caller's next look takes what that leaves); frames are told apart by a hash of their capsules

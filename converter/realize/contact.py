@@ -37,6 +37,8 @@ from .rig import SIDES, Rig
 SPREAD = 0.2  # s: pushes ease in and out over this long around the frames that need them
 TOLERANCE = 0.001  # m: overlaps this small are contact
 PASSES = 5
+SMOOTH = 2  # frames: sigma of the Gaussian that rounds the pushes' envelope
+STRIDE = 3  # frames: the way out is solved on every third frame of a contact, the rest estimated
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,12 @@ def spread(push: np.ndarray, width: int) -> np.ndarray:
     for k, b in enumerate(bump):  # 2 width + 1 shifted copies, each over every frame
         env = np.maximum(env, pad_s[k : k + T] * b)
         direction += pad_v[k : k + T] * b
+    # the envelope of bumps has a corner where the largest bump changes; a short Gaussian rounds
+    # it off, so that the pushed hand's speed has no step either (what it takes off a peak, the next
+    # pass adds back)
+    k = np.arange(-3 * SMOOTH, 3 * SMOOTH + 1)
+    gauss = np.exp(-0.5 * (k / SMOOTH) ** 2)
+    env = np.convolve(np.pad(env, 3 * SMOOTH, mode="edge"), gauss / gauss.sum(), mode="valid")
     length = np.linalg.norm(direction, axis=-1, keepdims=True)
     unit = direction / np.maximum(length, 1e-12)
     return np.where(length > 1e-9, unit * env[:, None], push)
@@ -112,12 +120,13 @@ def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     out: dict[tuple[str, str], np.ndarray] = {}
     axes = body.axes(pose)
     forward = None if axes is None else -axes[2]  # the hands part sideways or up and down, not into the body
-    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away")
+    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away",
+                   stride=STRIDE)
     out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
     if solids is not None:
         for side in SIDES:
             out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE,
-                                                  within=_stretched(pose, rig, side))
+                                                  within=_stretched(pose, rig, side), stride=STRIDE)
     return out
 
 
