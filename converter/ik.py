@@ -369,6 +369,8 @@ def _smooth(x: np.ndarray, seg: np.ndarray, half: int) -> np.ndarray:
     for k in range(-half, half + 1):
         w = half + 1 - abs(k)
         lo, hi = max(0, -k), min(n, n - k)
+        if hi <= lo:
+            continue
         same = seg[lo:hi] == seg[lo + k : hi + k]
         acc[lo:hi] += w * same * x[lo + k : hi + k]
         weight[lo:hi] += w * same

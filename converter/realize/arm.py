@@ -11,7 +11,7 @@ the swivel is kept continuous along them):
   hands) keeps it wherever the arm is bent, however far the wrist moves, and takes the natural one
   where the arm is straight and its swivel means nothing;
 - the elbow never goes behind the back plane (body.py) while the wrist is in front of it, unless the
-  current arm already did;
+  current arm already did (or by `elbow_allowance` (n,) metres, if given);
 - the elbow stays a hinge: the upper arm turns with the swivel (its twist follows), the forearm's
   rotation relative to it changes only in flexion (`TwoBoneSolution.carry`);
 - the hand takes `hand_world` (n, 4) world rotations, or keeps its current world orientation; the
@@ -40,7 +40,8 @@ def arm_lengths(rig: Rig, side: str) -> tuple[float, float]:
 
 
 def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.ndarray | None = None,
-          segments: np.ndarray | None = None, keep_swivel: bool = False) -> SwivelSolution:
+          segments: np.ndarray | None = None, keep_swivel: bool = False,
+          elbow_allowance: np.ndarray | None = None) -> SwivelSolution:
     """See the module docstring. The arm must be an IK chain (`rig.arm_ready(side)`)."""
     arm = rig.arm(side)
     up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
@@ -62,8 +63,9 @@ def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.nd
     if plane is not None:
         point, normal = plane
         depth_of = lambda p: np.sum((p - point) * normal, axis=-1)  # noqa: E731
+        allowed = depth_of(elbow) if elbow_allowance is None else np.asarray(elbow_allowance, float)
         keep_out = HalfSpace(point, normal, np.maximum.reduce([np.zeros(len(target)), depth_of(target),
-                                                                depth_of(elbow)]))
+                                                                allowed]))
     pole = down + NATURAL_OUT * out + NATURAL_BACK * back
     sol = solve_two_bone_swivel(
         root, target, l1, l2, recorded_elbow=elbow, recorded_wrist=wrist, pole=pole, fallback_pole=back,

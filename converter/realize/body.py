@@ -165,16 +165,17 @@ class Body:
 
     # -- the rest of the body --------------------------------------------------------------------
     def torso_axis(self, pose: Posed) -> tuple[np.ndarray, np.ndarray] | None:
-        """The torso capsule's segment (T, 3) x 2: from the hips up to a radius below the neck (its
-        top then reaches the neck joint, the shoulder line, not the chin)."""
+        """The torso capsule's segment (T, 3) x 2, a radius inside both ends of the hips-neck line: the
+        capsule then spans from the hip joint (not the thighs, beside which the hands rest) to the
+        neck joint (the shoulder line, not the chin)."""
         hips, neck = self.rig.joint("hips"), self.rig.joint("neck")
         if hips is None or neck is None:
             return None
         lo, hi = pose.position(hips), pose.position(neck)
         along = hi - lo
         length = np.linalg.norm(along, axis=-1, keepdims=True)
-        top = lo + along * np.maximum(length - self.torso_radius, 0.0) / np.maximum(length, 1e-9)
-        return lo, top
+        inset = np.minimum(self.torso_radius, 0.5 * length) / np.maximum(length, 1e-9)
+        return lo + along * inset, hi - along * inset
 
     def solids(self, pose: Posed) -> Capsules | None:
         """Torso, neck and head capsules (T, k): what a hand must not enter."""

@@ -12,7 +12,10 @@ allows. `limit_elbows` brings such frames back, per arm, vectorised over the fra
   its ends keep their pose and velocity;
 - the forearm then turns by the minimal swing onto the corrected direction (its twist kept); the hand
   and fingers keep their local rotations.
-Frames the recordings play are never touched; inflected rows are already hinged by the IK (arm.py).
+`keep_elbows_in_front` turns an elbow that a transition carries behind the back plane back in front
+of it (about the shoulder-wrist axis, by the arm solver of arm.py). `keep_wrists` keeps the wrist's
+roll and bend within range. Frames the recordings play are never touched; inflected rows are already
+hinged and kept in front by the IK (arm.py).
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ FLEX_MAX = np.radians(155.0)
 OFF_PLANE = np.radians(12.0)  # the carrying angle and some slack
 SOFT = np.radians(4.0)  # width of the soft edge
 HINGE_SAMPLES = 200  # played frames the hinge axis is measured on
+ELBOW_SOFT = 0.02  # m: elbows this near the back plane are looked at (the IK's soft limit begins here)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -191,3 +195,46 @@ def _rotvec(q: np.ndarray) -> np.ndarray:
 def _ease(n: int) -> np.ndarray:
     u = np.linspace(0.0, 1.0, n)
     return u**3 * (10 - 15 * u + 6 * u * u)
+
+
+def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
+    """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
+    about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
+    behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
+    slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
+    recordings' own depth). Returns the frames changed."""
+    from .arm import reach
+
+    frames = np.asarray(frames, dtype=np.int64)
+    frames = frames[(frames > 0) & (frames < len(rot) - 1)]
+    if not len(frames):
+        return 0
+    sk, body = rig.skeleton, rig.body
+    lo_run, hi_run = _runs(frames)
+    run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
+    ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])
+    pose = Pose(sk, rot[frames], root[frames], copy=False)
+    kept = Pose(sk, rot[ends], root[ends], copy=False)
+    plane, kept_plane = body.back_plane(pose), body.back_plane(kept)
+    if plane is None:
+        return 0
+    changed = np.zeros(len(frames), bool)
+    n = len(lo_run)
+    for side in SIDES:
+        if not rig.arm_ready(side):
+            continue
+        arm = rig.arm(side)
+        depth = np.sum((pose.position(arm["LowerArm"]) - plane[0]) * plane[1], -1)
+        wrist = np.sum((pose.position(arm["Hand"]) - plane[0]) * plane[1], -1)
+        end_depth = np.sum((kept.position(arm["LowerArm"]) - kept_plane[0]) * kept_plane[1], -1)
+        allowed = np.maximum(0.0, np.maximum(end_depth[:n], end_depth[n:]))[run]
+        bad = np.flatnonzero((depth > allowed - ELBOW_SOFT) & (wrist < 0))
+        if not len(bad):
+            continue
+        sub = Pose(sk, rot[frames[bad]], root[frames[bad]])
+        segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
+        reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
+              elbow_allowance=allowed[bad])
+        rot[frames[bad]] = sub.rotations
+        changed[bad] = True
+    return int(changed.sum())

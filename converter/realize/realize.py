@@ -15,7 +15,7 @@ from ..motion import Annotation, Motion
 from ..timeline.plan import Plan, PlannedRow
 from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
-from .limits import keep_wrists, limit_elbows
+from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
 from .resample import clip_times, sample_many
@@ -273,6 +273,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
               lead, trail)
     made = _made_up(len(rot), ends - lead, starts + trail)
     limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
+    keep_elbows_in_front(rot, root, rig, np.flatnonzero(made))
     keep_wrists(rot, rig, np.flatnonzero(made))
     adjustments = keep_hands_apart(rot, root, rig, fps)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
