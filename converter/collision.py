@@ -21,7 +21,8 @@ API
     not overlap). Move A by half of it and B by minus half to part both.
 `bounding_spheres(C) -> (centre (T, 3), radius (T,))`: a sphere holding every capsule of a set.
 `near(A, B, margin=0) -> (T,) bool`: frames where some capsule of B comes within `margin` of A's
-    bounding sphere: the cheap test before the pairwise one.
+    bounding sphere: the cheap test before the pairwise one. `point_gaps(p, C)`: points against
+    capsules.
 """
 
 from __future__ import annotations
@@ -346,7 +347,12 @@ def bounding_spheres(C: Capsules) -> tuple[np.ndarray, np.ndarray]:
 def near(A: Capsules, B: Capsules, margin: float = 0.0) -> np.ndarray:
     """(T,) bool: some capsule of B within `margin` of A's bounding sphere."""
     centre, radius = bounding_spheres(A)
-    c = np.broadcast_to(centre[..., None, :], B.a.shape)
-    _, _, _, cq = closest_points(c, c, B.a, B.b)
-    gap = np.linalg.norm(cq - c, axis=-1) - B.radius - radius[..., None]
-    return np.any(gap < margin, axis=-1)
+    return np.any(point_gaps(centre, B) - radius[..., None] < margin, axis=-1)
+
+
+def point_gaps(p: np.ndarray, C: Capsules) -> np.ndarray:
+    """(T, n): how far the points p (T, 3) are outside each capsule of C (negative: inside)."""
+    d = C.b - C.a
+    rel = p[..., None, :] - C.a
+    u = np.clip(_dot(rel, d) / np.maximum(_dot(d, d), _EPS), 0.0, 1.0)
+    return np.linalg.norm(rel - u[..., None] * d, axis=-1) - C.radius

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..collision import Capsules, near, separation
+from ..collision import point_gaps, separation
 from .arm import arm_lengths, reach
 from .guard import clamp_wrist
 from .pose import Pose
@@ -106,7 +106,7 @@ def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray)
     if solids is not None:
         for s in SIDES:
             centre, radius = ball[s]
-            hit |= near(Capsules(centre[:, None], centre[:, None], np.array([radius])), solids)
+            hit |= np.any(point_gaps(centre, solids) < radius, axis=-1)
     return frames[hit]
 
 

@@ -30,7 +30,8 @@ class Pose:
         q = self._q.get(j)
         if q is None:
             p = int(self.skeleton.parents[j])
-            q = self.rotations[:, j] if p < 0 else quat_mul(self.world_quat(p), self.rotations[:, j])
+            local = np.ascontiguousarray(self.rotations[:, j])  # one strided read, then contiguous maths
+            q = local if p < 0 else quat_mul(self.world_quat(p), local)
             self._q[j] = q
         return q
 
