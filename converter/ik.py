@@ -177,6 +177,33 @@ def soft_reach(
     return np.where(d > start, start + room * -np.expm1(-over / np.maximum(room, _EPS)), d)
 
 
+def _chain(root, target, upper_length, lower_length, soft_start: float, max_extension: float):
+    """Inputs of a two-bone solve broadcast to T frames and checked: root, target (T, 3), the bone
+    lengths (T,), the root-target vectors and their lengths."""
+    root = np.atleast_2d(np.asarray(root, float))
+    target = np.atleast_2d(np.asarray(target, float))
+    T = max(len(root), len(target))
+    root = np.broadcast_to(root, (T, 3))
+    target = np.broadcast_to(target, (T, 3))
+    l1 = np.broadcast_to(np.asarray(upper_length, float), (T,))
+    l2 = np.broadcast_to(np.asarray(lower_length, float), (T,))
+    if not (np.all(l1 > 0) and np.all(l2 > 0)):
+        raise ValueError("bone lengths must be positive")
+    if not 0 < soft_start < max_extension <= 1:
+        raise ValueError("need 0 < soft_start < max_extension <= 1")
+    to_target = target - root
+    return root, target, l1, l2, to_target, np.linalg.norm(to_target, axis=-1)
+
+
+def _reachable(dist, l1, l2, soft_start: float, max_extension: float):
+    """Root-wrist distances the chain takes (soft clamp at full reach, at least the folded arm's)
+    and where that is the asked one."""
+    reach = l1 + l2
+    d = soft_reach(dist, reach, soft_start, max_extension)
+    d = np.maximum(d, np.abs(l1 - l2) + 1e-6 * reach)  # folded arm: the closest reachable distance
+    return d, np.abs(d - dist) < 1e-12
+
+
 def _bend_direction(hint: np.ndarray, axis: np.ndarray, fallback: np.ndarray,
                     floor: np.ndarray) -> np.ndarray:
     """Unit direction across the unit `axis` towards `hint`, blended towards `fallback` where the hint
@@ -214,20 +241,9 @@ def solve_two_bone(
     soft_start: float = 0.97,
 ) -> TwoBoneSolution:
     """Analytic two-bone IK (law of cosines), batched over frames. See the module docstring."""
-    root = np.atleast_2d(np.asarray(root, float))
-    target = np.atleast_2d(np.asarray(target, float))
-    T = max(len(root), len(target))
-    root = np.broadcast_to(root, (T, 3))
-    target = np.broadcast_to(target, (T, 3))
-    l1 = np.broadcast_to(np.asarray(upper_length, float), (T,))
-    l2 = np.broadcast_to(np.asarray(lower_length, float), (T,))
-    if not (np.all(l1 > 0) and np.all(l2 > 0)):
-        raise ValueError("bone lengths must be positive")
-    if not 0 < soft_start < max_extension <= 1:
-        raise ValueError("need 0 < soft_start < max_extension <= 1")
-
-    to_target = target - root
-    dist = np.linalg.norm(to_target, axis=-1)
+    root, target, l1, l2, to_target, dist = _chain(root, target, upper_length, lower_length,
+                                                  soft_start, max_extension)
+    T = len(root)
     pole = np.broadcast_to(np.asarray(pole, float), (T, 3))
     hint = pole if pole_is_direction else pole - root
     fallback = np.broadcast_to(_unit(np.asarray(fallback_pole, float)), (T, 3))
@@ -235,9 +251,7 @@ def solve_two_bone(
     axis = np.where((dist > 1e-9)[:, None], to_target / np.maximum(dist, 1e-300)[:, None], _unit(hint))
 
     reach = l1 + l2
-    d = soft_reach(dist, reach, soft_start, max_extension)
-    d = np.maximum(d, np.abs(l1 - l2) + 1e-6 * reach)  # folded arm: the closest reachable distance
-    reached = np.abs(d - dist) < 1e-12
+    d, reached = _reachable(dist, l1, l2, soft_start, max_extension)
 
     bend = _bend_direction(hint, axis, fallback, 0.05 * reach)
     a, h = _elbow_circle(l1, l2, d)
@@ -423,25 +437,14 @@ def solve_two_bone_swivel(
     eased over a few frames (LIMIT_EASE) around the frames it limits. The reach is clamped as in
     `solve_two_bone`. Returns a `SwivelSolution` (a `TwoBoneSolution` with the swivel).
     """
-    root = np.atleast_2d(np.asarray(root, float))
-    target = np.atleast_2d(np.asarray(target, float))
-    T = max(len(root), len(target))
-    root, target = np.broadcast_to(root, (T, 3)), np.broadcast_to(target, (T, 3))
-    l1, l2 = float(upper_length), float(lower_length)
-    if not (l1 > 0 and l2 > 0):
-        raise ValueError("bone lengths must be positive")
-    if not 0 < soft_start < max_extension <= 1:
-        raise ValueError("need 0 < soft_start < max_extension <= 1")
-    to_target = target - root
-    dist = np.linalg.norm(to_target, axis=-1)
+    root, target, l1, l2, to_target, dist = _chain(root, target, upper_length, lower_length,
+                                                  soft_start, max_extension)
+    T = len(root)
     rec_elbow = np.broadcast_to(np.asarray(recorded_elbow, float), (T, 3))
     rec_wrist = np.broadcast_to(np.asarray(recorded_wrist, float), (T, 3))
     rec_axis = _unit(rec_wrist - root)
     axis = np.where((dist > 1e-9)[:, None], to_target / np.maximum(dist, 1e-300)[:, None], rec_axis)
-    reach = l1 + l2
-    d = soft_reach(dist, reach, soft_start, max_extension)
-    d = np.maximum(d, abs(l1 - l2) + 1e-6 * reach)
-    reached = np.abs(d - dist) < 1e-12
+    d, reached = _reachable(dist, l1, l2, soft_start, max_extension)
     along, radius = _elbow_circle(l1, l2, d)
     centre = root + along[:, None] * axis
 

@@ -16,7 +16,6 @@ are written with converter.avatar.png; a dark bar under each row separates the v
 from __future__ import annotations
 
 import argparse
-import base64
 import functools
 import http.server
 import json
@@ -30,6 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.append(str(ROOT))  # after PYTHONPATH: `dump` may run another version of the engine
 
 from converter.avatar.png import encode_png  # noqa: E402
+from scripts.render_avatar_png import _grab, _Quiet  # noqa: E402  (the viewer page's server, its pixels)
 
 
 def dump(mms: Path, frames: list[int], out: Path) -> None:
@@ -52,20 +52,6 @@ def dump(mms: Path, frames: list[int], out: Path) -> None:
                                            for j, n in enumerate(names)}})
     out.write_text(json.dumps({"mms": mms.name, "poses": poses}))
     print(out)
-
-
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map, ".js": "text/javascript",
-                      ".mjs": "text/javascript", ".glb": "model/gltf-binary"}
-
-    def log_message(self, *args) -> None:
-        pass
-
-
-def _grab(page) -> np.ndarray:
-    got = page.evaluate("() => viewer.pixels()")
-    rgba = np.frombuffer(base64.b64decode(got["rgba"]), dtype=np.uint8)
-    return rgba.reshape(got["height"], got["width"], 4)[..., :3]
 
 
 def sheet(files: list[Path], out: Path, panel: tuple[int, int], joint: str, size: float, elevation: float

@@ -15,6 +15,16 @@ ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
 
 
+def load_bench(name: str):
+    """A benchmark script of bench/ as a module (tests hold the engine to the bench's own measures)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 @pytest.fixture(scope="session")
 def shared_dir() -> Path:
     """The workplace's shared folder (upstream examples and reference outputs); skip when absent."""

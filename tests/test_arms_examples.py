@@ -5,11 +5,9 @@ swivel flip, wherever the recorded clips do not do so themselves."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
+from conftest import load_bench
 
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
@@ -19,15 +17,10 @@ from converter.realize.plausibility import measure
 from converter.realize.rest import REST_GLOSS
 from converter.timeline.planner import PlanOptions
 
-BENCH = Path(__file__).resolve().parents[1] / "bench" / "bench_arms.py"
-
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("bench_arms", BENCH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_bench("bench_arms")
 
 
 def test_every_example_on_both_dictionaries(shared_dir, bench):

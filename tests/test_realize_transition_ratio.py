@@ -3,25 +3,18 @@ between rows is at most bench_transitions.GOAL (0.25) times upstream's, measured
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
+from conftest import load_bench
 from scipy.spatial.transform import Rotation
 
 from converter.realize.smoothness import angular_velocity
 from converter.realize.transitions import MAX_EDGE, blend_windows, fill_gaps
 
-BENCH = Path(__file__).resolve().parents[1] / "bench" / "bench_transitions.py"
-
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("bench_transitions", BENCH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_bench("bench_transitions")
 
 
 def test_every_reference_case_is_within_the_goal(shared_dir, bench):
