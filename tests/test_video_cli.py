@@ -13,11 +13,13 @@ from pathlib import Path
 import pytest
 from pages.video_media import ffprobe
 
+from converter.realize import LEAD_OUT
 from mms_player.cli import main
 
 pytestmark = pytest.mark.e2e
 ROOT = Path(__file__).resolve().parent.parent
 PAGE = Path(__file__).parent / "pages" / "video_render.html"
+LEAD_FRAMES = round(LEAD_OUT * 10)  # the return to rest after the last row, at 10 fps
 
 
 def test_render_writes_mp4_and_vtt(tmp_path, monkeypatch, capsys):
@@ -29,9 +31,10 @@ def test_render_writes_mp4_and_vtt(tmp_path, monkeypatch, capsys):
                  "--subtitles", "--route", "ffmpeg"])
     assert code == 0, capsys.readouterr().err
     info = ffprobe(out)
-    assert (info["codec"], info["width"], info["height"], info["frames"]) == ("h264", 160, 284, 15)
+    frames = 15 + LEAD_FRAMES
+    assert (info["codec"], info["width"], info["height"], info["frames"]) == ("h264", 160, 284, frames)
     assert "INDEX" in out.with_suffix(".vtt").read_text()
-    assert "15/15 frames" in capsys.readouterr().err
+    assert f"{frames}/{frames} frames" in capsys.readouterr().err
 
 
 def test_render_in_chunks_on_two_local_browsers(tmp_path, monkeypatch, capsys):
@@ -43,7 +46,7 @@ def test_render_in_chunks_on_two_local_browsers(tmp_path, monkeypatch, capsys):
                  "--chunks", "3", "--video-workers", "2"])
     err = capsys.readouterr().err
     assert code == 0, err
-    assert ffprobe(out)["frames"] == 15 and "3 chunks" in err
+    assert ffprobe(out)["frames"] == 15 + LEAD_FRAMES and "3 chunks" in err
 
 
 def test_render_refuses_a_bad_chunk_count_and_worker_needs_redis(tmp_path, capsys, monkeypatch):

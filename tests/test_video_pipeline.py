@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from pages.video_media import decoded_frames, ffprobe, frame_hashes, wait_for_job
 
+from converter.realize import LEAD_OUT
 from server import close_app, create_app
 
 pytestmark = pytest.mark.e2e
@@ -56,8 +57,8 @@ def test_mp4_has_the_asked_codec_size_fps_and_duration(client, tmp_path, route):
     info = ffprobe(download(client, status, tmp_path, f"{route}.mp4"))
     assert info["codec"] == "h264" and (info["width"], info["height"]) == (160, 284)
     assert info["fps"] == pytest.approx(10.0)
-    assert info["duration"] == pytest.approx(2.0, abs=1 / 10 + 1e-6)
-    assert info["frames"] == status["frames_total"] == 20
+    assert info["duration"] == pytest.approx(2.0 + LEAD_OUT, abs=1 / 10 + 1e-6)  # rows, then back to rest
+    assert info["frames"] == status["frames_total"] == 20 + round(LEAD_OUT * 10)
     hashes = frame_hashes(tmp_path / f"{route}.mp4", 160, 284)
     assert len(set(hashes)) > 10, "the frames do not change over time"
 
@@ -158,7 +159,7 @@ def test_auto_route_picks_webcodecs_when_the_browser_encodes_h264(client):
 def test_mms_in_utf16_reaches_the_page_as_text(client):
     status = render(client, mms=MMS.decode().encode("utf-16"), route="ffmpeg")
     assert status["state"] == "done", status
-    assert status["frames_total"] == 20
+    assert status["frames_total"] == 20 + round(LEAD_OUT * 10)
 
 
 def test_without_the_muxer_auto_falls_back_to_ffmpeg(video_app, client, monkeypatch, tmp_path):

@@ -15,6 +15,7 @@ import pytest
 from pages.video_media import decoded_frames, ffprobe, page_request, wait_for_job
 from pages.video_queue import PAGE, Server, Worker, redis_server, redis_server_exe, survivors
 
+from converter.realize import LEAD_OUT
 from server import close_app, create_app
 from server.video.spec import frame_count
 
@@ -24,7 +25,8 @@ if redis_server_exe() is None:
                 allow_module_level=True)
 pytest.importorskip("rq", reason="the [queue] extra (rq, redis) is not installed")
 
-MMS = b"maingloss,duration,transition\nINDEX,0.8,0.2\nNICHT,0.8,0.2\n"  # 2.0 s
+MMS = b"maingloss,duration,transition\nINDEX,0.8,0.2\nNICHT,0.8,0.2\n"  # 2.0 s of rows
+SECONDS = 2.0 + LEAD_OUT  # the rows, then the return to rest
 SMALL = {"res-x": "160", "res-y": "284", "fps": "10"}
 W, H = 160, 284
 
@@ -115,13 +117,13 @@ def test_four_chunks_on_two_workers_join_to_the_exact_video(queue, redis_url, tm
     w1, w2 = worker("w1"), worker("w2")
     status = _export(client, 4)
     assert status["state"] == "done", status
-    assert [(c["start"], c["end"]) for c in status["chunks"]] == [(0, 5), (5, 10), (10, 15), (15, 20)]
+    assert [(c["start"], c["end"]) for c in status["chunks"]] == [(0, 6), (6, 12), (12, 18), (18, 25)]
     assert _chunk_workers(redis_url, status["id"], 4) == {"w1", "w2"}  # both took chunks
     two = tmp_path / "two-workers.mp4"
     two.write_bytes(client.get(f"/api/video/{status['id']}/file").data)
     info = ffprobe(two)
-    assert info["frames"] == frame_count(2.0, 10) == 20
-    assert info["duration"] == pytest.approx(2.0, abs=1e-3)
+    assert info["frames"] == frame_count(SECONDS, 10) == 25
+    assert info["duration"] == pytest.approx(SECONDS, abs=1e-3)
     assert "INDEX" in client.get(f"/api/video/{status['id']}/vtt").get_data(as_text=True)
     assert not list(work.glob(".*")), "chunk segments or temp files left in the work folder"
 
@@ -162,7 +164,7 @@ def test_a_restarted_web_process_still_answers_for_the_export(queue, redis_url):
     worker("w1")
     first = Server(redis_url, work)
     try:
-        mms = MMS.replace(b"0.8,0.2", b"4,0.2")  # 8.4 s at 30 fps: 252 frames
+        mms = MMS.replace(b"0.8,0.2", b"4,0.2")  # 8.4 s of rows + the lead-out at 30 fps: 267 frames
         req = urllib.request.Request(f"{first.url}/api/video?res-x=160&res-y=284&fps=30", data=mms,
                                      headers={"Content-Type": "text/csv"}, method="POST")
         with urllib.request.urlopen(req, timeout=60) as resp:
@@ -187,7 +189,7 @@ def test_a_restarted_web_process_still_answers_for_the_export(queue, redis_url):
             data = resp.read()
         path = work / "downloaded.bin"
         path.write_bytes(data)
-        assert ffprobe(path)["frames"] == 252
+        assert ffprobe(path)["frames"] == frame_count(8.4 + LEAD_OUT, 30) == 267
     finally:
         second.stop()
 

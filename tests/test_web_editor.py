@@ -3,9 +3,13 @@ inflection sliders that move the hand."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from test_web_support import example, grab, live_server, web_build  # noqa: F401  (fixtures)
+
+from converter.realize import LEAD_OUT
 
 pytestmark = pytest.mark.e2e
 
@@ -156,7 +160,8 @@ def test_mp4_dialog_defaults_eta_and_cancel(editor):
     assert "frames" in dialog.locator(".eta").inner_text()
     dialog.locator("select[name=size]").select_option("540x960")
     dialog.locator("select[name=fps]").select_option("24")
-    assert dialog.locator(".eta").inner_text().startswith("154 frames")  # ceil(6.4 s x 24)
+    frames = math.ceil((6.4 + LEAD_OUT) * 24)  # the rows, then the return to rest
+    assert dialog.locator(".eta").inner_text().startswith(f"{frames} frames")
     with editor.expect_response(lambda r: "/api/video" in r.url and r.request.method == "POST") as started:
         dialog.locator("[data-act=start]").click()
     job = started.value.json()
