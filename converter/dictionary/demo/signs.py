@@ -85,7 +85,10 @@ def _digit_hands(d: int, base: tuple[float, float, float] = COUNT) -> tuple[Hand
         return Hand(base, "up", "back", f"num{d}"), None
     dom_shape = "num5" if d == 10 else f"num{d - 5}"
     dom = Hand((x, y, z + 3.0), "up", "back", dom_shape)
-    ndom = Hand((x, y, z + 21.0), "up+in", "back", "num5")  # left hand beside it, nearer the midline
+    # the left hand beside it, nearer the midline, fingers up: 22 cm from the right hand's wrist, so
+    # that the two hands touch at most, even when the right one twists or shakes towards it (tilted
+    # in and 18 cm apart, the fingers of the two hands passed through each other by 2 cm)
+    ndom = Hand((x, y, z + 25.0), "up", "back", "num5")
     return dom, ndom
 
 
