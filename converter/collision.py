@@ -18,7 +18,8 @@ API
     normal (T, 3)) of each frame's deepest pair (-inf where nothing is near).
 `separation(A, B) -> (T, 3)`
     A translation per frame that moves the whole set A out of B the short way (zero where they do
-    not overlap). Move A by half of it and B by minus half to part both.
+    not overlap), or only back to a per-frame `allowance` of overlap. Move A by half of it and B by
+    minus half to part both.
 `bounding_spheres(C) -> (centre (T, 3), radius (T,))`: a sphere holding every capsule of a set.
 `near(A, B, margin=0) -> (T,) bool`: frames where some capsule of B comes within `margin` of A's
     bounding sphere: the cheap test before the pairwise one. `point_gaps(p, C)`: points against
@@ -163,9 +164,11 @@ class _Pairs:
         self.rsum = A.radius[c.i] + B.radius[c.j]
         self.normal = c.normal
 
-    def need(self, u: np.ndarray, t: np.ndarray, todo: np.ndarray, tolerance: float) -> np.ndarray:
-        """Per frame the Newton step along u (n, 3) from t (n,) that clears every overlapping pair
-        (0 where none overlaps), only in the frames `todo`."""
+    def need(self, u: np.ndarray, t: np.ndarray, todo: np.ndarray, tolerance: float,
+             allowance: np.ndarray | None = None) -> np.ndarray:
+        """Per frame the Newton step along u (n, 3) from t (n,) that brings every pair overlapping
+        by more than the frame's `allowance` (n,; default 0) back to it (0 where none does), only in
+        the frames `todo`."""
         sel = np.zeros(self.frames, bool)
         sel[todo] = True
         k = np.flatnonzero(sel[self.frame])
@@ -175,6 +178,8 @@ class _Pairs:
         gap = cp - cq
         dist = np.linalg.norm(gap, axis=-1)
         depth = self.rsum[k] - dist
+        if allowance is not None:
+            depth = depth - allowance[f]
         normal = np.where((dist > 1e-9)[:, None], gap / np.maximum(dist, 1e-12)[:, None], self.normal[k])
         opens = np.maximum(np.sum(normal * u[f], axis=-1), 0.05)
         return np.maximum(_frame_max(f, np.where(depth > tolerance, depth / opens, 0.0), self.frames), 0.0)
@@ -228,7 +233,8 @@ def _measure(A: Capsules, B: Capsules, T: int, frame, i, j, apart: np.ndarray) -
 
 
 def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float = 1e-4,
-               within: np.ndarray | None = None, way: str = "deepest", stride: int = 1) -> np.ndarray:
+               within: np.ndarray | None = None, way: str = "deepest", stride: int = 1,
+               allowance: np.ndarray | None = None) -> np.ndarray:
     """A translation (T, 3) per frame moving the set A out of the set B. `way="deepest"`: along the
     deepest pair's own way out, or, where that does not clear within twice the depth (sets folded
     into each other), straight away from B's centre if that is shorter; `way="away"`: straight away
@@ -239,11 +245,14 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     remove that much less of it (n . n of the component), zero ones nothing. `stride` > 1: frames
     are taken to follow on from each other; only every stride-th overlapping frame of a run is
     solved, the others take their nearest solved neighbour's move scaled by their own depth (an
-    estimate: look again after moving)."""
+    estimate: look again after moving). `allowance` (T,), optional: the overlap each frame may keep
+    (e.g. what a recording already has there); A moves only as far as brings it back to that."""
     T = A.a.shape[0]
     depth, normal = contacts(A, B).deepest()
     out = np.zeros((T, 3))
-    live = np.flatnonzero(depth > tolerance)
+    allow = None if allowance is None else np.broadcast_to(np.asarray(allowance, float), (T,))
+    excess = depth if allow is None else depth - allow
+    live = np.flatnonzero(excess > tolerance)
     if not len(live):
         return out
     if stride > 1:  # every stride-th frame of each run of overlapping frames (and the run's ends)
@@ -252,14 +261,15 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
         run_end = np.r_[run_start[1:], True]
         picked = np.flatnonzero((pos % stride == 0) | run_end)
         solved = separation(A.select(live[picked]), B.select(live[picked]), iterations, tolerance,
-                            None if within is None else np.asarray(within)[live[picked]], way)
+                            None if within is None else np.asarray(within)[live[picked]], way,
+                            allowance=None if allow is None else allow[live[picked]])
         # each other frame takes its nearest solved neighbour's way out, scaled to its own depth
         near_k = np.clip(np.searchsorted(picked, np.arange(len(live))), 0, len(picked) - 1)
         prev_k = np.clip(near_k - 1, 0, len(picked) - 1)
         nearer = np.where(np.abs(picked[prev_k] - np.arange(len(live))) < np.abs(picked[near_k]
                                                                                  - np.arange(len(live))),
                           prev_k, near_k)
-        ratio = depth[live] / np.maximum(depth[live[picked]][nearer], tolerance)
+        ratio = excess[live] / np.maximum(excess[live[picked]][nearer], tolerance)
         out[live] = solved[nearer] * np.clip(ratio, 0.0, 2.0)[:, None]
         return out
     # held poses repeat (nearly) the same frame: solve each distinct one once (to a millimetre; the
@@ -267,10 +277,13 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     grid = np.round(np.concatenate([A.a[live], A.b[live], B.a[live], B.b[live]], axis=1) * 1e3)
     weights = np.random.default_rng(0).integers(1, 2**31, size=grid.shape[1:]).astype(np.int64)
     key = np.einsum("tnk,nk->t", grid.astype(np.int64), weights)
+    if allow is not None:  # frames alike but for what they may keep are told apart too
+        key = key + np.round(allow[live] * 1e3).astype(np.int64) * 1_000_003
     _, first, back = np.unique(key, return_index=True, return_inverse=True)
     back = back.ravel()
     live, repeat = live[first], live
     a, b = A.select(live), B.select(live)
+    kept = None if allow is None else allow[live]
     ca, _ = bounding_spheres(a)
     cb, _ = bounding_spheres(b)
     away, first_way = ca - cb, normal[live]
@@ -285,16 +298,16 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
     # one enumeration of the pairs a move of up to a few depths can bring into contact
     pairs = _Pairs(a, b, contacts(a, b, margin=1.5 * depth[live] + 0.003))
     if way == "away":
-        t = _clearing_distance(pairs, away, iterations, tolerance)
+        t = _clearing_distance(pairs, away, iterations, tolerance, allowance=kept)
         out[repeat] = (away * np.where(np.isfinite(t), t, 0.0)[:, None])[back]
         return out
-    t = _clearing_distance(pairs, first_way, min(iterations, 3), tolerance)
+    t = _clearing_distance(pairs, first_way, min(iterations, 3), tolerance, allowance=kept)
     move = first_way * np.where(np.isfinite(t), t, 0.0)[:, None]
     # where the deepest pair's way did not clear quickly (hands folded into each other), try
     # straight away from the other set and keep the shorter
     hard = np.flatnonzero(~np.isfinite(t) | (t > 2.0 * depth[live] + 1e-3))
     if len(hard):
-        t2 = _clearing_distance(pairs, away, iterations, tolerance, hard)
+        t2 = _clearing_distance(pairs, away, iterations, tolerance, hard, allowance=kept)
         better = t2[hard] < t[hard]
         move[hard[better]] = away[hard[better]] * t2[hard[better], None]
     out[repeat] = move[back]
@@ -302,8 +315,9 @@ def separation(A: Capsules, B: Capsules, iterations: int = 6, tolerance: float =
 
 
 def _clearing_distance(pairs: _Pairs, u: np.ndarray, iterations: int, tolerance: float,
-                       todo: np.ndarray | None = None) -> np.ndarray:
-    """How far (n,) to move each frame's set along u (n, 3) until it clears the other (inf where it
+                       todo: np.ndarray | None = None, allowance: np.ndarray | None = None) -> np.ndarray:
+    """How far (n,) to move each frame's set along u (n, 3) until it clears the other, or overlaps it
+    by no more than `allowance` (n,) (inf where it
     does not get there in `iterations` steps), measured on the enumerated `pairs`. Each step is
     Newton's on every overlapping pair, the deepest need winning: a pair's distance is convex in t,
     so a step clears it; pairs it newly brings into contact take the next step. A step along a
@@ -315,7 +329,7 @@ def _clearing_distance(pairs: _Pairs, u: np.ndarray, iterations: int, tolerance:
     todo = np.arange(n) if todo is None else np.asarray(todo)
     asked = todo
     for _ in range(iterations):
-        need = pairs.need(u, t, todo, tolerance)
+        need = pairs.need(u, t, todo, tolerance, allowance)
         going = todo[need[todo] > 0]
         lo[going] = t[going]
         t[going] += need[going]
@@ -329,7 +343,7 @@ def _clearing_distance(pairs: _Pairs, u: np.ndarray, iterations: int, tolerance:
             break
         mid = t.copy()
         mid[ok] = 0.5 * (lo[ok] + t[ok])
-        clear = pairs.need(u, mid, ok, tolerance)[ok] <= 0
+        clear = pairs.need(u, mid, ok, tolerance, allowance)[ok] <= 0
         t[ok] = np.where(clear, mid[ok], t[ok])
         lo[ok] = np.where(clear, lo[ok], mid[ok])
     return t

@@ -10,7 +10,6 @@ import pytest
 from conftest import load_bench
 
 from converter.dictionary import load_dictionary
-from converter.gloss import GlossRef
 from converter.mms import check
 from converter.realize import realize
 from converter.realize.plausibility import measure
@@ -32,13 +31,20 @@ def test_every_example_on_both_dictionaries(shared_dir, bench):
     assert not failed, failed
 
 
-def test_numbers_the_recorded_hands_of_19_overlap_but_not_when_played(shared_dir):
-    """num:19 (Numbers-20-99): the demo clip's two hands pass through each other (the left hand's
-    fingers point into the right hand); played, they touch and part."""
+def test_numbers_the_hands_touch_at_most_and_an_inflection_into_each_other_is_parted():
+    """The demo's two-handed numbers (6-10 and every sign built on them) hold the left hand 22 cm from
+    the right: as authored, the hands touch at most. An inflection moving the right hand 8 cm towards
+    the left (num:19, domhandrelocz) would pass the fingers through each other by about 2 cm; played,
+    they touch and part, both hands giving way, eased in and out."""
     demo = load_dictionary()
-    recorded = measure(demo.clip(GlossRef("num", "19")))
-    assert recorded.hand_hand > 0.01
-    result = check(shared_dir / "mms-examples" / "Numbers-20-99.mms.csv", demo, PlanOptions())
+    for g in demo.glosses():
+        if g.cls in ("num", "num-ord"):
+            assert measure(demo.clip(g)).hand_hand <= 0.002, g
+    head = ("maingloss,duration,transition,domhandrelocx,domhandrelocy,domhandrelocz,domhandrelocax,"
+            "domhandrelocay,domhandrelocaz,domhandrelocsx,domhandrelocsy,domhandrelocsz")
+    text = f"{head}\nnum:5,0.8,0.3{',' * 9}\nnum:19,1.2,0.3,0,0,8,0,0,0,1,1,1\nnum:5,0.8,0.3{',' * 9}\n"
+    result = check(text.encode(), demo, PlanOptions())
+    assert result.ok, [str(e) for e in result.errors]
     res = realize(result.plan, demo)
     assert measure(res.motion).hand_hand <= 0.002
     row = next(a for a in res.motion.annotations if a.gloss == "num:19")
@@ -46,6 +52,7 @@ def test_numbers_the_recorded_hands_of_19_overlap_but_not_when_played(shared_dir
              and a.last >= row.start * 60]
     assert {a.side for a in moved} == {"dom", "ndom"}  # both hands give way, half each
     for a in moved:  # eased in and out over SPREAD: no pop (never a quarter of the push in one frame)
+        assert len(a.needed) and a.shift > 0.005
         assert a.moved[0] < 0.002 and a.moved[-1] < 0.002
         assert np.abs(np.diff(a.moved)).max() < 0.25 * a.shift, a.to_dict()
 
@@ -62,3 +69,26 @@ def test_hands_raised_before_the_first_sign_keep_the_elbows_in_front(shared_dir)
     assert report.elbow_behind == 0 and report.elbow_depth < 0.005  # at the back plane at most (eased: mm)
     first = res.spans[0][0]
     assert first > 0 and not report.frames_of("elbow_behind").size
+
+
+def test_rows_without_inflection_play_exactly_their_recording(shared_dir):
+    """The guards act only where our edits make a hand overlap more than the recording does: the
+    reference INDEX's hands overlap by 0.8 cm as recorded, and uninflected rows stay their recording
+    (compared in the middle of each row, away from the transitions' blends)."""
+    from converter.realize.resample import clip_times, sample_many
+
+    ref = shared_dir / "reference" / "upstream"
+    dictionary = load_dictionary(ref / "dictionary")
+    result = check(ref / "cases" / "HandReloc-INDEX-X9.mms.csv", dictionary,
+                   PlanOptions(mode="relative", without_inflection=True))
+    assert result.ok, [str(e) for e in result.errors]
+    res = realize(result.plan, dictionary)
+    assert measure(res.motion).hand_hand > 0.005  # the recording's own overlap, kept
+    fps = res.motion.fps
+    for row, (first, last) in zip(result.plan.rows, res.spans, strict=True):
+        clip = dictionary.clip(row.gloss)
+        frames = np.arange(first, last + 1)
+        middle = frames[int(0.3 * len(frames)) : int(0.7 * len(frames)) + 1]
+        pos = clip_times(middle / fps, row.start, row.end, clip.frames)
+        rot, _, _ = sample_many([clip], np.zeros(len(middle), dtype=np.int64), pos)
+        np.testing.assert_array_equal(res.motion.rotations[middle], rot)

@@ -26,11 +26,13 @@ HAND_CASES = ("HandReloc-INDEX-X9", "HandRot-INDEX-X5", "HandsRelocAndScaled-NIC
 MOVED = 0.001  # m: a guard that moved a wrist by more than this takes the frame out of the comparison
 # Rows where the hand-contact guard moves a wrist by more than MOVED: (rows in which the two hands
 # met, rows it eases into or out of while a transition next to them passes one hand through the
-# other). In rows 5-9 of HandReloc and 3-5 of HandRot the reference INDEX clip's two hands meet in
-# front of the belly (and an inflection moves them further into each other); upstream lets them pass.
+# other). The reference INDEX clip's two hands meet in front of the belly (0.8 cm, as recorded); in
+# rows 6, 8, 9 of HandReloc and 4-5 of HandRot an inflection moves them further into each other,
+# and the guard takes them back to the recording's own overlap; upstream lets them pass. Rows whose
+# inflection is zero (HandReloc row 5, HandRot row 3) are the recording and are never moved.
 GUARDED = {
-    "HandReloc-INDEX-X9": ({5, 6, 8, 9}, {2, 3}),
-    "HandRot-INDEX-X5": ({3, 4, 5}, set()),
+    "HandReloc-INDEX-X9": ({6, 8, 9}, {2}),
+    "HandRot-INDEX-X5": ({4, 5}, set()),
     "HandsRelocAndScaled-NICHT-X3": (set(), set()),
 }
 
@@ -127,8 +129,9 @@ def test_wrist_paths_match_upstream_inside_glosses(ref, dictionary, name):
 @pytest.mark.parametrize("name", HAND_CASES)
 def test_where_the_guard_moves_a_wrist_upstream_passes_one_hand_through_the_other(ref, dictionary, name):
     """The reason for every guarded frame: in the rows the guard moves, upstream's own hands overlap
-    (capsules, converter/realize/body.py) and ours do not; each moved run names the frames where our
-    hands met before it moved them."""
+    (capsules, converter/realize/body.py) and ours no more than the recorded clip's do (INDEX's own
+    0.8 cm; 1 mm of the guard's tolerance); each moved run names the frames where our hands met
+    before it moved them."""
     plan, result, upstream, timeline = _case_result(ref, dictionary, name)
     first = int(timeline["action_frame_range"][0])
     rig = Rig(upstream.skeleton)
@@ -142,7 +145,8 @@ def test_where_the_guard_moves_a_wrist_upstream_passes_one_hand_through_the_othe
     for row in GUARDED[name][0]:
         a, b = int(rows[row]["start_frame"]) - first, int(rows[row]["end_frame"]) - first
         assert theirs[a : b + 1].max() > 0.003, (name, row, "upstream's hands do not overlap here")
-    assert ours.max() < 0.003, (name, "our hands overlap", int(np.argmax(ours)))
+    recorded = max(float(hands_overlap(dictionary.clip(g)).max()) for g in {r.gloss for r in plan.rows})
+    assert ours.max() < max(0.003, recorded + 0.001), (name, "our hands overlap", int(np.argmax(ours)))
     for adj in result.adjustments:
         if adj.shift > MOVED:
             assert adj.reason == "hand-hand" and len(adj.needed), adj.to_dict()

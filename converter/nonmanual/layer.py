@@ -20,6 +20,7 @@ from .hips import apply_hips
 from .spans import Envelope, Span, build_spans
 
 FACE_CHANNELS = ("emotion", "brows", "eyes", "mouth")
+BODY_CHANNELS = ("hips", "head", "gaze")  # the channels that turn joints (the others: the face)
 
 
 def layer_nonmanuals(rows: Sequence[object], rig: Rig, fps: float, rot: np.ndarray, root: np.ndarray,

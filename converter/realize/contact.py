@@ -28,10 +28,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..collision import point_gaps, separation
+from ..collision import contacts, point_gaps, separation
 from .arm import arm_lengths, reach
 from .guard import clamp_wrist
 from .pose import Pose
+from .recorded import OWN, Recorded
 from .rig import SIDES, Rig
 
 SPREAD = 0.2  # s: pushes ease in and out over this long around the frames that need them
@@ -66,28 +67,43 @@ def _bump(width: int) -> np.ndarray:
     return 1 - u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def spread(push: np.ndarray, width: int) -> np.ndarray:
+def spread(push: np.ndarray, width: int, room: np.ndarray | None = None) -> np.ndarray:
     """Pushes (T, 3) eased over time (module docstring, step 2): the size is the envelope
-    max_k |push(k)| bump(t - k) >= |push(t)|, the direction the bump-weighted sum of the pushes
-    (where that turns away from a frame's own push, the next pass adds what is missing)."""
+    max_k |push(k)| bump_k(t - k) >= |push(t)|, the direction the bump-weighted sum of the pushes
+    (where that turns away from a frame's own push, the next pass adds what is missing). `room`
+    (T,) frames, optional: a push at frame k eases over at most room[k] frames on either side (its
+    bump narrows), so that it never reaches the frames a guard must not move."""
     T = len(push)
     if width < 1 or not np.any(push):
         return push.copy()
     size = np.linalg.norm(push, axis=-1)
-    bump = _bump(width)
     pad_s = np.pad(size, width)
     pad_v = np.pad(push, ((width, width), (0, 0)))
     env = np.zeros(T)
     direction = np.zeros((T, 3))
-    for k, b in enumerate(bump):  # 2 width + 1 shifted copies, each over every frame
+    if room is None:
+        bumps = [np.full(T, b) for b in _bump(width)]
+    else:  # per push its own half-width: the bump of width w_k, zero beyond it
+        w = np.pad(np.clip(room, 0, width), width).astype(float)
+        bumps = []
+        for k in range(2 * width + 1):
+            wk, o = w[k : k + T], abs(k - width)
+            u = o / (wk + 1)
+            bumps.append(np.where(o <= wk, 1 - u**3 * (10 - 15 * u + 6 * u * u), 0.0))
+    for k, b in enumerate(bumps):  # 2 width + 1 shifted copies, each over every frame
         env = np.maximum(env, pad_s[k : k + T] * b)
-        direction += pad_v[k : k + T] * b
+        direction += pad_v[k : k + T] * b[:, None]
     # the envelope of bumps has a corner where the largest bump changes; a short Gaussian rounds
     # it off, so that the pushed hand's speed has no step either (what it takes off a peak, the next
     # pass adds back)
     k = np.arange(-3 * SMOOTH, 3 * SMOOTH + 1)
     gauss = np.exp(-0.5 * (k / SMOOTH) ** 2)
-    env = np.convolve(np.pad(env, 3 * SMOOTH, mode="edge"), gauss / gauss.sum(), mode="valid")
+    rounded = np.convolve(np.pad(env, 3 * SMOOTH, mode="edge"), gauss / gauss.sum(), mode="valid")
+    if room is None:
+        env = rounded
+    else:  # next to the frames that must stay, the Gaussian would average the push with their zeros
+        near = np.clip(np.asarray(room, float) / (3 * SMOOTH), 0.0, 1.0)
+        env = near * rounded + (1 - near) * env
     length = np.linalg.norm(direction, axis=-1, keepdims=True)
     unit = direction / np.maximum(length, 1e-12)
     return np.where(length > 1e-9, unit * env[:, None], push)
@@ -110,9 +126,60 @@ def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray)
     return frames[hit]
 
 
-def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
+def _depths(pose: Pose, rig: Rig) -> np.ndarray:
+    """(n, 3): how deep the hands overlap each other, and each hand (dom, ndom) the body, per frame
+    of `pose` (0 where they do not)."""
+    body = rig.body
+    hands = {s: body.hand(pose, s) for s in SIDES}
+    out = np.zeros((pose.frames, 3))
+    out[:, 0] = contacts(hands["dom"], hands["ndom"]).deepest()[0]
+    solids = body.solids(pose)
+    if solids is not None:
+        for k, side in enumerate(SIDES, start=1):
+            out[:, k] = contacts(hands[side], solids).deepest()[0]
+    return np.maximum(out, 0.0)
+
+
+class _Allowance:
+    """The overlaps (hand-hand, dom-body, ndom-body) each frame may keep, because the recording has
+    them there: a recorded frame's own (none in our own rest pose); in the frames the transitions
+    make up, those of the frames on either side, blended linearly across the gap. Measured on
+    demand."""
+
+    def __init__(self, recorded: Recorded | None, rig: Rig, T: int) -> None:
+        self.recorded, self.rig = recorded, rig
+        self.known = np.full((T, 3), np.nan)
+        if recorded is None:
+            self.known[:] = 0.0
+
+    def at(self, frames: np.ndarray) -> np.ndarray:
+        frames = np.asarray(frames, dtype=np.int64)
+        todo = frames[np.isnan(self.known[frames, 0])]
+        if len(todo):
+            rec = self.recorded
+            before, after = rec.neighbours(todo)
+            need = np.unique(np.concatenate([before, after]))
+            need = need[(need >= 0) & np.isnan(self.known[need, 0])]
+            own = need[rec.source[need] == OWN]
+            self.known[own] = 0.0
+            need = need[rec.source[need] >= 0]
+            if len(need):
+                rot, root = rec.sample(need)
+                self.known[need] = _depths(Pose(self.rig.skeleton, rot, root, copy=False), self.rig)
+            lo = np.where(before >= 0, before, after)
+            hi = np.where(after >= 0, after, before)
+            u = np.where(hi > lo, (todo - lo) / np.maximum(hi - lo, 1), 0.0)[:, None]
+            none = lo < 0  # no recording anywhere (an empty plan): nothing to keep
+            a = np.where(none[:, None], 0.0, self.known[np.maximum(lo, 0)])
+            b = np.where(none[:, None], 0.0, self.known[np.maximum(hi, 0)])
+            self.known[todo] = (1 - u) * a + u * b
+        return self.known[frames]
+
+
+def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, allowed: np.ndarray
             ) -> dict[tuple[str, str], np.ndarray]:
-    """Per (side, reason), the push (len(frames), 3) each hand needs in the given frames."""
+    """Per (side, reason), the push (len(frames), 3) each hand needs in the given frames to overlap
+    no more than `allowed` (len(frames), 3: hand-hand, dom-body, ndom-body)."""
     body = rig.body
     pose = Pose(rig.skeleton, rot[frames], root[frames], copy=False)
     hands = {s: body.hand(pose, s) for s in SIDES}
@@ -121,12 +188,13 @@ def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     axes = body.axes(pose)
     forward = None if axes is None else -axes[2]  # the hands part sideways or up and down, not into the body
     v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away",
-                   stride=STRIDE)
+                   stride=STRIDE, allowance=allowed[:, 0])
     out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
     if solids is not None:
-        for side in SIDES:
+        for k, side in enumerate(SIDES, start=1):
             out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE,
-                                                  within=_stretched(pose, rig, side), stride=STRIDE)
+                                                  within=_stretched(pose, rig, side), stride=STRIDE,
+                                                  allowance=allowed[:, k])
     return out
 
 
@@ -142,8 +210,22 @@ def _stretched(pose: Pose, rig: Rig, side: str) -> np.ndarray:
     return (w - s) / np.maximum(d, 1e-9) * straight
 
 
-def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) -> list[Adjustment]:
-    """See the module docstring. Edits `rot` in place; returns what it moved."""
+def _room(edited: np.ndarray) -> np.ndarray:
+    """(T,) per edited frame how many frames lie between it and the nearest frame that is not edited
+    (a timeline's end does not count); 0 for the others."""
+    T = len(edited)
+    idx = np.arange(T)
+    kept = ~edited
+    before = np.maximum.accumulate(np.where(kept, idx, -(10 * T)))
+    after = np.minimum.accumulate(np.where(kept, idx, 11 * T)[::-1])[::-1]
+    return np.where(edited, np.minimum(idx - before, after - idx) - 1, 0)
+
+
+def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float,
+                     recorded: Recorded | None = None) -> list[Adjustment]:
+    """See the module docstring. Edits `rot` in place; returns what it moved. With `recorded`, only
+    its edited frames move, and only as far as the overlaps exceed the recording's own there;
+    without, every frame may move and no overlap is allowed."""
     if not all(rig.arm_ready(s) for s in SIDES):
         return []
     T = len(rot)
@@ -153,11 +235,14 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) ->
     reasons: dict[tuple[str, str], np.ndarray] = {}
     hands = {s: rig.arm(s)["Hand"] for s in SIDES}
     before: dict[str, np.ndarray] = {}
-    frames = _candidates(rot, root, rig, np.arange(T))
+    editable = np.ones(T, bool) if recorded is None else recorded.edited
+    room = None if recorded is None else _room(editable)
+    allowance = _Allowance(recorded, rig, T)
+    frames = _candidates(rot, root, rig, np.flatnonzero(editable))
     for _ in range(PASSES):
         if not len(frames):
             break
-        pushes = _pushes(rot, root, rig, frames)
+        pushes = _pushes(rot, root, rig, frames, allowance.at(frames))
         moved = False
         for side in SIDES:
             need = sum((v for (s, _), v in pushes.items() if s == side), np.zeros((len(frames), 3)))
@@ -170,7 +255,8 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float) ->
                     hit = np.zeros(T, bool)
                     hit[frames] = np.linalg.norm(v, axis=-1) > TOLERANCE
                     reasons[(side, reason)] = reasons.get((side, reason), np.zeros(T, bool)) | hit
-            eased = spread(full, width)
+            eased = spread(full, width, room)
+            eased[~editable] = 0.0
             live = np.flatnonzero(np.linalg.norm(eased, axis=-1) > 1e-6)
             sub = Pose(sk, rot[live], root[live])
             if side not in before:

@@ -19,6 +19,7 @@ from .inflect import apply_inflections
 from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
+from .recorded import MADE, OWN, Recorded
 from .resample import clip_times, sample_many
 from .rest import rest_pose
 from .rig import Rig
@@ -130,8 +131,9 @@ def _spans(rows: list[PlannedRow], fps: float) -> np.ndarray:
     return out
 
 
-def _sample_rows(rows, spans, dictionary, fps, rot, root, face) -> None:
-    """Every row that plays a clip, retimed onto its frames in one batch (holds are filled later)."""
+def _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded: Recorded) -> None:
+    """Every row that plays a clip, retimed onto its frames in one batch (holds are filled later);
+    `recorded` learns which clip frame each output frame plays."""
     playing = [k for k, r in enumerate(rows) if not (r.hold or r.gloss is None)]
     if not playing:
         return
@@ -153,10 +155,14 @@ def _sample_rows(rows, spans, dictionary, fps, rot, root, face) -> None:
     F = np.array([c.frames for c in clips])[which]
     positions = clip_times(frames / fps, start, end, F)
     rot[frames], root[frames], face[frames] = sample_many(clips, which, positions)
+    recorded.clips.extend(clips)
+    recorded.source[frames], recorded.position[frames] = which, positions
 
 
-def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths) -> None:
-    """Holds, arm overrides and inflections of one row, on the timeline in place (rows in order)."""
+def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths,
+              recorded: Recorded) -> None:
+    """Holds, arm overrides and inflections of one row, on the timeline in place (rows in order);
+    the frames they write are marked edited in `recorded` (a hold stands for the frame it holds)."""
     row = rows[k]
     f0, f1 = spans[k]
     sl = slice(f0, f1 + 1)
@@ -165,6 +171,10 @@ def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, p
         if prev is None:
             raise ValueError(f"row {row.row}: <HOLD> needs a previous row to hold")
         rot[sl], root[sl], face[sl] = rot[prev], root[prev], face[prev]
+        recorded.source[sl], recorded.position[sl] = recorded.source[prev], recorded.position[prev]
+        recorded.edited[sl] = True
+    if row.arms:
+        recorded.edited[sl] = True
     for arm in row.arms:
         joints = rig.arm_joints(arm.side)
         if arm.hold or arm.gloss is None:
@@ -182,6 +192,7 @@ def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, p
         done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
         if done:
             rot[sl] = pose.rotations
+            recorded.edited[sl] = True
             _record_paths(row, f0, fps, baseline, rig, done, paths)
 
 
@@ -195,7 +206,7 @@ def _gap_bounds(spans: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
     return ends, starts + borrow
 
 
-def _rest_ends(spans, dictionary, rig, fps, rot, root, face) -> np.ndarray:
+def _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded: Recorded) -> np.ndarray:
     """Lead-in and lead-out: the rest pose at the first frame (when the first row leaves LEAD_IN_MIN
     before it) and at the last (when the timeline runs on after the last row), as one-frame rows
     the transitions join like any other; otherwise the first and last rows' poses are held.
@@ -203,15 +214,20 @@ def _rest_ends(spans, dictionary, rig, fps, rot, root, face) -> np.ndarray:
     first, last, end = int(spans[0, 0]), int(spans[-1, 1]), len(rot) - 1
     rest_rot, rest_root, rest_face = rest_pose(dictionary, rig, rot[first], root[first])
     joined = [spans]
-    for values in (rot, root, face):  # held first and last poses (rest frames replace them below)
+    # held first and last poses (rest frames replace them below)
+    for values in (rot, root, face, recorded.source, recorded.position, recorded.edited):
         values[:first] = values[first]
         values[last + 1 :] = values[last]
+    ends = []
     if first >= LEAD_IN_MIN * fps:
         rot[0], root[0], face[0] = rest_rot, rest_root, rest_face
         joined.insert(0, np.array([[0, 0]]))
+        ends.append(0)
     if end > last + 1:
         rot[end], root[end], face[end] = rest_rot, rest_root, rest_face
         joined.append(np.array([[end, end]]))
+        ends.append(end)
+    recorded.source[ends], recorded.edited[ends] = OWN, True
     return np.concatenate(joined)
 
 
@@ -268,24 +284,29 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     rot = np.empty((total, J, 4))
     root = np.empty((total, 3))
     face = np.empty((total, len(ARKIT_BLENDSHAPES)))
-    _sample_rows(rows, spans, dictionary, fps, rot, root, face)
+    recorded = Recorded.empty(total)
+    _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded)
     for k in range(len(rows)):
-        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths)
-    joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face)
+        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded)
+    joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded)
     ends, starts = _gap_bounds(joined, fps)
     lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
     fill_gaps(rot, root, face, ends, starts, joined[:-1, 1] > joined[:-1, 0], starts < joined[1:, 1], fps,
               lead, trail)
     # Non-manuals on the joined body: a span runs on through the gaps between its rows (a shake keeps
     # shaking, the eyes keep following the hand), so it is layered once the gaps are filled.
-    from ..nonmanual.layer import layer_nonmanuals  # it builds on this package's Pose and Rig
+    from ..nonmanual.layer import BODY_CHANNELS, layer_nonmanuals  # it builds on this package's Pose, Rig
 
     layered = layer_nonmanuals(rows, rig, fps, rot, root, face, warnings)
+    for span in layered:  # a turn of the head or hips is ours too (the face moves no hand)
+        if span.channel in BODY_CHANNELS:
+            recorded.edited[span.frames(fps, len(rot))] = True
     made = _made_up(len(rot), ends - lead, starts + trail)
+    recorded.source[made], recorded.edited[made] = MADE, True
     limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
     keep_elbows_in_front(rot, root, rig, np.flatnonzero(made))
     keep_wrists(rot, rig, np.flatnonzero(made))
-    adjustments = keep_hands_apart(rot, root, rig, fps)
+    adjustments = keep_hands_apart(rot, root, rig, fps, recorded)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
