@@ -8,7 +8,8 @@ behind the back plane while its wrist is in front, the deepest hand-hand and han
 capsules (cm), frames with a joint beyond its range, frames with a swivel jump > 20 deg. The same
 measures of the recorded clips the case plays (each clip alone, as recorded) say what the recordings
 themselves do. A case passes when every count is 0 where the recorded clips' count is 0, and every
-depth is within TOLERANCE or the recorded clips' own depth. Cases whose glosses a dictionary lacks
+depth is within TOLERANCE, or within the recorded clips' own depth plus the contact guard's tolerance
+(converter/realize/contact.py: where a recording overlaps, our edits may add no more than that). Cases whose glosses a dictionary lacks
 are skipped.
 """
 
@@ -26,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.mms import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
+from converter.realize.contact import TOLERANCE as GUARD_TOLERANCE  # noqa: E402
 from converter.realize.plausibility import measure  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 
@@ -69,9 +71,9 @@ def measure_case(path: Path, dictionary, options: PlanOptions | None = None) -> 
 
 def passes(ours, recorded) -> list[str]:
     """The measures where `ours` fails: above zero (counts) or TOLERANCE (depths) and above the
-    recorded clip's own figure."""
+    recorded clip's own figure (depths: plus the guard's tolerance)."""
     bad = [k for k in COUNTS if getattr(ours, k) > 0 and recorded[k] == 0]
-    bad += [k for k in DEPTHS if getattr(ours, k) > max(TOLERANCE, recorded[k] + 1e-6)]
+    bad += [k for k in DEPTHS if getattr(ours, k) > max(TOLERANCE, recorded[k] + GUARD_TOLERANCE)]
     return bad
 
 
