@@ -57,9 +57,9 @@ def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.nd
         down, back = np.array([0.0, -1.0, 0.0]), np.array([0.0, 0.0, -1.0])
         out = np.array([-1.0 if side == "dom" else 1.0, 0.0, 0.0])
     else:
-        down, back, out = -axes[0], axes[2], body.out(pose, side)
+        down, back, out = -axes[0], axes[2], body.out(pose, side, axes)
     keep_out = None
-    plane = body.back_plane(pose)
+    plane = None if axes is None else body.back_plane(pose, axes)
     if plane is not None:
         point, normal = plane
         depth_of = lambda p: np.sum((p - point) * normal, axis=-1)  # noqa: E731

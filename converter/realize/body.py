@@ -126,6 +126,8 @@ class Body:
         if layout is None:
             return None
         pairs, radii, groups = layout
+        if hasattr(pose, "solve_many"):  # a Pose: all the hand's joints in a few batched steps
+            pose.solve_many(sorted({j for j, _, _ in pairs} | {k for _, k, _ in pairs if k >= 0}))
         a, b = [], []
         for j, k, tip in pairs:
             pa = pose.position(j)
@@ -211,10 +213,11 @@ class Body:
         return tuple(quat_rotate(q, np.broadcast_to(v, shape)) for v in
                      ((0.0, 1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, -1.0)))
 
-    def back_plane(self, pose: Posed) -> tuple[np.ndarray, np.ndarray] | None:
+    def back_plane(self, pose: Posed, axes: tuple | None = None) -> tuple[np.ndarray, np.ndarray] | None:
         """A point (T, 3) and the backward unit normal (T, 3) of the back plane: BACK_DEPTH x the
-        shoulder width behind the shoulder joints (on the avatar, the skin of the upper back)."""
-        axes = self.axes(pose)
+        shoulder width behind the shoulder joints (on the avatar, the skin of the upper back).
+        `axes`: the pose's `axes`, if already at hand."""
+        axes = self.axes(pose) if axes is None else axes
         r, left = self.rig.joint("rightUpperArm"), self.rig.joint("leftUpperArm")
         if axes is None or r is None or left is None:
             return None
@@ -222,9 +225,9 @@ class Body:
         mid = 0.5 * (pose.position(r) + pose.position(left))
         return mid + back * (BACK_DEPTH * AVATAR_SHOULDERS * self.scale), back
 
-    def out(self, pose: Posed, side: str) -> np.ndarray | None:
+    def out(self, pose: Posed, side: str, axes: tuple | None = None) -> np.ndarray | None:
         """The direction away from the body's midline on an arm's side (T, 3)."""
-        axes = self.axes(pose)
+        axes = self.axes(pose) if axes is None else axes
         if axes is None:
             return None
         return axes[1] if SIDES[side] == "left" else -axes[1]

@@ -73,9 +73,22 @@ def spread(push: np.ndarray, width: int, room: np.ndarray | None = None) -> np.n
     (where that turns away from a frame's own push, the next pass adds what is missing). `room`
     (T,) frames, optional: a push at frame k eases over at most room[k] frames on either side (its
     bump narrows), so that it never reaches the frames a guard must not move."""
-    T = len(push)
     if width < 1 or not np.any(push):
         return push.copy()
+    # a frame's result depends on the pushes within width + 3 SMOOTH of it: each run of frames that
+    # near a push is eased on its own (the same numbers, without sweeping the whole timeline)
+    reach = width + 3 * SMOOTH + 1
+    pushed = np.flatnonzero(np.any(push != 0, axis=-1))
+    cut = np.flatnonzero(np.diff(pushed) > 2 * reach)
+    out = push.copy()
+    for a, b in zip(pushed[np.r_[0, cut + 1]], pushed[np.r_[cut, len(pushed) - 1]], strict=True):
+        sl = slice(max(0, a - reach), min(len(push), b + reach + 1))
+        out[sl] = _spread(push[sl], width, None if room is None else room[sl])
+    return out
+
+
+def _spread(push: np.ndarray, width: int, room: np.ndarray | None) -> np.ndarray:
+    T = len(push)
     size = np.linalg.norm(push, axis=-1)
     pad_s = np.pad(size, width)
     pad_v = np.pad(push, ((width, width), (0, 0)))
@@ -109,21 +122,25 @@ def spread(push: np.ndarray, width: int, room: np.ndarray | None = None) -> np.n
     return np.where(length > 1e-9, unit * env[:, None], push)
 
 
-def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> np.ndarray:
+def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
     """The frames (a subset of `frames`) where a hand may touch the other or the body at all: a
-    sphere around each hand (from the wrist alone) against the other's and the solids' capsules."""
+    sphere around each hand (from the wrist alone) against the other's and the solids' capsules;
+    and for those frames, which of hand-hand, dom-body, ndom-body may touch ((n, 3) bool)."""
     body = rig.body
     every = len(frames) == len(rot)  # all frames: read the timeline itself, no copy
     pose = Pose(rig.skeleton, rot if every else rot[frames], root if every else root[frames], copy=False)
     ball = {s: body.hand_sphere(pose, s) for s in SIDES}
     (cd, rd), (cn, rn) = ball["dom"], ball["ndom"]
-    hit = np.linalg.norm(cd - cn, axis=-1) < rd + rn
+    near = np.zeros((len(frames), 3), bool)
+    near[:, 0] = np.linalg.norm(cd - cn, axis=-1) < rd + rn
     solids = body.solids(pose)
     if solids is not None:
-        for s in SIDES:
+        for k, s in enumerate(SIDES, start=1):
             centre, radius = ball[s]
-            hit |= np.any(point_gaps(centre, solids) < radius, axis=-1)
-    return frames[hit]
+            near[:, k] = np.any(point_gaps(centre, solids) < radius, axis=-1)
+    hit = near.any(axis=1)
+    return frames[hit], near[hit]
 
 
 def _depths(pose: Pose, rig: Rig) -> np.ndarray:
@@ -176,10 +193,11 @@ class _Allowance:
         return self.known[frames]
 
 
-def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, allowed: np.ndarray
-            ) -> dict[tuple[str, str], np.ndarray]:
+def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, allowed: np.ndarray,
+            near: np.ndarray) -> dict[tuple[str, str], np.ndarray]:
     """Per (side, reason), the push (len(frames), 3) each hand needs in the given frames to overlap
-    no more than `allowed` (len(frames), 3: hand-hand, dom-body, ndom-body)."""
+    no more than `allowed` (len(frames), 3: hand-hand, dom-body, ndom-body); `near` (the same
+    shape, from `_candidates`): where they may touch at all (a reason near in no frame is skipped)."""
     body = rig.body
     pose = Pose(rig.skeleton, rot[frames], root[frames], copy=False)
     hands = {s: body.hand(pose, s) for s in SIDES}
@@ -187,11 +205,16 @@ def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, all
     out: dict[tuple[str, str], np.ndarray] = {}
     axes = body.axes(pose)
     forward = None if axes is None else -axes[2]  # the hands part sideways or up and down, not into the body
-    v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away",
-                   stride=STRIDE, allowance=allowed[:, 0])
+    v = np.zeros((len(frames), 3))
+    if near[:, 0].any():
+        v = separation(hands["dom"], hands["ndom"], tolerance=TOLERANCE, within=forward, way="away",
+                       stride=STRIDE, allowance=allowed[:, 0])
     out[("dom", "hand-hand")], out[("ndom", "hand-hand")] = 0.5 * v, -0.5 * v
     if solids is not None:
         for k, side in enumerate(SIDES, start=1):
+            if not near[:, k].any():
+                out[(side, "hand-body")] = np.zeros((len(frames), 3))
+                continue
             out[(side, "hand-body")] = separation(hands[side], solids, tolerance=TOLERANCE,
                                                   within=_stretched(pose, rig, side), stride=STRIDE,
                                                   allowance=allowed[:, k])
@@ -238,11 +261,11 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float,
     editable = np.ones(T, bool) if recorded is None else recorded.edited
     room = None if recorded is None else _room(editable)
     allowance = _Allowance(recorded, rig, T)
-    frames = _candidates(rot, root, rig, np.flatnonzero(editable))
+    frames, near = _candidates(rot, root, rig, np.flatnonzero(editable))
     for _ in range(PASSES):
         if not len(frames):
             break
-        pushes = _pushes(rot, root, rig, frames, allowance.at(frames))
+        pushes = _pushes(rot, root, rig, frames, allowance.at(frames), near)
         moved = False
         for side in SIDES:
             need = sum((v for (s, _), v in pushes.items() if s == side), np.zeros((len(frames), 3)))
@@ -277,7 +300,7 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float,
         if not moved:
             break
         # the next pass looks again at what was moved (a pushed hand may meet the other)
-        frames = _candidates(rot, root, rig, np.flatnonzero(touched))
+        frames, near = _candidates(rot, root, rig, np.flatnonzero(touched))
     return _report(rot, root, rig, before, reasons)
 
 

@@ -51,6 +51,45 @@ class Pose:
             self._p[j] = pos
         return pos
 
+    def solve_many(self, joints) -> None:
+        """World rotations and positions of many joints at once into the caches, level by level of
+        the hierarchy (one batched product per level instead of one per joint: the same numbers)."""
+        parents = self.skeleton.parents
+        level: dict[int, int] = {}
+
+        def depth(j: int) -> int:  # 0: the parent is known (or j is the root)
+            if j in level:
+                return level[j]
+            p = int(parents[j])
+            d = 0 if p < 0 or (p in self._q and p in self._p) else depth(p) + 1
+            level[j] = d
+            return d
+
+        for j in joints:
+            if not (j in self._q and j in self._p):
+                depth(int(j))
+        if not level:
+            return
+        by_level: dict[int, list[int]] = {}
+        for j, d in level.items():
+            by_level.setdefault(d, []).append(j)
+        for d in sorted(by_level):
+            js = [j for j in by_level[d] if parents[j] >= 0]
+            for j in by_level[d]:
+                if parents[j] < 0:  # the root: its own rotation and the root translation
+                    self.world_quat(j)
+                    self.position(j)
+            if not js:
+                continue
+            ps = [int(parents[j]) for j in js]
+            pq = np.stack([self._q[p] for p in ps], axis=-2)
+            pp = np.stack([self._p[p] for p in ps], axis=-2)
+            q = quat_mul(pq, self.rotations[:, js])
+            pos = pp + quat_rotate(pq, np.broadcast_to(self.skeleton.offsets[js], pp.shape))
+            for i, j in enumerate(js):
+                self._q[j] = np.ascontiguousarray(q[:, i])
+                self._p[j] = np.ascontiguousarray(pos[:, i])
+
     def parent_world(self, j: int) -> Rotation:
         p = self.skeleton.parents[j]
         if p < 0:

@@ -21,7 +21,7 @@ from .mirror import mirror_motion, mirror_points
 from .pose import Pose
 from .recorded import MADE, OWN, Recorded
 from .resample import clip_times, sample_many
-from .rest import rest_pose
+from .rest import REST_GLOSS, rest_pose
 from .rig import Rig
 from .transitions import blend_windows, fill_gaps
 
@@ -218,6 +218,12 @@ def _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded: Recorded)
     for values in (rot, root, face, recorded.source, recorded.position, recorded.edited):
         values[:first] = values[first]
         values[last + 1 :] = values[last]
+    # the rest pose is the rest gesture's recorded first frame where the dictionary has one (played
+    # as recorded, like a row of that gesture), else a pose of our own
+    rest, at = OWN, 0.0
+    if REST_GLOSS in dictionary and np.array_equal(rest_rot, dictionary.clip(REST_GLOSS).rotations[0]):
+        recorded.clips.append(dictionary.clip(REST_GLOSS))
+        rest = len(recorded.clips) - 1
     ends = []
     if first >= LEAD_IN_MIN * fps:
         rot[0], root[0], face[0] = rest_rot, rest_root, rest_face
@@ -227,7 +233,7 @@ def _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded: Recorded)
         rot[end], root[end], face[end] = rest_rot, rest_root, rest_face
         joined.append(np.array([[end, end]]))
         ends.append(end)
-    recorded.source[ends], recorded.edited[ends] = OWN, True
+    recorded.source[ends], recorded.position[ends], recorded.edited[ends] = rest, at, rest == OWN
     return np.concatenate(joined)
 
 

@@ -7,8 +7,8 @@ row without inflection stays exactly its recording. `Recorded` carries, per outp
 recorded clip frame behind it (`source`, `position`; -1 for the frames the transitions make up) and
 whether the frame was edited, and samples the recorded poses of any frames on demand (a copy of the
 whole timeline would double the memory of a long MMS). The rest pose of the lead-in and lead-out is
-our own pose (OWN): nothing may overlap there, even where it is the dictionary's rest gesture (a
-row that plays that gesture plays its recording, overlaps and all).
+the rest gesture's recorded first frame where the dictionary has one (played as recorded, as a row
+of that gesture would be), else a pose of our own (OWN: nothing may overlap there).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from ..motion import Motion
 from .resample import sample_many
 
 MADE = -1  # source of a frame the transitions make up: the recordings on either side say what may overlap
-OWN = -2  # source of a pose of our own (the rest pose of the lead-in and lead-out): nothing may overlap
+OWN = -2  # source of a pose of our own (the lowered-arms rest pose): nothing may overlap
 
 
 @dataclass
@@ -39,7 +39,8 @@ class Recorded:
         """Recorded local rotations (n, J, 4) and root positions (n, 3) of `frames` (each with a
         source)."""
         frames = np.asarray(frames, dtype=np.int64)
-        rot, root, _ = sample_many(self.clips, self.source[frames], self.position[frames])
+        used, which = np.unique(self.source[frames], return_inverse=True)  # only the clips needed
+        rot, root, _ = sample_many([self.clips[k] for k in used], which.ravel(), self.position[frames])
         return rot, root
 
     def neighbours(self, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
