@@ -9,8 +9,9 @@ capsules (cm), frames with a joint beyond its range, frames with a swivel jump >
 measures of the recorded clips the case plays (each clip alone, as recorded) say what the recordings
 themselves do. A case passes when every count is 0 where the recorded clips' count is 0, and every
 depth is within TOLERANCE, or within the recorded clips' own depth plus the contact guard's tolerance
-(converter/realize/contact.py: where a recording overlaps, our edits may add no more than that). Cases whose glosses a dictionary lacks
-are skipped.
+(converter/realize/contact.py: where a recording overlaps, our edits may add no more than that).
+Cases whose glosses a dictionary lacks are skipped. Last, the wrist speed at the recorded and the
+authored letter clips' ends (`end_speeds`).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from converter.mms import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.realize.contact import TOLERANCE as GUARD_TOLERANCE  # noqa: E402
 from converter.realize.plausibility import measure  # noqa: E402
+from converter.realize.rest import REST_GLOSS  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 
 TOLERANCE = 0.002  # m: overlaps below this count as contact, not penetration
@@ -48,10 +50,16 @@ def dictionaries(shared: Path) -> dict:
 
 def clips_report(plan, dictionary) -> dict:
     """The recorded clips a plan plays (maingloss and arm overrides), each measured as recorded:
-    counts summed, depths the deepest."""
+    counts summed, depths the deepest; and the rest gesture's first frame, where the dictionary has
+    one (the lead-in and lead-out start from and return to it as recorded, converter/realize/rest.py)."""
     glosses = {r.gloss for r in plan.rows if r.gloss is not None}
     glosses |= {a.gloss for r in plan.rows for a in r.arms if a.gloss is not None}
     reports = [measure(dictionary.clip(g)) for g in sorted(glosses, key=str)]
+    if REST_GLOSS in dictionary:
+        rest = dictionary.clip(REST_GLOSS)
+        first = rest.with_(rotations=rest.rotations[:1], root_translation=rest.root_translation[:1],
+                           face=rest.face[:1])
+        reports.append(measure(first))
     out = {k: sum(getattr(r, k) for r in reports) for k in COUNTS}
     out.update({k: max((getattr(r, k) for r in reports), default=-1.0) for k in DEPTHS})
     return out
@@ -90,6 +98,30 @@ def measure_all(shared: Path) -> list[dict]:
     return rows
 
 
+def end_speeds(dictionary, cls: str) -> tuple[int, float, float]:
+    """The dominant wrist's speed (m/s) over the first and over the last frame step of every clip
+    of a gloss class: (clips, median, max) of the faster end. A transition carries a clip's end
+    velocity on into the gap (converter/realize/transitions.py), so fast ends swing the made-up
+    frames far."""
+    import numpy as np
+
+    from converter.realize.pose import Pose
+    from converter.realize.rig import Rig
+
+    fastest = []
+    for g in dictionary.glosses():
+        if g.cls != cls:
+            continue
+        clip = dictionary.clip(g)
+        if clip.frames < 2:
+            continue
+        hand = Rig(clip.skeleton).arm("dom")["Hand"]
+        w = Pose(clip.skeleton, clip.rotations, clip.root_translation, copy=False).position(hand)
+        step = np.linalg.norm(np.diff(w[[0, 1, -2, -1]], axis=0)[[0, 2]], axis=1) * clip.fps
+        fastest.append(float(step.max()))
+    return len(fastest), float(np.median(fastest)) if fastest else 0.0, max(fastest, default=0.0)
+
+
 def _cm(depth: float) -> str:
     return f"{100 * max(depth, 0.0):4.2f}"
 
@@ -115,6 +147,14 @@ def main() -> None:
               f"{o['swivel_jumps']:4d} ({c['swivel_jumps']:3d})  "
               f"{','.join(r['fails'])}")
     print("(in brackets: the recorded clips the case plays, each measured alone)")
+    from converter.dictionary.load import DEMO_DICTIONARY
+
+    letters = ROOT / "assets" / "dictionary" / "fingerspelling-gsg"
+    for name, folder, cls in (("fingerspelling-gsg (recorded)", letters, "fa"),
+                              ("demo (authored)", DEMO_DICTIONARY, "fa")):
+        n, med, top = end_speeds(load_dictionary(folder), cls)
+        print(f"wrist speed at the clip ends, {cls}: letters of {name}: {n} clips, median {med:.2f} m/s, "
+              f"max {top:.2f} m/s")
     print(f"{sum(1 for r in rows if r['fails'])} of {len(rows)} cases fail; measured in {took:.1f} s; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 

@@ -19,6 +19,7 @@ from converter.realize import realize, row_frames
 from converter.realize.frames import AXES, mms_euler
 from converter.realize.plausibility import overlap
 from converter.realize.pose import Pose
+from converter.realize.rest import REST_GLOSS
 from converter.realize.rig import Rig
 from converter.timeline.planner import PlanOptions
 
@@ -146,7 +147,14 @@ def test_where_the_guard_moves_a_wrist_upstream_passes_one_hand_through_the_othe
         a, b = int(rows[row]["start_frame"]) - first, int(rows[row]["end_frame"]) - first
         assert theirs[a : b + 1].max() > 0.003, (name, row, "upstream's hands do not overlap here")
     recorded = max(float(hands_overlap(dictionary.clip(g)).max()) for g in {r.gloss for r in plan.rows})
-    assert ours.max() < max(0.003, recorded + 0.001), (name, "our hands overlap", int(np.argmax(ours)))
+    in_rows = np.zeros(len(ours), bool)
+    for f0, f1 in result.spans:
+        in_rows[f0 : f1 + 1] = True
+    assert ours[in_rows].max() < max(0.003, recorded + 0.001), (name, "our hands overlap",
+                                                                int(np.flatnonzero(in_rows)[np.argmax(ours[in_rows])]))
+    # the lead-in and lead-out start from and return to the rest gesture as recorded (2.4 cm)
+    rest = float(hands_overlap(dictionary.clip(REST_GLOSS)).max())
+    assert ours.max() < max(0.003, recorded + 0.001, rest + 0.001), (name, int(np.argmax(ours)))
     for adj in result.adjustments:
         if adj.shift > MOVED:
             assert adj.reason == "hand-hand" and len(adj.needed), adj.to_dict()

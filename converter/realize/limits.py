@@ -138,7 +138,9 @@ def keep_wrists(rot: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
       back by a full turn, eased in by the minimum-jerk weight over the run, so both ends keep their
       pose and velocity);
     - bend: carried on past its end, a bend can grow beyond WRIST_BEND; it is capped softly at
-      the larger of WRIST_BEND and the bends at the run's two ends (identity up to SOFT below)."""
+      the larger of WRIST_BEND and the bends at the run's two ends (identity up to SOFT below);
+    - a roll that a fast clip end carries on past WRIST_TWIST either way round is capped softly
+      the same way (at the larger of WRIST_TWIST and the rolls at the run's ends)."""
     from .guard import WRIST_BEND, WRIST_TWIST, swing_twist_q
 
     frames = np.asarray(frames, dtype=np.int64)
@@ -175,6 +177,12 @@ def keep_wrists(rot: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
                 other = roll - 2 * np.pi * np.sign(roll[-1] - roll[0]) * _ease(len(span))
                 if np.abs(other).max() < np.abs(roll).max():
                     roll = other
+                # a roll carried on past the range either way is capped softly, as the bend is
+                roll_cap = max(WRIST_TWIST, abs(roll[0]), abs(roll[-1]))
+                size = np.abs(roll)
+                roll_knee = roll_cap - SOFT
+                capped = roll_knee + SOFT * -np.expm1(-(size - roll_knee) / SOFT)
+                roll = np.sign(roll) * np.where(size > roll_knee, capped, size)
             knee = cap - SOFT
             bend2 = np.where(bend > knee, knee + SOFT * -np.expm1(-(bend - knee) / SOFT), bend)
             bend_vec = bend_vec * (bend2 / np.maximum(bend, 1e-12))[:, None]
