@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from converter.dictionary import load_dictionary  # noqa: E402
+from converter.dictionary.load import DEMO_DICTIONARY  # noqa: E402
 from converter.mms import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
@@ -79,7 +80,7 @@ def main() -> None:
     shared = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/work/shared")
     ref = shared / "reference" / "upstream"
     examples = shared / "mms-examples"
-    demo = load_dictionary()
+    demo = load_dictionary(DEMO_DICTIONARY)  # the authored demo (the stack has glosses with spaces)
     refd = load_dictionary(ref / "dictionary")
     work = Path(tempfile.mkdtemp())
     signs = [str(g) for g in demo.glosses() if g.cls == "signs"][:12]

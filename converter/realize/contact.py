@@ -1,24 +1,29 @@
 """Hands that touch but never pass through each other, the torso, the neck or the head.
 
-`keep_hands_apart(rot, root, rig, fps) -> list[Adjustment]` runs on a whole timeline (local rotations
-(T, J, 4), root (T, 3)), in place, after the transitions are filled:
+`keep_hands_apart(rot, root, rig, fps, recorded) -> list[Adjustment]` runs on a whole timeline
+(local rotations (T, J, 4), root (T, 3)), in place, after the transitions are filled:
 1. Each hand is a set of capsules (palm and finger segments, body.py); the body is the torso, neck
-   and head capsules. Only frames where a sphere around a hand (from its wrist) comes near the other
-   hand or the body are looked at. There the overlap is measured and a way out found
+   and head capsules. Only edited frames where a sphere around a hand (from its wrist) comes near the
+   other hand or the body are looked at. There the overlap is measured and a way out found
    (converter.collision.separation): the two hands part straight away from each other by half of
    it each, sideways or up and down (in the torso's frontal plane, so that parting never pushes a
    hand into the body); a hand inside the body moves out the shortest way (across a straight arm,
    which cannot lengthen). Contact is allowed (depth 0), penetration is not.
 2. The pushes are spread over time so that the hands ease apart and back (never pop): per hand the
-   push's size is the upper envelope of bumps of half-width SPREAD seconds around every frame that
-   needs one (at least what each frame needs), its direction the bump-weighted mean of the pushes.
+   push's size is the upper envelope of bumps of half-width SPREAD seconds (narrower where a recorded
+   frame is nearer) around every frame that needs one (at least what each frame needs), its
+   direction the bump-weighted mean of the pushes.
 3. Each moved hand is reached by the arm solver (arm.py): the wrist to its pushed position, the hand
    keeping its world orientation (unless that would bend the wrist beyond its range, guard.py), the
    elbow its swivel; fingers unchanged, so the capsules move as the wrist does. What a pass leaves
    (e.g. a pushed hand meeting the other) the next one takes, up to PASSES.
-Recorded clips are treated like everything else: the hands are the avatar's, and what overlaps on
-them overlaps whatever the recording's own hands did. The frames it moved are reported as
-`Adjustment`s (side, reason, the run of frames, how far the wrist moved, the frames that needed it).
+Recorded motion is not touched (converter/realize/recorded.py): only the frames our edits wrote
+(inflections, arm overrides, holds, non-manual turns, transitions, the lead-in and lead-out) may move,
+and only as far as their overlap exceeds the recording's own at that frame (a made-up frame may keep
+the recorded overlaps on either side of its gap, blended across it); the pushes ease out inside
+those frames, never into a recorded one. A row without inflection is exactly its recording. The
+frames it moved are reported as `Adjustment`s (side, reason, the run of frames, how far the wrist
+moved, the frames that needed it).
 """
 
 from __future__ import annotations
