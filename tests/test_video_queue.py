@@ -136,7 +136,7 @@ def test_four_chunks_on_two_workers_join_to_the_exact_video(queue, redis_url, tm
 
     whole = tmp_path / "unchunked.mp4"
     whole.write_bytes(client.get(f"/api/video/{_export(client, 1)['id']}/file").data)
-    assert ffprobe(whole)["frames"] == 20
+    assert ffprobe(whole)["frames"] == info["frames"]  # the same video, one chunk
     assert _psnr(two, whole) >= 40.0
     assert w1.proc.poll() is None
 
