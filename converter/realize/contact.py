@@ -135,6 +135,7 @@ def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     body = rig.body
     every = len(frames) == len(rot)  # all frames: read the timeline itself, no copy
     pose = Pose(rig.skeleton, rot if every else rot[frames], root if every else root[frames], copy=False)
+    pose.solve_many([rig.arm(s)["Hand"] for s in SIDES])  # both wrists' chains, a level at a time
     ball = {s: body.hand_sphere(pose, s) for s in SIDES}
     (cd, rd), (cn, rn) = ball["dom"], ball["ndom"]
     near = np.zeros((len(frames), 3), bool)
