@@ -210,7 +210,8 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
     about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
     behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
     slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
-    recordings' own depth). Returns the frames changed."""
+    recordings' own depth). A frame whose turned elbow would end up deeper than before (the wrist
+    itself near the plane, where no swivel helps) keeps its own. Returns the frames changed."""
     from .arm import reach
 
     frames = np.asarray(frames, dtype=np.int64)
@@ -243,6 +244,11 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
         reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
               elbow_allowance=allowed[bad])
-        rot[frames[bad]] = sub.rotations
-        changed[bad] = True
+        # where the wrist itself is near the plane no swivel keeps the elbow in front; a turn that
+        # leaves it deeper than the transition had it is no correction
+        new_plane = body.back_plane(sub)
+        deeper = np.sum((sub.position(arm["LowerArm"]) - new_plane[0]) * new_plane[1], -1) > depth[bad] + 1e-9
+        take = ~deeper
+        rot[frames[bad[take]]] = sub.rotations[take]
+        changed[bad[take]] = True
     return int(changed.sum())
