@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from converter.dictionary import load_dictionary  # noqa: E402
-from converter.mms import check  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.realize.plausibility import measure  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402

@@ -14,7 +14,7 @@ from pathlib import Path
 from converter.blender import blender_available
 from converter.dictionary import load_dictionary
 from converter.importers import import_blend, import_gltf
-from converter.mms import check
+from converter.pipeline import check
 from converter.realize import realize
 from converter.timeline.planner import PlanOptions
 from converter.writers import write_motion

@@ -14,7 +14,7 @@ sys.path.insert(0, str(ROOT))
 from converter.avatar import load_avatar_skeleton  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.gltf import read_glb  # noqa: E402
-from converter.mms import check  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 from converter.writers import write_motion  # noqa: E402

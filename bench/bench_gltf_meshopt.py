@@ -24,7 +24,7 @@ from converter.avatar.source import anny_wheel  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.gltf import Document, glb, read_accessor, read_glb  # noqa: E402
 from converter.gltf.passes import meshopt_compress  # noqa: E402
-from converter.mms import check  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.writers.glb import build_document  # noqa: E402
 

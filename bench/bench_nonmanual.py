@@ -25,8 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from converter.dictionary import load_dictionary  # noqa: E402
-from converter.mms import check  # noqa: E402
 from converter.nonmanual.metrics import feet_drift, gaze_error, head_turn, span_frames, spectrum_peak  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import RealizeOptions, realize  # noqa: E402
 
 D = load_dictionary(None)

@@ -14,10 +14,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from converter.mms import PlanOptions, check, read_mms  # noqa: E402
-from converter.mms.columns import ALL_COLUMNS, group_columns  # noqa: E402
+from converter.mms import read_mms  # noqa: E402
+from converter.mms.columns import (  # noqa: E402
+    ALL_COLUMNS,
+    INFLECTION_GROUPS,  # noqa: E402
+    group_columns,
+)
+from converter.pipeline import PlanOptions, check  # noqa: E402
 from converter.timeline.lexicon import TableLexicon  # noqa: E402
-from converter.timeline.plan import INFLECTION_GROUPS  # noqa: E402
 from converter.timeline.planner import plan_mms  # noqa: E402
 
 GLOSSES = ["INDEX", "NICHT", "HAUS", "fa:A", "fa:B", "num:5", "num:1-5-9", "gest:PAUSENPOSITION"]

@@ -22,7 +22,7 @@ sys.path.insert(0, str(ROOT))
 
 from converter.bvh import read_bvh  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
-from converter.mms import check  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import realize, row_frames  # noqa: E402
 from converter.realize.smoothness import join_frames, velocity_jumps  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402

@@ -7,7 +7,7 @@ naming the limit. The numbers themselves are the caller's (CLI defaults, server 
 from __future__ import annotations
 
 
-class LimitExceeded(ValueError):
+class LimitExceeded(ValueError):  # noqa: N818 - "exceeded" reads as the condition, like TimeoutExpired
     """A request is valid but bigger than a stated limit (name, limit, actual)."""
 
     def __init__(self, name: str, limit: float, actual: float, message: str, hint: str | None = None) -> None:
@@ -17,3 +17,7 @@ class LimitExceeded(ValueError):
         self.actual = actual
         self.message = message
         self.hint = hint
+
+
+# The highest output frame rate, for the CLI and the server alike (a server may configure less).
+MAX_FPS = 120.0

@@ -34,7 +34,7 @@ from scripts.render_avatar_png import _grab, _Quiet  # noqa: E402  (the viewer p
 
 def dump(mms: Path, frames: list[int], out: Path) -> None:
     from converter.dictionary import load_dictionary
-    from converter.mms import check
+    from converter.pipeline import check
     from converter.realize import realize
     from converter.timeline.planner import PlanOptions
 

@@ -8,28 +8,31 @@ from pathlib import Path
 
 from flask import Blueprint, Response, jsonify, request
 
+from converter.limits import MAX_FPS
+from converter.mms.columns import MODES
+from converter.mms.schema import mms_schema
+from converter.pipeline import PlanOptions, RealizeOptions
 from converter.realize import RealizeResult
 
 from .avatar_rig import AvatarRig, avatar_of
-from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
+from .engine import FORMATS, MIME
 from .inputs import Options, check_row_limit, mms_bytes, options_of
 from .jsonable import jsonable
 from .state import state
 
 bp = Blueprint("api", __name__, url_prefix="/api")
 OPENAPI = Path(__file__).with_name("openapi.json")
-MODES = ("auto", "relative", "absolute")
 
 
-def plan_settings(opts: Options) -> PlanSettings:
-    return PlanSettings(mode=opts.choice("mode", "auto", MODES),
-                        without_inflection=opts.flag("without_inflection"),
-                        ignore_gloss_duration=opts.flag("ignore_gloss_duration"))
+def plan_settings(opts: Options) -> PlanOptions:
+    return PlanOptions(mode=opts.choice("mode", "auto", MODES),
+                       without_inflection=opts.flag("without_inflection"),
+                       ignore_gloss_duration=opts.flag("ignore_gloss_duration"))
 
 
-def realize_settings(opts: Options) -> RealizeSettings:
-    return RealizeSettings(fps=opts.number("fps", 60.0, 1.0, state().config.max_fps),
-                           mirror=opts.flag("mirror"))
+def realize_settings(opts: Options) -> RealizeOptions:
+    return RealizeOptions(fps=opts.number("fps", 60.0, 1.0, min(MAX_FPS, state().config.max_fps)),
+                          mirror=opts.flag("mirror"))
 
 
 def read_mms() -> bytes:
@@ -103,6 +106,17 @@ def upstream_animation():
     data = read_mms()
     return jsonify(s.compute.run(lambda: s.engine.upstream_json(
         s.engine.plan_and_realize(data, psettings, rsettings)[1])))
+
+
+@bp.get("/schema")
+def schema():
+    """The MMS format as data (converter/mms/schema.py): columns, groups, modes, limits, cameras."""
+    return jsonify(_schema())
+
+
+@functools.cache
+def _schema() -> dict:
+    return mms_schema()
 
 
 @bp.get("/dictionary")

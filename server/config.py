@@ -8,6 +8,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
+from converter.limits import MAX_FPS
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -20,7 +22,7 @@ class ServerConfig:
     max_request_bytes: int = 1_000_000
     max_rows: int = 2_000
     max_duration: float = 600.0  # seconds of signing per request
-    max_fps: float = 120.0
+    max_fps: float = MAX_FPS  # converter/limits.py: the one frame-rate limit (a server may set less)
     compute_workers: int = 4  # realisations running at once
     compute_queue: int = 32  # waiting beyond the running ones -> 503
     compute_timeout: float = 60.0  # seconds a realisation may take before the request gets a 503

@@ -6,19 +6,17 @@ diagnostics (row, column, message) for bad input.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
+from converter import pipeline
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
 from converter.hamnosys.fields import notation_fields
-from converter.mms import check
-from converter.realize import RealizeOptions, RealizeResult, realize
-from converter.rigs import rig_for
-from converter.timeline.plan import Plan, PlannedRow
-from converter.timeline.planner import PlanOptions, PlanResult
-from converter.writers import write_motion, write_upstream_json
+from converter.limits import LimitExceeded
+from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
+from converter.timeline.plan import Plan
+from converter.writers import write_upstream_json
 
 from .avatar_rig import AvatarRig
 from .config import ServerConfig
@@ -35,23 +33,6 @@ MIME = {
 }
 
 
-@dataclass(frozen=True)
-class PlanSettings:
-    mode: str = "auto"
-    without_inflection: bool = False
-    ignore_gloss_duration: bool = False
-
-    def options(self) -> PlanOptions:
-        return PlanOptions(mode=self.mode, ignore_gloss_duration=self.ignore_gloss_duration,
-                           without_inflection=self.without_inflection)
-
-
-@dataclass(frozen=True)
-class RealizeSettings:
-    fps: float = 60.0
-    mirror: bool = False
-
-
 def _dicts(diagnostics) -> list[dict]:
     return [d.to_dict() if hasattr(d, "to_dict") else dict(d) for d in diagnostics]
 
@@ -62,14 +43,13 @@ class Engine:
         self.dictionary = load_dictionary(config.dictionary)
         self.avatar_path: Path = avatar_path()
         self.avatar_skeleton = load_avatar_skeleton()
-        # The rig whose bone axes upstream's JSON is written in: the dictionary's own, else upstream's.
-        self.rig = rig_for(self.dictionary.skeleton, self.dictionary.meta.get("rig"))
+        self.rig = pipeline.dictionary_rig(self.dictionary)
         self._dictionary_json = self._build_dictionary_json()  # the dictionary never changes
 
     # -- planning ---------------------------------------------------------------------------------
-    def plan(self, data: bytes, settings: PlanSettings) -> PlanResult:
+    def plan(self, data: bytes, options: PlanOptions) -> PlanResult:
         """-> PlanResult with a plan; ApiError(400) with the diagnostics when the MMS has errors."""
-        result = check(bytes(data), self.dictionary, settings.options())
+        result = pipeline.check(bytes(data), self.dictionary, options)
         if result.errors or result.plan is None:
             raise ApiError(400, _dicts(result.errors) or [problem("the MMS could not be planned",
                                                                   code="no-plan")],
@@ -77,9 +57,9 @@ class Engine:
         self._check_limits(result.plan)
         return result
 
-    def check_json(self, data: bytes, settings: PlanSettings) -> tuple[int, dict]:
+    def check_json(self, data: bytes, options: PlanOptions) -> tuple[int, dict]:
         """The `mms-player check --json` answer: (200, plan) or (400, the same shape with errors)."""
-        result = check(bytes(data), self.dictionary, settings.options())
+        result = pipeline.check(bytes(data), self.dictionary, options)
         if result.ok:
             self._check_limits(result.plan)
         return (200 if result.ok else 400), result.to_dict()
@@ -95,15 +75,16 @@ class Engine:
                                hint="split it, or shorten durations and transitions")
 
     # -- realisation ------------------------------------------------------------------------------
-    def realize_plan(self, plan: Plan, settings: RealizeSettings) -> RealizeResult:
-        frames = plan.duration * settings.fps
-        if frames > self.config.max_duration * self.config.max_fps:
-            raise ApiError.one(413, "the animation would have too many frames", code="too-many-frames",
-                               value=f"{frames:.0f}", field="fps", hint="lower fps")
-        return realize(plan, self.dictionary, RealizeOptions(fps=settings.fps, mirror=settings.mirror))
+    def realize_plan(self, plan: Plan, options: RealizeOptions) -> RealizeResult:
+        try:
+            return pipeline.realise(plan, self.dictionary, options,
+                                    max_frames=self.config.max_duration * self.config.max_fps)
+        except LimitExceeded as exc:
+            raise ApiError.one(413, exc.message, code="too-many-frames", value=f"{exc.actual:.0f}",
+                               field="fps", hint=exc.hint) from None
 
-    def plan_and_realize(self, data: bytes, plan: PlanSettings,
-                         settings: RealizeSettings) -> tuple[PlanResult, RealizeResult]:
+    def plan_and_realize(self, data: bytes, plan: PlanOptions,
+                         settings: RealizeOptions) -> tuple[PlanResult, RealizeResult]:
         """The MMS planned, then realised: (the plan with its warnings, the realisation)."""
         planned = self.plan(data, plan)
         return planned, self.realize_plan(planned.plan, settings)
@@ -112,18 +93,10 @@ class Engine:
               avatar: AvatarRig | None = None) -> bytes:
         """The animation as bytes in `fmt` (glb, gltf, bvh, json = upstream JSON). `avatar`: a user's
         avatar (glb/gltf only): the animation retargeted onto its skeleton, channels on its nodes."""
-        opts: dict[str, object] = {}
-        if fmt in ("glb", "gltf") and avatar is not None:
-            opts = {"avatar_skeleton": avatar.skeleton}
-        elif fmt in ("glb", "gltf"):
-            opts = {"avatar_skeleton": self.avatar_skeleton,
-                    "embed_avatar": self.avatar_path if embed_avatar else None}
-        elif fmt == "json":
-            opts = {"rig": self.rig}
-        elif fmt == "bvh":  # a BVH dictionary's own rig (names, axes, units), as `mms-player realize`
-            opts = {"avatar_skeleton": self.avatar_skeleton,
-                    "bvh_format": self.dictionary.meta.get("bvh_format")}
-        return write_motion(result.motion, fmt, **opts)
+        if avatar is not None and fmt in ("glb", "gltf"):
+            return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=avatar.skeleton)
+        return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=self.avatar_skeleton,
+                              embed_avatar=self.avatar_path if embed_avatar else None)
 
     def upstream_json(self, result: RealizeResult) -> dict:
         return write_upstream_json(result.motion, self.rig)
@@ -157,7 +130,4 @@ class Engine:
 
     def sign_plan(self, gloss: GlossRef) -> Plan:
         """One sign alone at its recorded length (for previews)."""
-        entry = self.dictionary.entry(gloss)
-        duration = entry.duration
-        row = PlannedRow(row=1, gloss=gloss, text=str(gloss), start=0.0, end=duration, speed=1.0)
-        return Plan(rows=(row,), duration=duration, fps=entry.fps, mode="relative")
+        return pipeline.sign_plan(self.dictionary, gloss)

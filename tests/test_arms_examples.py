@@ -11,7 +11,7 @@ from conftest import load_bench
 
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
-from converter.mms import check
+from converter.pipeline import check
 from converter.realize import realize
 from converter.realize.plausibility import measure
 from converter.realize.rest import REST_GLOSS

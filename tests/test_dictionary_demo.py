@@ -154,7 +154,7 @@ def test_build_demo_reproduces_the_committed_dictionary(tmp_path: Path) -> None:
 
 
 def test_every_shared_example_plans_on_the_demo(shared_dir: Path, demo) -> None:
-    from converter.mms import PlanOptions, check
+    from converter.pipeline import PlanOptions, check
 
     for f in sorted((shared_dir / "mms-examples").glob("*.csv")):
         result = check(f, demo, PlanOptions())

@@ -127,7 +127,7 @@ def test_cli_stacks_dictionaries(capsys, tmp_path: Path) -> None:
 
 
 def test_fingerspelling_fallback_uses_the_recorded_letters() -> None:
-    from converter.mms import check
+    from converter.pipeline import check
     from converter.realize import realize
     from converter.timeline.result import PlanOptions
 

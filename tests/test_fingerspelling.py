@@ -131,7 +131,7 @@ def test_synthetic_letter_scores_worse_than_the_recorded_one(letters, recordings
 
 
 def test_finger_alphabet_example_plays_the_recorded_letters(shared_dir: Path) -> None:
-    from converter.mms import check
+    from converter.pipeline import check
     from converter.realize import realize
 
     d = load_dictionaries()

@@ -16,7 +16,7 @@ from converter.gltf import gltf_text, pack, read_gltf
 from converter.importers import find_importer, import_gltf
 from converter.importers.gltf_clips import clips_from_gltf
 from converter.importers.gltf_nodes import GltfError
-from converter.mms import check
+from converter.pipeline import check
 from converter.realize import realize
 from converter.timeline.planner import PlanOptions
 from converter.writers import write_motion

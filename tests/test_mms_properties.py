@@ -10,8 +10,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mms_lexicon import example_lexicon
 
-from converter.mms import PlanOptions, check
 from converter.mms.columns import ALL_COLUMNS
+from converter.pipeline import PlanOptions, check
 from converter.timeline.planner import PlanResult
 
 KEYS = {"severity", "code", "row", "line", "column", "value", "message", "hint"}

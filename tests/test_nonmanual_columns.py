@@ -9,9 +9,10 @@ from pathlib import Path
 import pytest
 from mms_lexicon import example_lexicon
 
-from converter.mms import check, read_mms
+from converter.mms import read_mms
 from converter.mms.nonmanual import BY_NAME, EMOTIONS, NONMANUAL_COLUMNS, SPEC, Choice, nonmanual_schema
 from converter.nonmanual.recipes import EMOTION_UNITS, MARKER_UNITS
+from converter.pipeline import check
 from converter.timeline.planner import PlanOptions
 from mms_player.cli.check import print_result
 
@@ -114,9 +115,9 @@ def test_every_value_has_a_recipe_and_every_recipe_a_value() -> None:
 
 
 def test_the_editors_copy_of_the_schema_is_current() -> None:
-    """web/src/editor/nonmanual-columns.json is written by scripts/nonmanual_schema.py."""
-    path = ROOT / "web" / "src" / "editor" / "nonmanual-columns.json"
-    copy = json.loads(path.read_text(encoding="utf-8"))
+    """The non-manual part of web/src/generated/mms-schema.json (written by scripts/mms_schema.py)."""
+    path = ROOT / "web" / "src" / "generated" / "mms-schema.json"
+    copy = json.loads(path.read_text(encoding="utf-8"))["nonmanual"]
     assert copy == json.loads(json.dumps(nonmanual_schema()))
     names = [c for s in copy["columns"] for c in (s["columns"] if s["kind"] == "vector" else [s["name"]])]
     assert tuple(names) == NONMANUAL_COLUMNS and len(SPEC) == len(copy["columns"])

@@ -11,13 +11,13 @@ import pytest
 
 from converter.dictionary import load_dictionary
 from converter.gltf import read_glb
-from converter.mms import check
 from converter.mms.nonmanual import BY_NAME, Choice
 from converter.nonmanual import RAMP, build_spans, layer_nonmanuals
 from converter.nonmanual import eyes as model
 from converter.nonmanual.gaze import Eyes
 from converter.nonmanual.metrics import feet_drift, gaze_error, head_turn, span_frames, spectrum_peak
 from converter.nonmanual.recipes import recipe
+from converter.pipeline import check
 from converter.quat import quat_inv, quat_log, quat_mul, quat_rotate
 from converter.realize import RealizeOptions, realize
 from converter.realize.pose import Pose

@@ -10,7 +10,8 @@ import pytest
 from mms_lexicon import EXAMPLES, example_lexicon, reference_lexicon
 
 from converter.gloss import GlossRef
-from converter.mms import PlanOptions, check, read_mms
+from converter.mms import read_mms
+from converter.pipeline import PlanOptions, check
 from converter.timeline.planner import PART_FILL, plan_mms
 
 FRAME = 1 / 60

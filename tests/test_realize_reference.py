@@ -14,7 +14,7 @@ from scipy.spatial.transform import Rotation
 
 from converter.bvh import read_bvh
 from converter.dictionary import load_dictionary
-from converter.mms import check
+from converter.pipeline import check
 from converter.realize import realize, row_frames
 from converter.realize.frames import AXES, mms_euler
 from converter.realize.plausibility import overlap

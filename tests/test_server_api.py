@@ -60,7 +60,7 @@ def test_check_upstream_example_answers_the_plan(client, shared_dir, no_500):
 
 
 def test_check_matches_the_cli_json(app, client, shared_dir):
-    from converter.mms import check
+    from converter.pipeline import check
     from converter.timeline.planner import PlanOptions
 
     data = example(shared_dir, "HandReloc-INDEX-X9.mms.csv")

@@ -16,8 +16,8 @@ from scipy.spatial.transform import Rotation
 
 from converter.bvh import read_bvh
 from converter.dictionary import load_dictionary
-from converter.mms import check
 from converter.motion import Motion
+from converter.pipeline import check
 from converter.realize import realize, row_frames
 from converter.rigs import Rig, pose_basis, rig_for, upstream_rig
 from converter.timeline.planner import PlanOptions

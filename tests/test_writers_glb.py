@@ -117,7 +117,7 @@ def test_bvh_output_reads_back_with_the_same_frames():
 def test_motion_on_a_bvh_rig_reaches_the_avatar_and_validates(shared_dir, tmp_path):
     from converter.avatar import load_avatar_skeleton
     from converter.dictionary import load_dictionary
-    from converter.mms import check
+    from converter.pipeline import check
 
     ref = shared_dir / "reference" / "upstream"
     d = load_dictionary(ref / "dictionary")

@@ -1,15 +1,41 @@
-"""The 46 MMS columns, their aliases, and the sane bounds every numeric value must respect."""
+"""The 46 MMS columns, their aliases, the inflection groups with their identity values, the timing
+modes, and the sane bounds every numeric value must respect. This module owns these facts; the web
+reads them from the generated schema (converter/mms/schema.py)."""
 
 from __future__ import annotations
 
 import math
 
-from ..timeline.plan import INFLECTION_GROUPS
-
 GLOSS_COLUMNS: tuple[str, ...] = ("maingloss", "domarm", "ndomarm")
 TIMING_COLUMNS: tuple[str, ...] = ("framestart", "frameend", "duration", "transition")
 # Older files (and the upstream examples) call the arm overrides domgloss / ndomgloss.
 ALIASES: dict[str, str] = {"domgloss": "domarm", "ndomgloss": "ndomarm"}
+# How framestart/frameend/duration are read: "relative" (durations, one row after the other),
+# "absolute" (framestart/frameend place each row), "auto" (absolute when framestart is filled).
+MODES: tuple[str, ...] = ("auto", "relative", "absolute")
+
+# Inflection groups and their values, in MMS units (cm, rad, factor), in this order. A group is
+# all-or-nothing per row: its columns are filled together or left empty.
+INFLECTION_GROUPS: dict[str, tuple[str, ...]] = {
+    "torsoreloc": ("x", "y", "z", "ax", "ay", "az"),
+    "headrot": ("x", "y", "z"),
+    "domshoulderreloc": ("x", "y", "z"),
+    "ndomshoulderreloc": ("x", "y", "z"),
+    "domhandreloc": ("x", "y", "z", "ax", "ay", "az", "sx", "sy", "sz"),
+    "ndomhandreloc": ("x", "y", "z", "ax", "ay", "az", "sx", "sy", "sz"),
+    "domhandrot": ("x", "y", "z"),
+    "ndomhandrot": ("x", "y", "z"),
+}
+SCALE_SUFFIXES: tuple[str, ...] = ("sx", "sy", "sz")
+
+
+def identity_value(suffix: str) -> float:
+    """The value that leaves the sign as recorded: 1 for a scale, 0 for offsets and angles."""
+    return 1.0 if suffix in SCALE_SUFFIXES else 0.0
+
+
+def group_identity(group: str) -> tuple[float, ...]:
+    return tuple(identity_value(s) for s in INFLECTION_GROUPS[group])
 
 
 def group_columns(group: str) -> tuple[str, ...]:
@@ -44,7 +70,7 @@ def value_bounds(column: str) -> tuple[float, float, str]:
             suffix = column[len(group):]
             if group.endswith("rot") or suffix in ("ax", "ay", "az"):
                 return -MAX_ANGLE, MAX_ANGLE, "rad"
-            if suffix in ("sx", "sy", "sz"):
+            if suffix in SCALE_SUFFIXES:
                 return 0.0, MAX_SCALE, "factor"
             lim = OFFSET_LIMITS_CM[group]
             return -lim, lim, "cm"

@@ -8,9 +8,9 @@ from collections.abc import Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from ..timeline.plan import INFLECTION_GROUPS
 from . import columns as cols
 from .collect import RowContext
+from .columns import INFLECTION_GROUPS
 from .diagnostics import error, warning
 
 

@@ -14,11 +14,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..ik import swing
+from ..mms.columns import INFLECTION_GROUPS, group_identity
 from ..quat import quat_inv, quat_mul, quat_rotate
-from ..timeline.plan import INFLECTION_GROUPS
 from .arm import reach
 from .frames import CM, mms_euler, mms_frame, mms_frame_q, power, world_delta
-from .guard import MAX_DELTA, WRIST_BEND, WRIST_TWIST, Capsule, clamp_rotation, clamp_wrist
+from .guard import GUARD_TOLERANCE, MAX_DELTA, WRIST_BEND, WRIST_TWIST, Capsule, clamp_rotation, clamp_wrist
 from .pose import Pose
 from .report import warning
 from .rig import Rig
@@ -27,8 +27,8 @@ ORDER = (
     "torsoreloc", "headrot", "domshoulderreloc", "ndomshoulderreloc",
     "domhandreloc", "ndomhandreloc", "domhandrot", "ndomhandrot",
 )
-IDENTITY = {9: (0, 0, 0, 0, 0, 0, 1, 1, 1), 6: (0,) * 6, 3: (0,) * 3}
-IDENTITY_OF = {g: IDENTITY[len(v)] for g, v in INFLECTION_GROUPS.items()}
+IDENTITY_OF = {g: group_identity(g) for g in INFLECTION_GROUPS}
+IDENTITY = {len(v): v for v in IDENTITY_OF.values()}  # by group size (9, 6, 3)
 
 
 def is_identity(values: tuple[float, ...]) -> bool:
@@ -137,7 +137,7 @@ def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[flo
         capsule = Capsule(pose.position(hips), pose.position(neck), rig.body_radius)
         recorded_world = pose.position(top) + quat_rotate(cur_frame, p)
         target, pushed = capsule.push_out(target, recorded_world)
-        if pushed > 0.005:
+        if pushed > GUARD_TOLERANCE:
             warnings.append(warning(
                 "body-guard", row, f"{group}: the hand path went {pushed * 100:.1f} cm into the body; "
                 "kept outside the torso", column=group, hint="move the hand further from the body"))
@@ -147,7 +147,7 @@ def hand_path(pose: Pose, baseline: Pose, rig: Rig, side: str, values: tuple[flo
     sol = reach(pose, rig, side, target, hand_world)
     if not sol.reached.all():
         miss = float(np.linalg.norm(sol.wrist - target, axis=1).max())
-        if miss > 0.005:
+        if miss > GUARD_TOLERANCE:
             warnings.append(warning(
                 "reach", row, f"{group}: the hand path leaves the arm's reach by up to {miss * 100:.1f} cm; "
                 "the arm stops just short of full extension", column=group))

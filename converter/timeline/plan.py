@@ -7,18 +7,6 @@ from dataclasses import dataclass, field
 
 from ..gloss import GlossRef
 
-# Inflection groups and their values, in MMS units (cm, rad, factor), in this order:
-INFLECTION_GROUPS: dict[str, tuple[str, ...]] = {
-    "torsoreloc": ("x", "y", "z", "ax", "ay", "az"),
-    "headrot": ("x", "y", "z"),
-    "domshoulderreloc": ("x", "y", "z"),
-    "ndomshoulderreloc": ("x", "y", "z"),
-    "domhandreloc": ("x", "y", "z", "ax", "ay", "az", "sx", "sy", "sz"),
-    "ndomhandreloc": ("x", "y", "z", "ax", "ay", "az", "sx", "sy", "sz"),
-    "domhandrot": ("x", "y", "z"),
-    "ndomhandrot": ("x", "y", "z"),
-}
-
 
 @dataclass(frozen=True)
 class ArmOverride:

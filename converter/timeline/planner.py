@@ -11,11 +11,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..gloss import DEFAULT_CLASS, GlossRef, Lexicon, closest_glosses
-from ..mms.columns import MAX_TIMELINE_SECONDS
+from ..mms.columns import MAX_TIMELINE_SECONDS, MODES
 from ..mms.diagnostics import Diagnostic, error, errors_of, warning, warnings_of
 from ..mms.table import MmsRow, MmsTable, is_hold
 from .plan import ArmOverride, Plan, PlannedRow
-from .result import DEFAULT_TRANSITION, MODES, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
+from .result import DEFAULT_TRANSITION, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
 from .spelling import spell
 
 __all__ = ["DEFAULT_TRANSITION", "MODES", "PART_FILL", "PlanOptions", "PlanResult", "plan_mms",

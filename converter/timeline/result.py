@@ -6,10 +6,10 @@ import math
 from dataclasses import dataclass, field
 
 from ..gloss import GlossRef
+from ..mms.columns import INFLECTION_GROUPS
 from ..mms.diagnostics import Diagnostic
-from .plan import INFLECTION_GROUPS, Plan, PlannedRow
+from .plan import Plan, PlannedRow
 
-MODES = ("auto", "relative", "absolute")
 DEFAULT_TRANSITION = 0.2  # seconds, for an empty `transition` cell
 PART_FILL = 0.7  # a compound part plays 70 % of its slot; the other 30 % is the transition to the next
 MAX_SPEED = 3.0  # warn when a row plays its recording faster than this

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..captions import caption_text
 from ..face import ARKIT_BLENDSHAPES
 from ..gltf import Document, GltfError, glb, gltf_text, read_glb
 from ..gltf.passes import prune_still_channels, quantise_rotations, quantise_weights
@@ -26,11 +27,15 @@ BODY_NODE = "Body"
 
 
 def annotation_dicts(motion: Motion) -> list[dict]:
-    return [
+    """Which row plays when, with its caption (converter/captions.py; None: no caption)."""
+    rows = [
         {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6), "hold": a.hold,
          "part_of": a.part_of, "inflections": list(a.inflections)}
         for a in motion.annotations
     ]
+    for r in rows:
+        r["caption"] = caption_text(r)
+    return rows
 
 
 def animation_extras(motion: Motion) -> dict:

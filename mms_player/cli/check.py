@@ -9,8 +9,8 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
-from converter.mms import check
 from converter.mms.diagnostics import error
+from converter.pipeline import check
 from converter.timeline.planner import PlanResult, plan_rows_dict
 
 from .options import add_plan_options, plan_options

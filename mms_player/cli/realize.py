@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
+from converter.limits import MAX_FPS
+
 from .options import add_mirror_option, add_plan_options, plan_options
 
 EXIT_OK = 0
@@ -24,7 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "JSON), .fbx / .blend (an armature with the action; needs the [blender] extra)")
     add_plan_options(p)
     add_mirror_option(p)
-    p.add_argument("--fps", type=float, default=60.0, metavar="N", help="output frame rate (default 60)")
+    p.add_argument("--fps", type=float, default=60.0, metavar="N",
+                   help=f"output frame rate (default 60, at most {MAX_FPS:g})")
     p.add_argument("--embed-avatar", action="store_true",
                    help="include the avatar in the .glb/.gltf: one file any glTF viewer plays")
     p.set_defaults(func=run, mode="auto")
@@ -37,61 +40,53 @@ def _fail(message: str, err: TextIO) -> int:
 
 def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
     out, err = out or sys.stdout, err or sys.stderr
+    from converter import pipeline
     from converter.dictionary import load_dictionary
-    from converter.mms import Diagnostic, check
-    from converter.realize import RealizeOptions, realize
-    from converter.writers import write_motion
+    from converter.mms import Diagnostic
 
     target = Path(args.output)
     fmt = FORMATS.get(target.suffix.lower())
     if fmt is None:
         return _fail(f"{target}: unknown output type {target.suffix or '(none)'!r}; use "
                      + ", ".join(FORMATS), err)
-    if not (args.fps > 0 and args.fps <= 240):
-        return _fail(f"--fps {args.fps:g}: give a frame rate between 1 and 240", err)
+    if not (args.fps > 0 and args.fps <= MAX_FPS):
+        return _fail(f"--fps {args.fps:g}: give a frame rate between 1 and {MAX_FPS:g}", err)
     if not Path(args.file).is_file():
         return _fail(f"{args.file}: no such file", err)
     try:
         dictionary = load_dictionary(args.dictionary)
     except ValueError as exc:
         return _fail(str(exc), err)
-    result = check(args.file, dictionary, plan_options(args))
+    result = pipeline.check(args.file, dictionary, plan_options(args))
     for d in result.warnings + result.errors:
         print(str(d), file=err)
     if not result.ok or result.plan is None:
         print(f"INVALID: {len(result.errors)} error(s)", file=err)
         return EXIT_INVALID
     try:
-        realised = realize(result.plan, dictionary, RealizeOptions(fps=args.fps, mirror=args.mirror))
+        realised = pipeline.realise(result.plan, dictionary,
+                                    pipeline.RealizeOptions(fps=args.fps, mirror=args.mirror))
     except ValueError as exc:
         return _fail(str(exc), err)
     for w in realised.warnings:
         print(f"warning: {Diagnostic(**w).where()}: {w['message']}", file=err)
     if fmt in ("fbx", "blend"):  # Blender writes the file itself
-        from converter.rigs import rig_for
         from converter.writers.blender_files import write_blender_file
 
         try:
-            rig = rig_for(dictionary.skeleton, dictionary.meta.get("rig"))
-            write_blender_file(realised.motion, target, rig)
+            write_blender_file(realised.motion, target, pipeline.dictionary_rig(dictionary))
         except ValueError as exc:
             return _fail(str(exc), err)
         m = realised.motion
         print(f"{target}: {m.frames} frames, {m.duration:.2f} s at {m.fps:g} fps, "
               f"{target.stat().st_size} bytes", file=out)
         return EXIT_OK
-    opts: dict = {}
+    embed = None
     if fmt in ("glb", "gltf") and args.embed_avatar:
         from converter.avatar import avatar_path
 
-        opts["embed_avatar"] = avatar_path()
-    if fmt == "bvh":
-        opts["bvh_format"] = dictionary.meta.get("bvh_format")
-    if fmt == "json":
-        from converter.rigs import rig_for
-
-        opts["rig"] = rig_for(dictionary.skeleton, dictionary.meta.get("rig"))
-    data = write_motion(realised.motion, fmt, **opts)
+        embed = avatar_path()
+    data = pipeline.write(realised, fmt, dictionary, embed_avatar=embed)
     try:
         target.write_bytes(data)
     except OSError as exc:

@@ -10,9 +10,9 @@ from __future__ import annotations
 import threading
 from dataclasses import replace
 
+from converter.pipeline import PlanOptions, RealizeOptions
 from converter.writers.glb import annotation_dicts
 
-from ..engine import PlanSettings, RealizeSettings
 from ..errors import ApiError
 from ..state import ServerState
 from .jobs import InProcessRunner, JobRunner, clean_work_dir
@@ -57,13 +57,13 @@ def check_frames(config, fps: int, duration: float) -> None:
                            hint="lower fps, or a shorter MMS")
 
 
-def prepare_export(s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,
+def prepare_export(s: ServerState, data: bytes, plan: PlanOptions, request: RenderRequest,
                    mirror: bool = False) -> RenderRequest:
     """`request` with the animation the MMS `data` makes at the video's fps (ApiError for bad input)."""
     def work() -> RenderRequest:
         planned = s.engine.plan(data, plan)
         check_frames(s.config, request.fps, planned.plan.duration)
-        result = s.engine.realize_plan(planned.plan, RealizeSettings(fps=float(request.fps), mirror=mirror))
+        result = s.engine.realize_plan(planned.plan, RealizeOptions(fps=float(request.fps), mirror=mirror))
         glb = s.engine.write(result, "glb")
         return replace(request, animation=glb, duration=float(result.motion.duration),
                        rows=tuple(annotation_dicts(result.motion)))
@@ -71,7 +71,7 @@ def prepare_export(s: ServerState, data: bytes, plan: PlanSettings, request: Ren
     return s.compute.run(work)
 
 
-def start_export(app, s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,
+def start_export(app, s: ServerState, data: bytes, plan: PlanOptions, request: RenderRequest,
                  mirror: bool = False) -> str:
     """Plan, realise and queue an export -> the job id (QueueFullError when the queue is full)."""
     request = prepare_export(s, data, plan, request, mirror)

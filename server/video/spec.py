@@ -6,7 +6,6 @@ import math
 from dataclasses import asdict, dataclass, field, replace
 
 ROUTES = ("webcodecs", "ffmpeg")
-CAMERAS = ("front", "three-quarter", "side", "hands")  # the render page's presets (web/src/player/cameras.js)
 MAX_CHUNKS = 64  # frame ranges one export may be split into
 MIN_CHUNK_SECONDS = 2.0  # the runner's own choice never makes chunks shorter (each pays a page load)
 

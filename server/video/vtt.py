@@ -1,8 +1,10 @@
-"""WebVTT subtitles: one cue per row that plays a gloss (holds show nothing new)."""
+"""WebVTT subtitles: one cue per captioned row (converter/captions.py: holds show nothing new)."""
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+
+from converter.captions import caption_text
 
 
 def _stamp(t: float) -> str:
@@ -17,10 +19,10 @@ def webvtt(rows: Iterable[Mapping[str, object]]) -> str:
     lines = ["WEBVTT", ""]
     n = 0
     for row in rows:
-        gloss = str(row.get("gloss") or "").strip()
-        start, end = float(row.get("start", 0.0)), float(row.get("end", 0.0))
-        if row.get("hold") or not gloss or end <= start:
+        gloss = caption_text(row)
+        if gloss is None:
             continue
+        start, end = float(row.get("start", 0.0)), float(row.get("end", 0.0))
         n += 1
         text = gloss.replace("-->", "->").replace("\n", " ")
         lines += [str(n), f"{_stamp(start)} --> {_stamp(end)}", text, ""]

@@ -1,9 +1,13 @@
 // The MMS being edited: its CSV text and the same rows as a table, kept in sync. Emits 'change'
 // {source: 'text' | 'table' | 'tuning' | 'load' | 'insert' | 'delete'}.
+import SCHEMA from '../generated/schema.js';
 import { parseCsv, serializeCsv } from './csv.js';
 
-const ALIASES = { domgloss: 'domarm', ndomgloss: 'ndomarm' };
-const canonical = (name) => { const n = String(name).trim().toLowerCase(); return ALIASES[n] || n; };
+/** Header text -> canonical column name (trimmed, lower case, aliases resolved), as converter/mms/columns.py. */
+export const canonical = (name) => {
+  const n = String(name).replace(/^\uFEFF/, '').trim().toLowerCase();
+  return SCHEMA.aliases[n] || n;
+};
 
 export class MmsDocument extends EventTarget {
   constructor(text = '') {

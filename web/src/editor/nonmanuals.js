@@ -1,8 +1,8 @@
 // Non-manual controls of the Inflections tab: face, head, gaze and hips for a range of rows. The
-// columns, values, bounds, defaults and conflicts come from converter/mms/nonmanual.py (through
-// nonmanual-columns.json, written by scripts/nonmanual_schema.py): the editor writes no rule of its own.
+// columns, values, bounds, defaults and conflicts come from converter/mms/nonmanual.py (through the
+// generated MMS schema, web/src/generated/): the editor writes no rule of its own.
+import { NONMANUAL_SCHEMA as SCHEMA } from '../generated/schema.js';
 import { el } from './dom.js';
-import SCHEMA from './nonmanual-columns.json';
 
 export const NONMANUAL_VERSION = SCHEMA.version;
 const COLUMNS = SCHEMA.columns;

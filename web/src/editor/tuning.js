@@ -1,7 +1,7 @@
 // Per-row inflection tuning: sliders for each group of the selected row, written back into the MMS;
 // below them the non-manual controls (nonmanuals.js), for the selected row or a range of rows.
 import { el } from './dom.js';
-import { INFLECTION_GROUPS } from './inflections.js';
+import { groupValues, INFLECTION_GROUPS } from './inflections.js';
 import { NonmanualControls } from './nonmanuals.js';
 
 export class TuningPanel {
@@ -72,16 +72,9 @@ export class TuningPanel {
       el('span', { class: 'tp-unit', text: p.unit }));
   }
 
-  /** A group is all-or-nothing per row: touching one slider fills the others with identity values. */
+  /** A group is all-or-nothing per row: touching one slider fills the others (inflections.groupValues). */
   _set(group, p, v) {
-    const values = {};
-    if (!this._filled(group)) {
-      for (const q of group.params) {
-        const cur = this.doc.get(this.index, q.column).trim();
-        values[q.column] = cur === '' ? q.identity : cur;
-      }
-    }
-    values[p.column] = +v.toFixed(4);
+    const values = groupValues(group, (column) => this.doc.get(this.index, column), p.column, +v.toFixed(4));
     this.doc.setValues(this.index, values, 'tuning');
   }
 

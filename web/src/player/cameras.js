@@ -1,9 +1,12 @@
 // Camera presets framed from the avatar's own joints (signer faces +Z, signer's left is +X, metres).
+// Which presets exist and their labels come from the generated schema (converter/cameras.py); the
+// framing of each is here.
 import { Vector3 } from 'three';
+import SCHEMA from '../generated/schema.js';
 
-export const CAMERA_PRESETS = ['front', 'three-quarter', 'side', 'hands'];
+export const CAMERA_PRESETS = SCHEMA.cameras.map((c) => c.name);
 
-const LABELS = { front: 'Front', 'three-quarter': 'Three-quarter', side: 'Side', hands: 'Hands' };
+const LABELS = Object.fromEntries(SCHEMA.cameras.map((c) => [c.name, c.label]));
 export const cameraLabel = (name) => LABELS[name] || name;
 
 /** World positions of the joints presets frame, taken once in the rest pose (framing never follows the motion). */

@@ -3,10 +3,12 @@
 /** A row that is a sign of its own (not one of the parts a row was split into, which carry part_of). */
 export const isMainRow = (r) => r.part_of === null || r.part_of === undefined;
 
-/** What a caption shows of the rows playing: the main rows, or the parts when only parts play. */
+/**
+ * The rows a caption shows of the rows playing: those the server captioned (each animation row carries
+ * `caption`, converter/captions.py: holds, empty and zero-length rows have none). No rule of its own.
+ */
 export function captionRows(rows) {
-  const main = rows.filter(isMainRow);
-  return main.length ? main : rows;
+  return rows.filter((r) => typeof r.caption === 'string' && r.caption !== '');
 }
 
 /** Rows whose span [start, end) contains t (the last row also at t = end), in row order. */
