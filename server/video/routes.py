@@ -8,13 +8,15 @@ import time
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
+from converter.cameras import CAMERAS
+
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
 from ..inputs import Options, options_of
 from ..state import ServerState, state
 from .jobs import FINISHED, QueueFullError
 from .service import runner_of, start_export
-from .spec import CAMERAS, MAX_CHUNKS, ROUTES, RenderRequest, output_size
+from .spec import MAX_CHUNKS, ROUTES, RenderRequest, output_size
 
 bp = Blueprint("video", __name__, url_prefix="/api/video")
 JOB_ID = re.compile(r"^[0-9a-f]{32}$")
