@@ -4,22 +4,20 @@ from __future__ import annotations
 
 import csv
 import difflib
-import io
 import os
-import re
 
 import numpy as np
 import pandas as pd
 
 from . import columns as cols
 from .collect import Collector, RowContext
+from .csvtext import detect_delimiter, normalise, split_cells
 from .decode import load_source
 from .diagnostics import error, warning
 from .nonmanual import NONMANUAL_COLUMNS, parse_nonmanuals
 from .table import MmsRow, MmsTable, is_hold
 from .values import TIMING_BOUNDS, durations, inflection_groups, numbers
 
-_DELIMITERS = (",", ";", "\t")
 KNOWN_COLUMNS = cols.ALL_COLUMNS + NONMANUAL_COLUMNS  # upstream's 46 + this project's extension
 
 def read_mms(source: str | bytes | os.PathLike, *, inflections: bool = True) -> MmsTable:
@@ -45,71 +43,29 @@ def read_mms(source: str | bytes | os.PathLike, *, inflections: bool = True) -> 
         return MmsTable((), (), out.result(), source=name)
 
 
-def detect_delimiter(text: str) -> str:
-    """The separator of the header line: the most frequent of , ; TAB outside quotes (',' on ties)."""
-    for raw in text.splitlines():
-        if raw.strip().strip(",;\t"):
-            header = raw
-            break
-    else:
-        return ","
-    unquoted = "".join(header.split('"')[::2])
-    counts = {d: unquoted.count(d) for d in _DELIMITERS}
-    best = max(_DELIMITERS, key=lambda d: (counts[d], d == ","))
-    return best if counts[best] else ","
-
-
-def _parse_frame(text: str, sep: str) -> pd.DataFrame:
-    opts = dict(sep=sep, header=None, dtype=str, keep_default_na=False, skip_blank_lines=False,
-                quotechar='"', engine="c")
-    try:
-        return pd.read_csv(io.StringIO(text), **opts)
-    except pd.errors.ParserError as exc:
-        if "Expected" not in str(exc):
-            raise
-    # Some rows have more cells than the first line: widen to the longest row.
-    width = max((len(r) for r in csv.reader(io.StringIO(text), delimiter=sep)), default=1)
-    return pd.read_csv(io.StringIO(text), names=list(range(width)), **opts)
-
-
 def _read_text(text: str, name: str, out: Collector, inflections: bool) -> MmsTable:
-    text = text.lstrip("\ufeff")
-    if "\r" in text:
-        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    text = normalise(text)
     if not text.strip():
         out.add(error("empty", "the MMS is empty", hint="the first line names the columns "
                       "(at least maingloss), then one line per sign"))
         return MmsTable((), (), out.result(), source=name)
-    lead = re.match(r"(?:[ \t]*\n)*", text)
-    skipped = lead.group().count("\n") if lead else 0  # blank lines above the header still count
-    text = text[lead.end():] if lead else text
     sep = detect_delimiter(text)
     try:
-        frame = _parse_frame(text, sep)
+        grid = split_cells(text)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, csv.Error, ValueError) as exc:
         out.add(error("csv-syntax", f"not a well-formed CSV table: {exc}",
                       hint="check quotes (\") and separators"))
         return MmsTable((), (), out.result(), delimiter=sep, source=name)
-    grid = frame.to_numpy(dtype=object, na_value="")
-    if _needs_strip(text, sep):
-        for j in range(grid.shape[1]):
-            grid[:, j] = [c.strip() for c in grid[:, j].tolist()]
-    records = np.flatnonzero((grid != "").any(axis=1))
-    if len(records) == 0:
+    if grid is None:
         out.add(error("empty", "the MMS has no header and no rows",
                       hint="the first line names the columns (at least maingloss)"))
         return MmsTable((), (), out.result(), delimiter=sep, source=name)
-    header_at = int(records[0])
-    data_at = records[1:]
-    header = [str(h) for h in grid[header_at]]
-    data = grid[data_at]
-    header_line = header_at + 1 + skipped
+    header, data, lines, header_line = grid.header, grid.rows, grid.lines, grid.header_line
     col_of = _map_header(header, data, out, header_line)
     if "maingloss" not in col_of:
         return MmsTable((), tuple(col_of), out.result(), delimiter=sep, source=name)
 
-    lines = (data_at + 1 + skipped).tolist()  # spreadsheet lines (the header's included)
-    n = len(data_at)
+    n = len(lines)  # lines: the spreadsheet lines (the header's included)
     if n == 0:
         out.add(error("no-rows", "the MMS has a header but no rows", line=header_line,
                       hint="add one line per sign under the header"))
@@ -151,14 +107,6 @@ def _read_text(text: str, name: str, out: Collector, inflections: bool) -> MmsTa
     rows = _build_rows(n, lines, gloss, arms, timing, dur, pct, col.get("duration"), groups, nonmanuals)
     ordered = tuple(sorted(col_of, key=col_of.get))
     return MmsTable(rows, ordered, out.result(), delimiter=sep, decimal_comma=comma, source=name)
-
-def _needs_strip(text: str, sep: str) -> bool:
-    """Cells need trimming only when white space touches a separator or a line end, or with quotes."""
-    if '"' in text or text[:1].isspace() or text.rstrip("\n")[-1:].isspace():
-        return True
-    spaces = " " if sep == "\t" else " \t"
-    return any(w + d in text or d + w in text for w in spaces for d in (sep, "\n"))
-
 
 def _map_header(header: list[str], data: np.ndarray, out: Collector, hl: int) -> dict[str, int]:
     """canonical column name -> position; unknown names warned, duplicates are errors."""

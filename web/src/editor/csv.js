@@ -1,25 +1,30 @@
-// CSV text <-> table model for the editor (RFC 4180 quoting; ',' ';' or tab detected from the header).
-// The server remains the judge of validity; this only splits cells so the table view can edit them.
+// CSV text <-> table model for the editor, split as converter/mms/csvtext.py splits it (the shared
+// vectors in tests/vectors/csv/ hold both to one behaviour): lines above the header of only
+// separators are blank; the separator is the most frequent of , ; TAB in the header line outside
+// quoted cells (',' on ties); RFC 4180 quoting. The server remains the judge of validity.
+
+const SEPARATOR_ONLY = /^[ \t,;]*$/;
 
 export function detectDelimiter(text) {
-  const first = text.replace(/^\uFEFF/, '').split(/\r?\n/).find((l) => l.trim() !== '') || '';
-  const counts = [',', ';', '\t'].map((d) => [d, first.split(d).length - 1]);
+  const lines = String(text ?? '').replace(/^\uFEFF/, '').split(/\r\n|\r|\n/);
+  const header = lines.find((l) => !SEPARATOR_ONLY.test(l)) || '';
+  const unquoted = header.split('"').filter((_, i) => i % 2 === 0).join('');
+  const counts = [',', ';', '\t'].map((d) => [d, unquoted.split(d).length - 1]);
   counts.sort((a, b) => b[1] - a[1]);
   return counts[0][1] > 0 ? counts[0][0] : ',';
 }
 
-/** Records of the text with the 1-based text line each one starts on. */
+/** Records of the text with their 1-based spreadsheet line (the record's number: a quoted cell may span text lines). */
 function records(text, delimiter) {
   const out = [];
   let field = '';
   let record = [];
   let quoted = false;
-  let line = 1;
-  let startLine = 1;
   let sawQuote = false;
   const endRecord = () => {
     record.push(field);
-    out.push({ cells: record, line: startLine, blank: !sawQuote && record.every((c) => c.trim() === '') });
+    out.push({ cells: record, line: out.length + 1, blank: !sawQuote && record.every((c) => c.trim() === ''),
+      separatorsOnly: !sawQuote && record.every((c) => SEPARATOR_ONLY.test(c)) });
     record = []; field = ''; sawQuote = false;
   };
   for (let i = 0; i < text.length; i++) {
@@ -27,28 +32,26 @@ function records(text, delimiter) {
     if (quoted) {
       if (ch === '"') {
         if (text[i + 1] === '"') { field += '"'; i++; } else quoted = false;
-      } else {
-        if (ch === '\n') line++;
-        field += ch;
-      }
+      } else field += ch;
     } else if (ch === '"' && field === '') { quoted = true; sawQuote = true; }
     else if (ch === delimiter) { record.push(field); field = ''; }
     else if (ch === '\n' || ch === '\r') {
       if (ch === '\r' && text[i + 1] === '\n') i++;
       endRecord();
-      line++;
-      startLine = line;
     } else field += ch;
   }
   if (field !== '' || record.length) endRecord();
   return out;
 }
 
-/** {delimiter, header, rows (string[][] padded to the header), lines (text line of each row)}. */
+/** {delimiter, header, rows (string[][] padded to the header), lines (spreadsheet line of each row), headerLine}. */
 export function parseCsv(text) {
   const clean = String(text ?? '').replace(/^\uFEFF/, '');
   const delimiter = detectDelimiter(clean);
-  const recs = records(clean, delimiter).filter((r) => !r.blank);
+  const all = records(clean, delimiter);
+  let first = 0; // above the header, a record of only separators is a blank line too
+  while (first < all.length && (all[first].blank || all[first].separatorsOnly)) first++;
+  const recs = all.slice(first).filter((r) => !r.blank);
   if (!recs.length) return { delimiter, header: [], rows: [], lines: [], headerLine: 1 };
   const [head, ...body] = recs;
   const header = head.cells.map((c) => c.trim());
