@@ -1,4 +1,5 @@
-# Two entry points (see README): `make serve` runs the player, `make test` runs every test.
+# Two entry points (see README): `make serve` runs the player, `make test` runs every test
+# (ruff, the web's unit tests under node --test, then pytest).
 # Both set up what they need first: a project-local .venv, node_modules, the web build.
 PY := .venv/bin/python
 STAMP := .venv/.installed
@@ -29,6 +30,7 @@ serve: setup
 
 test: setup
 	$(PY) -m ruff check .
+	npm test
 	$(PY) -m pytest -q
 
 lint: setup
