@@ -1,4 +1,7 @@
-"""The web build (web/dist after `npm run build`), the avatar, and the in-page export module.
+"""The web build (web/dist after `npm run build`) and the avatar: every page and script the server
+serves, the in-page video export modules (web/dist/export/) included, comes from the build, so an
+installed package plus the built assets serve everything; nothing is read from web/src or
+node_modules at run time.
 
 Every URL maps to a fixed file or into one fixed folder through werkzeug's safe_join; nothing a
 request says can reach outside those.
@@ -11,15 +14,13 @@ from pathlib import Path
 from flask import Blueprint, current_app, request, send_file, send_from_directory
 from werkzeug.exceptions import HTTPException, MethodNotAllowed, NotFound
 
-from .config import ROOT
 from .errors import ApiError
 from .state import state
 
 bp = Blueprint("web", __name__)
-EXPORT_DIR = ROOT / "web" / "src" / "export"
-MEDIABUNNY = ROOT / "node_modules" / "mediabunny" / "dist" / "bundles" / "mediabunny.min.mjs"
-EXPORT_FILES = {"install.js": EXPORT_DIR / "install.js", "mms-export.js": EXPORT_DIR / "mms-export.js",
-                "mediabunny.mjs": MEDIABUNNY}
+# URL name -> file of the web build (vite --mode export writes them to web/dist/export/).
+EXPORT_FILES: dict[str, str | Path] = {n: f"export/{n}"
+                                      for n in ("install.js", "mms-export.js", "mediabunny.mjs")}
 
 
 def _missing(what: str) -> ApiError:
@@ -67,9 +68,11 @@ def avatar():
 
 @bp.get("/export/<name>")
 def export_module(name: str):
-    path = EXPORT_FILES.get(name)
-    if path is None or not path.is_file():
+    if name not in EXPORT_FILES:
         raise ApiError.one(404, "no such export module", code="not-found", value=name[:100])
+    path = _dist() / EXPORT_FILES[name]
+    if not path.is_file():
+        raise _missing(f"the export module {name}")
     return send_file(path, mimetype="text/javascript", max_age=0)
 
 
