@@ -23,6 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench.shared import shared_dir  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
@@ -94,7 +95,7 @@ def _cm(depth: float) -> str:
 
 def main() -> None:
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    shared = Path(args[0]) if args else Path("/work/shared")
+    shared = shared_dir(args[0] if args else None)
     t = time.perf_counter()
     rows = measure_all(shared)
     took = time.perf_counter() - t

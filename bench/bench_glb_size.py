@@ -11,6 +11,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench.shared import shared_dir  # noqa: E402
 from converter.avatar import load_avatar_skeleton  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.gltf import read_glb  # noqa: E402
@@ -24,7 +25,7 @@ CASES = ("FingerAlphabet", "Numbers-0-19", "HandReloc-INDEX-X9", "TorsoRot-HandR
 
 
 def main() -> None:
-    shared = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/work/shared")
+    shared = shared_dir(sys.argv[1] if len(sys.argv) > 1 else None)
     dictionary = load_dictionary()
     avatar = load_avatar_skeleton()
     print(f"{'case':30} {'seconds':>7} {'channels':>8} {'GLB bytes':>10} {'KB / 10 s':>9} "

@@ -23,6 +23,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench.shared import shared_dir  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
@@ -76,7 +77,7 @@ def whole_process(mms: Path, dictionary: Path | None, mode: str = "auto") -> flo
 
 
 def main() -> None:
-    shared = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/work/shared")
+    shared = shared_dir(sys.argv[1] if len(sys.argv) > 1 else None)
     ref = shared / "reference" / "upstream"
     examples = shared / "mms-examples"
     demo = load_dictionary()

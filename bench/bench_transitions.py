@@ -1,7 +1,8 @@
 """Jump in angular velocity at the joins between rows: ours vs upstream's, on the shared reference cases.
 
-Both realise the same MMS on the same dictionary (/work/shared/reference/upstream/dictionary); the
-upstream motion is its own BVH export (cases/<case>.bvh). At every join (a clip's last frame before
+Both realise the same MMS on the same dictionary (reference/upstream/dictionary of the shared folder:
+the first argument, else ../shared beside the checkout; bench/shared.py); the upstream motion is its
+own BVH export (cases/<case>.bvh). At every join (a clip's last frame before
 a transition, and the next clip's first frame) the change of angular velocity, norm over all joints,
 is measured frame to frame. Upstream eases each Euler channel to zero velocity, so its jumps are the
 clips' own end velocities; ours keep the velocity.
@@ -20,6 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench.shared import shared_dir  # noqa: E402
 from converter.bvh import read_bvh  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.pipeline import check  # noqa: E402
@@ -62,7 +64,7 @@ def measure(shared: Path) -> list[dict]:
 
 
 def main() -> None:
-    shared = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/work/shared")
+    shared = shared_dir(sys.argv[1] if len(sys.argv) > 1 else None)
     rows = measure(shared)
     print(f"{'case':32} {'joins':>5} {'ours rad/s':>11} {'upstream':>9} {'ratio':>6}")
     for r in rows:

@@ -1,5 +1,5 @@
 """Lexicons for the MMS reader/planner tests: a fixed table for the project's examples (no
-/work/shared needed), and the upstream reference dictionary's nominal lengths."""
+shared folder needed), and the upstream reference dictionary's nominal lengths."""
 
 from __future__ import annotations
 

@@ -1,9 +1,9 @@
 """Inflections of one row, in upstream's order: torso, head, shoulders, hand path, hand rotation.
 
-Each step edits the row's `Pose` minimally (MMS-SPEC section 4, docs/realization.md). `baseline` is
-the row's retimed, uninflected pose: hand paths and hand orientations are taken from it, relative to
-the torso, so the hands ride on an inflected torso. Identity values are skipped (the recorded motion
-comes back exactly); out-of-limit asks are clamped with a warning naming the row.
+Each step edits the row's `Pose` minimally (the group's values in MMS units; docs/realization.md).
+`baseline` is the row's retimed, uninflected pose: hand paths and hand orientations are taken from
+it, relative to the torso, so the hands ride on an inflected torso. Identity values are skipped (the
+recorded motion comes back exactly); out-of-limit asks are clamped with a warning naming the row.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-// Client for the server's HTTP API (contract 7). Errors come back as ApiError with the server's
+// Client for the server's HTTP API (docs/api.md). Errors come back as ApiError with the server's
 // diagnostics in .errors (each {row, column, line, message, hint, ...}).
 
 export class ApiError extends Error {
