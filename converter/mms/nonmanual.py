@@ -1,8 +1,8 @@
 """The non-manual columns: this project's extension of the MMS (docs/mms-format.md, "Non-manual
 extension"), as data in one place: names, allowed values, bounds, defaults, what qualifies what,
 and which cells may not be filled together. The reader validates with it, `check` prints it, and
-the editor reads the same table (`nonmanual_schema()`, written to web/src/editor/nonmanual-columns.json
-by scripts/nonmanual_schema.py; a test keeps the copy equal).
+the editor reads the same table (`nonmanual_schema()`, part of the MMS schema that
+scripts/mms_schema.py writes to web/src/generated/mms-schema.json; a test keeps the copy equal).
 
 Parsed values per row (`MmsRow.nonmanuals`): choices as their canonical lower-case word, numbers as
 floats, vectors (hipreloc, hiprot) as (x, y, z) tuples; only filled cells appear.
