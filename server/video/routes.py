@@ -8,7 +8,7 @@ import time
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
-from converter.cameras import CAMERAS
+from converter.cameras import CAMERAS, DEFAULT_CAMERA
 
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
@@ -42,7 +42,7 @@ def render_request(opts: Options) -> RenderRequest:
     pct = opts.number(_param(opts, "render-size-pct"), 100.0, 1.0, 100.0)
     fps = opts.integer("fps", 60, 1, int(c.max_fps))
     subtitles = opts.flag("subtitles")
-    camera = opts.choice("camera", "front", CAMERAS)
+    camera = opts.choice("camera", DEFAULT_CAMERA, CAMERAS)
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
     chunks = opts.integer("chunks", 0, 0, MAX_CHUNKS)  # 0: the server's choice
     width, height = output_size(res_x, res_y, pct)

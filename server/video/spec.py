@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field, replace
 
+from converter.cameras import DEFAULT_CAMERA
+
 ROUTES = ("webcodecs", "ffmpeg")
 MAX_CHUNKS = 64  # frame ranges one export may be split into
 MIN_CHUNK_SECONDS = 2.0  # the runner's own choice never makes chunks shorter (each pays a page load)
@@ -20,7 +22,7 @@ class RenderRequest:
     height: int
     fps: int = 60
     subtitles: bool = False
-    camera: str = "front"
+    camera: str = DEFAULT_CAMERA
     route: str = "auto"  # "webcodecs", "ffmpeg", or "auto" (decided in the page: capture.choose_route)
     rows: tuple = ()  # the GLB's rows (row, gloss, start, end, hold): the WebVTT cues
     chunks: int = 0  # frame ranges rendered in parallel; 0 = the runner's choice
