@@ -9,6 +9,7 @@ import time
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
 from converter.cameras import CAMERAS, DEFAULT_CAMERA
+from converter.limits import MAX_FPS
 
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
@@ -40,7 +41,7 @@ def render_request(opts: Options) -> RenderRequest:
     res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
     res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
     pct = opts.number(_param(opts, "render-size-pct"), 100.0, 1.0, 100.0)
-    fps = opts.integer("fps", 60, 1, int(c.max_fps))
+    fps = opts.integer("fps", 60, 1, int(min(MAX_FPS, c.max_fps)))
     subtitles = opts.flag("subtitles")
     camera = opts.choice("camera", DEFAULT_CAMERA, CAMERAS)
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
