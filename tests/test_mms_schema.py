@@ -74,3 +74,24 @@ def test_the_server_answers_the_schema(tmp_path) -> None:
         assert r.status_code == 200 and r.get_json() == json.loads(json.dumps(mms_schema()))
     finally:
         close_app(app)
+
+
+def test_one_frame_rate_limit_for_the_cli_and_the_server(tmp_path, capsys) -> None:
+    """converter/limits.py:MAX_FPS is published, and both the CLI and the server (even one configured
+    higher) refuse a rate above it with an error naming fps."""
+    from converter.limits import MAX_FPS
+    from mms_player.cli import main
+    from server import close_app, create_app
+
+    assert mms_schema()["limits"]["max_fps"] == MAX_FPS
+    mms = tmp_path / "a.mms.csv"
+    mms.write_text("maingloss,duration\nINDEX,0.4\n")
+    assert main(["realize", str(mms), "-o", str(tmp_path / "a.glb"), "--fps", str(MAX_FPS + 1)]) == 2
+    assert f"between 1 and {MAX_FPS:g}" in capsys.readouterr().err
+    app = create_app({"work_dir": str(tmp_path / "work"), "max_fps": 2 * MAX_FPS})
+    try:
+        r = app.test_client().post(f"/api/realize?format=glb&fps={MAX_FPS + 1:g}", data=mms.read_bytes(),
+                                   content_type="text/csv")
+        assert r.status_code == 400 and "fps" in json.dumps(r.get_json())
+    finally:
+        close_app(app)
