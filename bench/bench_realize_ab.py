@@ -27,7 +27,10 @@ import sys, time
 sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[1] + "/bench")
 from pathlib import Path
 from converter.dictionary import load_dictionary
-from converter.mms import check
+try:  # converter.pipeline from issue 11 on; older trees planned in converter.mms
+    from converter.pipeline import check
+except ImportError:
+    from converter.mms import check
 from converter.realize import realize
 from converter.timeline.planner import PlanOptions
 name, shared = sys.argv[2], Path(sys.argv[4])
@@ -49,11 +52,15 @@ print(best)
 
 def main() -> None:
     args = sys.argv[1:]
-    shared = "/work/shared"
+    given = None
     if "--shared" in args:
         k = args.index("--shared")
-        shared = args[k + 1]
+        given = args[k + 1]
         del args[k : k + 2]
+    sys.path.insert(0, str(ROOT))
+    from bench.shared import shared_dir
+
+    shared = str(shared_dir(given))
     if len(args) < 4:  # no trees given (e.g. `make bench`): this tree alone, FingerAlphabet
         args = ["FingerAlphabet", "5", "2", str(ROOT)]
     name, repeats, rounds, trees = args[0], args[1], int(args[2]), args[3:]

@@ -8,13 +8,16 @@ import time
 
 from flask import Blueprint, Response, current_app, jsonify, request, send_file
 
+from converter.cameras import CAMERAS, DEFAULT_CAMERA
+from converter.limits import MAX_FPS
+
 from ..api import plan_settings, read_mms
 from ..errors import ApiError
 from ..inputs import Options, options_of
 from ..state import ServerState, state
 from .jobs import FINISHED, QueueFullError
 from .service import runner_of, start_export
-from .spec import CAMERAS, MAX_CHUNKS, ROUTES, RenderRequest, output_size
+from .spec import MAX_CHUNKS, ROUTES, RenderRequest, output_size
 
 bp = Blueprint("video", __name__, url_prefix="/api/video")
 JOB_ID = re.compile(r"^[0-9a-f]{32}$")
@@ -38,9 +41,9 @@ def render_request(opts: Options) -> RenderRequest:
     res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
     res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
     pct = opts.number(_param(opts, "render-size-pct"), 100.0, 1.0, 100.0)
-    fps = opts.integer("fps", 60, 1, int(c.max_fps))
+    fps = opts.integer("fps", 60, 1, int(min(MAX_FPS, c.max_fps)))
     subtitles = opts.flag("subtitles")
-    camera = opts.choice("camera", "front", CAMERAS)
+    camera = opts.choice("camera", DEFAULT_CAMERA, CAMERAS)
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
     chunks = opts.integer("chunks", 0, 0, MAX_CHUNKS)  # 0: the server's choice
     width, height = output_size(res_x, res_y, pct)
