@@ -1,5 +1,7 @@
-// Two builds into web/dist/: the pages (editor, render page; `vite build`) and the widget library
-// (`vite build --mode widget`: one self-contained ES module, three bundled, at web/dist/mms-player.js).
+// Two builds into web/dist/: the pages (editor, render page; `vite build`) and the widget
+// (`vite build --mode widget`: one self-contained, minified ES module, three bundled, at
+// web/dist/mms-player.js). The widget is built as an app entry, not in library mode: vite's library
+// mode keeps the whitespace of ES output (for other bundlers' tree shaking), 60 % more bytes.
 import { resolve } from 'node:path';
 import { defineConfig } from 'vite';
 
@@ -15,8 +17,13 @@ export default defineConfig(({ mode }) => {
         emptyOutDir: false,
         target: 'es2022',
         minify: 'esbuild',
-        lib: { entry: resolve(web, 'src/widget/mms-player.js'), formats: ['es'], fileName: () => 'mms-player.js' },
-        rollupOptions: { output: { inlineDynamicImports: true } },
+        modulePreload: false,
+        chunkSizeWarningLimit: 1000,
+        rollupOptions: {
+          input: resolve(web, 'src/widget/mms-player.js'),
+          preserveEntrySignatures: 'exports-only', // the element's class stays exported
+          output: { format: 'es', entryFileNames: 'mms-player.js', inlineDynamicImports: true },
+        },
       },
     };
   }

@@ -9,6 +9,8 @@ from typing import Protocol
 
 DEFAULT_CLASS = "signs"
 HOLD = "<HOLD>"
+# Classes whose glosses are gestures, not words (the rest pose `gest:PAUSENPOSITION`): no caption.
+UNCAPTIONED_CLASSES = frozenset({"gest"})
 
 
 @dataclass(frozen=True, order=True)
@@ -28,6 +30,15 @@ class GlossRef:
 
     def __str__(self) -> str:
         return self.name if self.cls == DEFAULT_CLASS else f"{self.cls}:{self.name}"
+
+
+def caption_text(text: str) -> str:
+    """What a caption or subtitle shows for a row's gloss: the gloss-ID without its dictionary class
+    (`num:5` -> `5`, `fa:A` -> `A`, `INDEX` -> `INDEX`), nothing for a gesture (`gest:PAUSENPOSITION`)."""
+    if text.strip() == HOLD:
+        return HOLD
+    ref = GlossRef.parse(text)
+    return "" if ref.cls in UNCAPTIONED_CLASSES else ref.name
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from flask import Flask
 
 from . import api, web
+from .compression import install_compression
 from .compute import ComputePool
 from .config import ServerConfig
 from .cors import install_cors
@@ -39,6 +40,7 @@ def create_app(config: Mapping[str, object] | None = None) -> Flask:
     atexit.register(s.close)
     install_error_handlers(app)
     install_cors(app, settings.cors_origins)
+    install_compression(app)  # brotli/gzip answers (server/compression.py)
     app.register_blueprint(video_routes.bp)  # before api: /api/video beats the API's catch-all
     app.register_blueprint(api.bp)
     app.register_blueprint(web.bp)

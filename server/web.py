@@ -10,7 +10,11 @@ from pathlib import Path
 
 from flask import Blueprint, current_app, request, send_file, send_from_directory
 from werkzeug.exceptions import HTTPException, MethodNotAllowed, NotFound
+from werkzeug.security import safe_join
 
+from converter.avatar import web_avatar_path
+
+from .compression import from_file
 from .config import ROOT
 from .errors import ApiError
 from .state import state
@@ -35,7 +39,7 @@ def _built(path: Path, name: str):
     """A page of the web build, never cached (a rebuild shows at once); 404 not-built when absent."""
     if not path.is_file():
         raise _missing(name)
-    return send_file(path, max_age=0)
+    return from_file(send_file(path, max_age=0), path)
 
 
 def _page(name: str):
@@ -59,10 +63,11 @@ def render_page():
 
 @bp.get("/assets/avatar.glb")
 def avatar():
-    path = state().engine.avatar_path
+    """The avatar as pages load it: its web form (quantised, meshopt-compressed; converter/avatar/web.py)."""
+    path = web_avatar_path(state().engine.avatar_path)
     if not path.is_file():
         raise ApiError.one(404, "the avatar is not built", code="not-built", hint="mms-player avatar build")
-    return send_file(path, mimetype="model/gltf-binary", max_age=3600)
+    return from_file(send_file(path, mimetype="model/gltf-binary", max_age=3600), path)
 
 
 @bp.get("/export/<name>")
@@ -81,7 +86,8 @@ def web_file(name: str):
     dist = _dist()
     if not dist.is_dir():
         raise _missing("the web player")
-    return send_from_directory(dist, name, max_age=3600 if name.startswith("assets/") else 0)
+    response = send_from_directory(dist, name, max_age=3600 if name.startswith("assets/") else 0)
+    return from_file(response, safe_join(str(dist), name))
 
 
 def _api_miss(path: str) -> HTTPException:

@@ -87,7 +87,10 @@ def test_widget_survives_reinsertion_and_space_toggles(embed):
     embed.evaluate(f"window.kept = {b}; {b}.remove()")
     assert embed.evaluate("window.kept.shadowRoot.querySelectorAll('canvas').length") == 0
     embed.evaluate("document.body.appendChild(window.kept)")
-    embed.wait_for_function("window.events.filter((e) => e.id === 'b' && e.type === 'ready').length === 2")
+    # Issue 15: `ready` fires once per source, as a media element's; re-inserted, the element can
+    # play again (readyState 4) without announcing it twice.
+    embed.wait_for_function("window.kept.readyState === 4")
+    assert len(events(embed, "b", "ready")) == 1
     assert embed.evaluate("window.kept.shadowRoot.querySelectorAll('canvas').length") == 1
     assert embed.evaluate("window.kept.currentTime") == pytest.approx(0.7, abs=1e-6)
     frame = grab(embed, 0.7, "window.kept._player")

@@ -1,7 +1,8 @@
 """The default avatar: built from CC0 MakeHuman/MPFB2 data (PyPI wheel `anny`), and its skeleton.
 
 `avatar_path()` is the committed GLB (assets/avatar/avatar.glb, a build product of
-`mms-player avatar build`); `load_avatar_skeleton()` is its skeleton (assets/avatar/skeleton.json):
+`mms-player avatar build`), `web_avatar_path()` its web form (the same model quantised and
+compressed, for pages); `load_avatar_skeleton()` is its skeleton (assets/avatar/skeleton.json):
 joint names, parents and offsets equal the GLB's joint nodes, rest rotations are identity.
 """
 
@@ -17,6 +18,13 @@ ASSETS = Path(__file__).resolve().parents[2] / "assets" / "avatar"
 def avatar_path() -> Path:
     """The default avatar GLB."""
     return ASSETS / "avatar.glb"
+
+
+def web_avatar_path(avatar: Path | None = None) -> Path:
+    """The web form of an avatar GLB (`avatar.web.glb` beside it; converter/avatar/web.py): what pages
+    download. Default: the default avatar's."""
+    avatar = avatar or avatar_path()
+    return avatar.with_name(avatar.stem + ".web.glb")
 
 
 def skeleton_path() -> Path:

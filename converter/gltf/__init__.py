@@ -8,6 +8,7 @@ glTF in Python reads it here. Pure computation: numpy only, no files but the one
 from __future__ import annotations
 
 from .accessors import accessor_values, read_accessor
+from .detach import detach
 from .document import Accessor, Document, GltfError, Image
 from .read import check_structure, read_glb, read_gltf
 from .spec import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER
@@ -15,5 +16,5 @@ from .write import glb, gltf_text, pack
 
 __all__ = [
     "ARRAY_BUFFER", "ELEMENT_ARRAY_BUFFER", "Accessor", "Document", "GltfError", "Image", "accessor_values",
-    "check_structure", "glb", "gltf_text", "pack", "read_accessor", "read_glb", "read_gltf",
+    "check_structure", "detach", "glb", "gltf_text", "pack", "read_accessor", "read_glb", "read_gltf",
 ]

@@ -8,6 +8,7 @@ COMPONENT_DTYPES: dict[int, np.dtype] = {
     5120: np.dtype(np.int8), 5121: np.dtype(np.uint8), 5122: np.dtype(np.int16),
     5123: np.dtype(np.uint16), 5125: np.dtype(np.uint32), 5126: np.dtype(np.float32),
 }
+BYTE = 5120
 UNSIGNED_BYTE = 5121
 SHORT = 5122
 UNSIGNED_SHORT = 5123

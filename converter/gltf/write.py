@@ -22,7 +22,15 @@ import struct
 import numpy as np
 
 from .document import Accessor, Document, GltfError, Image, ViewCodec, fallback_extension
-from .spec import BIN_CHUNK, ELEMENT_ARRAY_BUFFER, GLB_MAGIC, JSON_CHUNK, UNSIGNED_INT, UNSIGNED_SHORT
+from .spec import (
+    ARRAY_BUFFER,
+    BIN_CHUNK,
+    ELEMENT_ARRAY_BUFFER,
+    GLB_MAGIC,
+    JSON_CHUNK,
+    UNSIGNED_INT,
+    UNSIGNED_SHORT,
+)
 
 
 class _Buffer:
@@ -58,20 +66,32 @@ class _Buffer:
 
     def view(self, elements: np.ndarray, target: int | None = None, codec: ViewCodec | None = None,
              indices: bool = False) -> int:
-        """A view of (count, width) elements as stored; compressed when a codec takes it."""
+        """A view of (count, width) elements as stored; compressed when a codec takes it. Vertex data
+        (target ARRAY_BUFFER) whose elements are not a multiple of 4 bytes (e.g. a VEC3 of bytes) are
+        padded to one, with a byteStride, as glTF requires of vertex attributes."""
         raw = np.ascontiguousarray(elements)
+        stride = None
+        row = raw.view(np.uint8).reshape(len(raw), -1) if raw.size else None
+        if target == ARRAY_BUFFER and row is not None and row.shape[1] % 4:
+            stride = row.shape[1] + (-row.shape[1]) % 4
+            raw = np.zeros((len(raw), stride), np.uint8)
+            raw[:, :row.shape[1]] = row
         encoded = None
         if codec is not None and raw.size:
             encoded = codec.encode(raw.view(np.uint8).reshape(len(raw), -1), indices)
         view: dict
         if encoded is None:
             view = {"buffer": 0, "byteOffset": self._append(raw.tobytes()), "byteLength": raw.nbytes}
+            if stride is not None:
+                view["byteStride"] = stride
             if target is not None:
                 view["target"] = target
         else:
             data, fields = encoded
             index, offset = self._fallback(codec.extension, raw.nbytes)
             view = {"buffer": index, "byteOffset": offset, "byteLength": raw.nbytes}
+            if stride is not None:
+                view["byteStride"] = stride
             if target is not None:
                 view["target"] = target
             view["extensions"] = {codec.extension: {"buffer": 0, "byteOffset": self._append(data),

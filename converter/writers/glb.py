@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..face import ARKIT_BLENDSHAPES
+from ..gloss import caption_text
 from ..gltf import Document, GltfError, glb, gltf_text, read_glb
 from ..gltf.passes import prune_still_channels, quantise_rotations, quantise_weights
 from ..motion import Motion
@@ -27,8 +28,8 @@ BODY_NODE = "Body"
 
 def annotation_dicts(motion: Motion) -> list[dict]:
     return [
-        {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6), "hold": a.hold,
-         "part_of": a.part_of, "inflections": list(a.inflections)}
+        {"row": a.row, "gloss": a.gloss, "caption": caption_text(a.gloss), "start": round(a.start, 6),
+         "end": round(a.end, 6), "hold": a.hold, "part_of": a.part_of, "inflections": list(a.inflections)}
         for a in motion.annotations
     ]
 

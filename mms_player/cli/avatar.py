@@ -7,7 +7,7 @@ import json
 import time
 from pathlib import Path
 
-from converter.avatar import avatar_path
+from converter.avatar import avatar_path, web_avatar_path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -16,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     asub = p.add_subparsers(dest="avatar_command", required=True, metavar="ACTION")
     b = asub.add_parser("build", help="build the avatar GLB from the anny wheel (downloaded once, cached)")
     b.add_argument("-o", "--output", type=Path, default=None,
-                   help=f"where to write the GLB (default: {avatar_path()})")
+                   help=f"where to write the GLB (default: {avatar_path()}; its web form goes beside it)")
     b.set_defaults(func=run_build)
     i = asub.add_parser("info", help="print the avatar's path, size, joints, roles and morph targets")
     i.add_argument("file", nargs="?", type=Path, default=None, help="a GLB (default: the default avatar)")
@@ -26,13 +26,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run_build(args: argparse.Namespace) -> int:
     from converter.avatar.build import build_avatar
+    from converter.avatar.web import web_avatar_glb
 
     out = args.output or avatar_path()
     start = time.perf_counter()
     data = build_avatar()
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(data)
-    print(f"wrote {out} ({len(data) / 1e6:.2f} MB) in {time.perf_counter() - start:.1f} s")
+    web = web_avatar_path(out)
+    web.write_bytes(web_avatar_glb(data))  # what pages download: the same model, quantised and compressed
+    print(f"wrote {out} ({len(data) / 1e6:.2f} MB) and {web.name} ({web.stat().st_size / 1e6:.2f} MB) "
+          f"in {time.perf_counter() - start:.1f} s")
     return 0
 
 

@@ -3,6 +3,7 @@
 - `prune_still.prune_still_channels`: no channel for a node that stays at rest, one key for a still one.
 - `quantise.quantise_rotations` / `quantise_weights`: animation outputs as normalized integers.
 - `sparse.sparse_morph_targets`: morph target deltas stored as sparse accessors.
+- `quantise_mesh.quantise_meshes`: mesh data as small integers (KHR_mesh_quantization).
 - `meshopt.meshopt_compress`: added data compressed with EXT_meshopt_compression when written.
 
 They only touch data added in memory (`Accessor` objects); what a read file holds stays as it is.
@@ -13,7 +14,8 @@ from __future__ import annotations
 from .meshopt import meshopt_compress
 from .prune_still import prune_still_channels
 from .quantise import quantise_rotations, quantise_weights
+from .quantise_mesh import quantise_meshes
 from .sparse import sparse_morph_targets
 
-__all__ = ["meshopt_compress", "prune_still_channels", "quantise_rotations", "quantise_weights",
-           "sparse_morph_targets"]
+__all__ = ["meshopt_compress", "prune_still_channels", "quantise_meshes", "quantise_rotations",
+           "quantise_weights", "sparse_morph_targets"]

@@ -52,6 +52,7 @@ function normaliseRow(r, i) {
   return {
     row: r.row ?? i + 1,
     gloss: String(r.gloss ?? ''),
+    ...(typeof r.caption === 'string' ? { caption: r.caption } : {}),
     start: Number(r.start) || 0,
     end: Number(r.end) || 0,
     hold: Boolean(r.hold),

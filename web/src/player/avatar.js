@@ -3,6 +3,7 @@
 // user's avatar the server retargets the animation (it is sent `avatarRig(gltf)`, the node tree).
 import { Box3, Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 import * as SkeletonUtils from 'three/addons/utils/SkeletonUtils.js';
 
 const cache = new Map();
@@ -12,7 +13,7 @@ const GLB_MAGIC = 0x46546c67; // 'glTF'
  * does not answer, or answers something that is not a GLB, is an error naming the URL. */
 export function loadAvatarGltf(url) {
   if (!cache.has(url)) {
-    const promise = fetchGlb(url).then((buffer) => new GLTFLoader().parseAsync(buffer, baseOf(url)))
+    const promise = fetchGlb(url).then((buffer) => gltfLoader().parseAsync(buffer, baseOf(url)))
       .catch((err) => {
         cache.delete(url);
         throw new Error(err.avatarMessage || `could not load the avatar from ${url}: ${err.message || err}`);
@@ -20,6 +21,12 @@ export function loadAvatarGltf(url) {
     cache.set(url, promise);
   }
   return cache.get(url);
+}
+
+/** A GLTFLoader that also reads compressed meshes (EXT_meshopt_compression, as the built-in avatar
+ * is stored; KHR_mesh_quantization needs nothing more). */
+export function gltfLoader() {
+  return new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
 }
 
 async function fetchGlb(url) {

@@ -1,5 +1,5 @@
 // The current gloss and its row's inflections, over the view (text only: MMS data never becomes HTML).
-import { captionRows } from './rows.js';
+import { captionRows, captionText } from './rows.js';
 
 export class Caption {
   constructor(container) {
@@ -12,7 +12,7 @@ export class Caption {
 
   show(rows) {
     const shown = captionRows(rows);
-    const key = shown.map((r) => `${r.row}:${r.gloss}`).join('|');
+    const key = shown.map((r) => `${r.row}:${captionText(r)}`).join('|');
     if (key === this._key) return;
     this._key = key;
     this.el.replaceChildren();
@@ -21,7 +21,7 @@ export class Caption {
       line.className = 'mmsp-caption-line';
       const gloss = document.createElement('span');
       gloss.className = 'mmsp-gloss';
-      gloss.textContent = r.gloss;
+      gloss.textContent = captionText(r);
       line.appendChild(gloss);
       const infl = r.inflections || [];
       for (const name of infl) {

@@ -179,10 +179,15 @@ export class MmsPlayer extends EventTarget {
   set currentTime(t) { this.seek(t); }
   get paused() { return !this._playing; }
   get playbackRate() { return this._rate; }
+  /** Clamped to [MIN_RATE, MAX_RATE] (the widget rejects a rate outside instead); not a number: 1. */
   set playbackRate(r) {
     const v = Number(r);
     this._rate = Number.isFinite(v) ? Math.min(MAX_RATE, Math.max(MIN_RATE, v)) : 1;
   }
+
+  /** Whether the caption (the current gloss over the view) is shown; options.caption must be on. */
+  get captionVisible() { return Boolean(this.caption) && this.caption.el.style.display !== 'none'; }
+  set captionVisible(on) { if (this.caption) this.caption.visible = !!on; }
 
   /** Renders exactly the pose at time t (clamped to [0, duration]); no state carried from earlier frames. */
   seek(t) {
@@ -199,7 +204,7 @@ export class MmsPlayer extends EventTarget {
     if (this.direction > 0 && this._time >= this.duration) this._time = 0;
     if (this.direction < 0 && this._time <= 0) this._time = this.duration;
     this._playing = true;
-    this._lastTick = null;
+    this._lastTick = performance.now(); // the clock starts now, not at the next frame
     this._seekedSinceTick = true;
     this.dispatchEvent(new CustomEvent('play'));
   }
@@ -225,8 +230,10 @@ export class MmsPlayer extends EventTarget {
     if (this._disposed) return;
     this._raf = requestAnimationFrame((n) => this._tick(n));
     if (this._playing) {
-      const dt = this._lastTick === null ? 0 : Math.min((now - this._lastTick) / 1000, 0.25);
-      this._lastTick = now;
+      // Real time, as video players keep it: the media time moves by the wall time since the last
+      // frame, however long that frame took (slow frames are dropped, time is never stretched).
+      const dt = Math.max(0, (now - this._lastTick) / 1000);
+      this._lastTick = Math.max(now, this._lastTick);
       this._advance(dt * this._rate * this.direction);
     } else if (this._dirty && !this.suspended) {
       this._render();

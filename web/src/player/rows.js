@@ -3,10 +3,15 @@
 /** A row that is a sign of its own (not one of the parts a row was split into, which carry part_of). */
 export const isMainRow = (r) => r.part_of === null || r.part_of === undefined;
 
-/** What a caption shows of the rows playing: the main rows, or the parts when only parts play. */
+/** A row's caption: the server's `caption` (the gloss without its dictionary class, empty for a
+ * gesture such as the rest pose; converter/gloss.py caption_text), else the gloss as written. */
+export const captionText = (r) => (typeof r.caption === 'string' ? r.caption : r.gloss);
+
+/** What a caption shows of the rows playing: the main rows, or the parts when only parts play;
+ * rows without a caption text (gestures) are left out. */
 export function captionRows(rows) {
   const main = rows.filter(isMainRow);
-  return main.length ? main : rows;
+  return (main.length ? main : rows).filter((r) => captionText(r));
 }
 
 /** Rows whose span [start, end) contains t (the last row also at t = end), in row order. */

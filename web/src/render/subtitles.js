@@ -1,8 +1,8 @@
 // Burned-in subtitles for video: the current gloss, drawn by the page onto the output canvas.
-import { captionRows } from '../player/rows.js';
+import { captionRows, captionText } from '../player/rows.js';
 
 export function drawSubtitles(ctx, rows, width, height, opts = {}) {
-  const text = captionRows(rows).map((r) => r.gloss).join('  ·  ');
+  const text = captionRows(rows).map(captionText).join('  ·  ');
   if (!text) return;
   const size = Math.round((opts.fontSize || 0.042) * Math.min(width, height * 0.75) * (width < height ? 1.4 : 1));
   ctx.save();

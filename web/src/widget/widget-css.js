@@ -18,4 +18,12 @@ input[type="range"] { flex: 1; min-width: 40px; accent-color: #91a7ff; }
 .error { position: absolute; left: 10px; right: 10px; top: 10px; padding: 8px 10px; border-radius: 8px; background: #fde8ef;
   color: #a61e4d; white-space: pre-wrap; font-size: 12px; }
 .error[hidden] { display: none; }
+.error .hint { margin-top: 3px; color: #5c1130; font-style: italic; }
+.loading { position: absolute; inset: 0; display: flex; flex-direction: column; align-items: center;
+  justify-content: center; gap: 10px; color: #3b4656; background: rgba(233, 237, 242, 0.85); pointer-events: none; }
+.loading[hidden] { display: none; }
+.spinner { width: 34px; height: 34px; border-radius: 50%; border: 4px solid rgba(59, 70, 86, 0.2);
+  border-top-color: #3b5bdb; animation: mmsp-spin 0.9s linear infinite; }
+@keyframes mmsp-spin { to { transform: rotate(360deg); } }
+@media (prefers-reduced-motion: reduce) { .spinner { animation-duration: 2.5s; } }
 `;

@@ -1,0 +1,117 @@
+"""Compressed responses: brotli or gzip as the client accepts (Content-Encoding, Vary: Accept-Encoding).
+
+Files (the web build, the avatar; marked with `from_file`) are compressed once per version of the
+file (path, size, mtime) and kept in memory; other answers (the API's GLB and JSON) are compressed as
+they go, faster. Partial content (206), streams (server-sent events), media (MP4, PNG) and small
+answers go as they are. A compressed answer's ETag becomes weak (the same content, another coding).
+"""
+
+from __future__ import annotations
+
+import gzip
+import threading
+from pathlib import Path
+
+import brotli
+from flask import Flask, Response, request
+
+COMPRESSIBLE = frozenset({
+    "text/html", "text/css", "text/javascript", "application/javascript", "application/json", "text/csv",
+    "text/plain", "image/svg+xml", "model/gltf-binary", "model/gltf+json", "application/octet-stream",
+})
+MIN_SIZE = 1024  # below this, the coding costs more than it saves
+FILE_LEVELS = {"br": 9, "gzip": 9}  # once per file version
+LIVE_LEVELS = {"br": 4, "gzip": 6}  # per answer
+CACHE_FILES = 64
+
+
+def from_file(response: Response, path: Path | str) -> Response:
+    """Mark a send_file answer as the file at `path` (its compressed form is then cached)."""
+    response.compress_source = Path(path)  # type: ignore[attr-defined]
+    return response
+
+
+def choose(accept_encoding: str) -> str | None:
+    """'br' or 'gzip', the one the client prefers (q-values; brotli on a tie), or None."""
+    best, best_q = None, 0.0
+    for part in accept_encoding.split(","):
+        name, _, params = part.strip().partition(";")
+        q = 1.0
+        params = params.strip()
+        if params.startswith("q="):
+            try:
+                q = float(params[2:])
+            except ValueError:
+                q = 0.0
+        name = name.strip().lower()
+        if name in ("br", "gzip") and (q > best_q or (q == best_q and name == "br")):
+            best, best_q = name, q
+    return best
+
+
+def encode(data: bytes, coding: str, level: int) -> bytes:
+    if coding == "br":
+        return brotli.compress(data, quality=level)
+    return gzip.compress(data, compresslevel=level, mtime=0)
+
+
+class Compression:
+    """The app's after_request step (install_compression) and its cache of compressed files."""
+
+    def __init__(self) -> None:
+        self._files: dict[tuple, bytes] = {}
+        self._lock = threading.Lock()
+
+    def _file(self, path: Path, coding: str) -> bytes | None:
+        try:
+            st = path.stat()
+        except OSError:
+            return None
+        key = (str(path), st.st_size, st.st_mtime_ns, coding)
+        with self._lock:
+            hit = self._files.get(key)
+        if hit is None:
+            hit = encode(path.read_bytes(), coding, FILE_LEVELS[coding])
+            with self._lock:
+                while len(self._files) >= CACHE_FILES:
+                    self._files.pop(next(iter(self._files)))
+                self._files[key] = hit
+        return hit
+
+    def after_request(self, response: Response) -> Response:
+        if response.mimetype not in COMPRESSIBLE:
+            return response
+        response.vary.add("Accept-Encoding")
+        coding = choose(request.headers.get("Accept-Encoding", ""))
+        if (coding is None or response.status_code != 200 or "Content-Encoding" in response.headers
+                or request.method == "HEAD"):
+            return response
+        source = getattr(response, "compress_source", None)
+        if source is not None:
+            if (response.content_length or 0) < MIN_SIZE:
+                return response
+            data = self._file(source, coding)
+            if data is None:
+                return response
+        elif response.is_streamed:
+            return response
+        else:
+            raw = response.get_data()
+            if len(raw) < MIN_SIZE:
+                return response
+            data = encode(raw, coding, LIVE_LEVELS[coding])
+        if source is not None and hasattr(response.response, "close"):
+            response.response.close()  # the open file send_file would have streamed
+        response.direct_passthrough = False
+        response.set_data(data)
+        response.headers["Content-Encoding"] = coding
+        etag, weak = response.get_etag()
+        if etag and not weak:
+            response.set_etag(etag, weak=True)
+        return response
+
+
+def install_compression(app: Flask) -> None:
+    compression = Compression()
+    app.extensions["mms_compression"] = compression
+    app.after_request(compression.after_request)
