@@ -1,0 +1,167 @@
+"""A page with one <mms-player> (issue 15), in headless Chromium against the real server:
+
+- bytes on the wire: every response of the page (the page, the widget bundle, the avatar, the
+  animation GLB), as Chromium counts them (encoded: after brotli/gzip), and without compression;
+- time to first frame at 10 Mbit/s (Chromium's network throttling, 20 ms latency): from navigation
+  to `ready`, which the widget fires after it drew the first frame of the animation (server caches warm);
+- real-time ratio: media time / wall time while playing, with every frame made slow (a 60 ms task in
+  each animation frame, on top of software WebGL), at 1280x800.
+
+    .venv/bin/python bench/bench_widget.py          (prints the figures; rewrites its section of docs/web.md)
+"""
+
+from __future__ import annotations
+
+import html
+import os
+import platform
+import statistics
+import sys
+import threading
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+SECTION = "## Figures (bench/bench_widget.py)"
+MMS = (ROOT / "web" / "public" / "examples" / "role-shift.mms.csv").read_text(encoding="utf-8")
+MBIT = 10
+
+PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>one widget</title></head><body>
+<mms-player id="w" controls mms="{mms}" style="width:{w}px;height:{h}px"></mms-player>
+<script type="module">
+  window.readyAt = null;
+  document.getElementById('w').addEventListener('ready', () => {{ window.readyAt = performance.now(); }});
+  import('{server}/mms-player.js');
+</script></body></html>"""
+
+# Each animation frame carries a 60 ms task (a slow machine): the clock must still be real time.
+REALTIME_JS = """async (seconds) => {
+  const w = document.getElementById('w');
+  let slow = true;
+  const burn = () => {
+    const t = performance.now();
+    while (performance.now() - t < 60) { /* a slow frame */ }
+    if (slow) requestAnimationFrame(burn);
+  };
+  requestAnimationFrame(burn);
+  w.loop = true;
+  let frames = 0;
+  w._player.addEventListener('frame', () => { frames++; });
+  await w.play();
+  const wall0 = performance.now(), media0 = w.currentTime;
+  let wraps = 0, last = media0;
+  const onUpdate = () => { if (w.currentTime < last) wraps++; last = w.currentTime; };
+  w.addEventListener('timeupdate', onUpdate);
+  await new Promise((r) => setTimeout(r, seconds * 1000));
+  const wall = (performance.now() - wall0) / 1000;
+  const media = w.currentTime + wraps * w.duration - media0;
+  slow = false;
+  w.pause();
+  return { ratio: media / wall, fps: frames / wall, wall, media };
+}"""
+
+
+def serve(app):
+    from werkzeug.serving import make_server
+
+    httpd = make_server("127.0.0.1", 0, app, threaded=True)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    return httpd
+
+
+def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True) -> dict:
+    """Loads the page in a fresh context (no HTTP cache): bytes per response and ms to `ready`."""
+    context = browser.new_context(viewport={"width": 1280, "height": 800},
+                                  extra_http_headers=None if compressed else {"Accept-Encoding": "identity"})
+    page = context.new_page()
+    cdp = context.new_cdp_session(page)
+    cdp.send("Network.enable")
+    cdp.send("Network.setCacheDisabled", {"cacheDisabled": True})
+    if mbit:
+        cdp.send("Network.emulateNetworkConditions", {"offline": False, "latency": 20,
+                                                       "downloadThroughput": mbit * 1e6 / 8,
+                                                       "uploadThroughput": mbit * 1e6 / 8})
+    urls: dict[str, str] = {}
+    sizes: dict[str, int] = {}
+    cdp.on("Network.responseReceived", lambda e: urls.__setitem__(e["requestId"], e["response"]["url"]))
+    cdp.on("Network.loadingFinished",
+           lambda e: sizes.__setitem__(e["requestId"], int(e["encodedDataLength"])))
+    page.goto(url)
+    page.wait_for_function("window.readyAt !== null", timeout=120_000)
+    ready_ms = page.evaluate("window.readyAt")
+    page.wait_for_timeout(300)
+    context.close()
+    per = {}
+    for rid, n in sizes.items():
+        name = urls.get(rid, "?").split("?")[0].rsplit("/", 1)[-1] or "page"
+        per[name] = per.get(name, 0) + n
+    return {"ready_ms": ready_ms, "bytes": sum(per.values()), "per": per}
+
+
+def main() -> None:
+    from conftest import serve_folder
+    from playwright.sync_api import sync_playwright
+    from test_web_support import build_web
+
+    from server import create_app
+    from server.browser import launch_chromium
+
+    build_web()
+    app = create_app({"web_dist": str(ROOT / "web" / "dist")})
+    httpd = serve(app)
+    server = f"http://127.0.0.1:{httpd.server_port}"
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder, serve_folder(folder) as other:
+        for name, (w, h) in {"one.html": (360, 480), "wide.html": (1280, 800)}.items():
+            text = PAGE.format(mms=html.escape(MMS, quote=True), server=server, w=w, h=h)
+            Path(folder, name).write_text(text, encoding="utf-8")
+        with sync_playwright() as pw:
+            browser = launch_chromium(pw)
+            load_page(browser, f"{other}/one.html", mbit=None)  # warms the server's caches
+            plain = load_page(browser, f"{other}/one.html", mbit=None, compressed=False)
+            runs = [load_page(browser, f"{other}/one.html", mbit=MBIT) for _ in range(3)]
+            page = browser.new_page(viewport={"width": 1300, "height": 820})
+            page.goto(f"{other}/wide.html")
+            page.wait_for_function("window.readyAt !== null", timeout=120_000)
+            rt = page.evaluate(REALTIME_JS, 8)
+            page.close()
+            browser.close()
+    httpd.shutdown()
+
+    wire = runs[0]
+    first_frame = statistics.median(r["ready_ms"] for r in runs)
+    lines = [
+        f"Machine: {os.cpu_count()} cores, {platform.machine()}, headless Chromium with software WebGL "
+        "(SwiftShader), one page with one widget (`role-shift.mms.csv`, 360x480).",
+        "",
+        "| figure | value |",
+        "| --- | --- |",
+        f"| bytes on the wire, compressed (brotli) | {wire['bytes']:,} B |",
+    ]
+    for name, n in sorted(wire["per"].items(), key=lambda kv: -kv[1]):
+        lines.append(f"| &nbsp;&nbsp;{name} | {n:,} B |")
+    lines += [
+        f"| bytes on the wire, no compression (`Accept-Encoding: identity`) | {plain['bytes']:,} B |",
+        f"| time to first frame at {MBIT} Mbit/s (median of 3, cold browser cache) | {first_frame:.0f} ms |",
+        f"| real-time ratio, media / wall time, 60 ms extra per frame, 1280x800 | {rt['ratio']:.3f} "
+        f"({rt['fps']:.1f} frames/s drawn over {rt['wall']:.1f} s) |",
+    ]
+    text = "\n".join(lines)
+    print(text)
+    doc = ROOT / "docs" / "web.md"
+    body = doc.read_text(encoding="utf-8")
+    block = f"{SECTION}\n\n{text}\n"
+    if SECTION in body:
+        head, _, rest = body.partition(SECTION)
+        tail = rest.split("\n## ", 1)
+        body = head + block + ("\n## " + tail[1] if len(tail) > 1 else "")
+    else:
+        body = body.rstrip("\n") + "\n\n" + block
+    doc.write_text(body, encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
