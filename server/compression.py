@@ -44,7 +44,7 @@ def choose(accept_encoding: str) -> str | None:
             except ValueError:
                 q = 0.0
         name = name.strip().lower()
-        if name in ("br", "gzip") and (q > best_q or (q == best_q and name == "br")):
+        if name in ("br", "gzip") and q > 0 and (q > best_q or (q == best_q and name == "br")):
             best, best_q = name, q
     return best
 
