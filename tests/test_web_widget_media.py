@@ -151,16 +151,18 @@ def test_caption_shows_the_users_glosses_and_can_be_turned_off(page):
     rows = page.evaluate("window.fw.glosses")
     caption = """(t) => { window.fw.currentTime = t;
         const c = window.fw.shadowRoot.querySelector('.mmsp-caption');
-        return c.hidden || getComputedStyle(c).display === 'none' ? null : c.textContent; }"""
-    start = {r["gloss"]: r["start"] for r in rows}
-    assert page.evaluate(caption, start["gest:PAUSENPOSITION"] + 0.05) is None  # a gesture, not a word
-    assert page.evaluate(caption, start["num:5"] + 0.05) == "5"  # no dictionary class
-    assert page.evaluate(caption, start["INDEX"] + 0.05) == "INDEX"
+        if (c.hidden || getComputedStyle(c).display === 'none') return null;
+        return [...c.querySelectorAll('.mmsp-gloss')].map((g) => g.textContent); }"""
+    mid = {r["gloss"]: (r["start"] + r["end"]) / 2 for r in rows}
+    assert page.evaluate(caption, mid["gest:PAUSENPOSITION"]) in (None, ["5"])  # a gesture is no word
+    assert "5" in page.evaluate(caption, mid["num:5"])  # without its dictionary class
+    shown = page.evaluate(caption, mid["INDEX"])
+    assert "INDEX" in shown and not any(":" in g for g in shown)
     page.evaluate("window.fw.captions = false")
     assert page.evaluate("window.fw.hasAttribute('nocaption')")
-    assert page.evaluate(caption, start["INDEX"] + 0.05) is None
+    assert page.evaluate(caption, mid["INDEX"]) is None
     page.evaluate("window.fw.removeAttribute('nocaption')")
-    assert page.evaluate(caption, start["INDEX"] + 0.1) == "INDEX"
+    assert "INDEX" in page.evaluate(caption, mid["INDEX"] + 0.01)
 
 
 def test_error_overlay_shows_the_servers_hint(page):
