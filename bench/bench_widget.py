@@ -47,19 +47,23 @@ REALTIME_JS = """async (seconds) => {
   };
   requestAnimationFrame(burn);
   w.loop = true;
-  let frames = 0;
-  w._player.addEventListener('frame', () => { frames++; });
+  // media time and wall time at each drawn frame (media time unwrapped across loops)
+  const samples = [];
+  let wraps = 0, last = -1;
+  w._player.addEventListener('frame', () => {
+    if (w.paused) return;
+    const t = w.currentTime;
+    if (t < last) wraps++;
+    last = t;
+    samples.push([performance.now(), t + wraps * w.duration]);
+  });
   await w.play();
-  const wall0 = performance.now(), media0 = w.currentTime;
-  let wraps = 0, last = media0;
-  const onUpdate = () => { if (w.currentTime < last) wraps++; last = w.currentTime; };
-  w.addEventListener('timeupdate', onUpdate);
   await new Promise((r) => setTimeout(r, seconds * 1000));
-  const wall = (performance.now() - wall0) / 1000;
-  const media = w.currentTime + wraps * w.duration - media0;
   slow = false;
   w.pause();
-  return { ratio: media / wall, fps: frames / wall, wall, media };
+  const [a, b] = [samples[1], samples[samples.length - 1]]; // [0]: drawn by play() itself
+  const wall = (b[0] - a[0]) / 1000;
+  return { ratio: (b[1] - a[1]) / wall, fps: (samples.length - 2) / wall, wall };
 }"""
 
 
@@ -91,13 +95,16 @@ def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True)
     page.goto(url)
     page.wait_for_function("window.readyAt !== null", timeout=120_000)
     ready_ms = page.evaluate("window.readyAt")
+    arrived = page.evaluate("""() => Object.fromEntries(performance.getEntriesByType('resource')
+        .map((e) => [e.name.split('?')[0].split('/').pop(), Math.round(e.responseEnd)]))""")
     page.wait_for_timeout(300)
     context.close()
     per = {}
     for rid, n in sizes.items():
         name = urls.get(rid, "?").split("?")[0].rsplit("/", 1)[-1] or "page"
         per[name] = per.get(name, 0) + n
-    return {"ready_ms": ready_ms, "bytes": sum(per.values()), "per": per}
+    per = {k: v for k, v in per.items() if v}
+    return {"ready_ms": ready_ms, "bytes": sum(per.values()), "per": per, "arrived": arrived}
 
 
 def main() -> None:
@@ -146,8 +153,18 @@ def main() -> None:
     lines += [
         f"| bytes on the wire, no compression (`Accept-Encoding: identity`) | {plain['bytes']:,} B |",
         f"| time to first frame at {MBIT} Mbit/s (median of 3, cold browser cache) | {first_frame:.0f} ms |",
+        "| &nbsp;&nbsp;downloads done at (ms after navigation) | "
+        + ", ".join(f"{k} {v}" for k, v in sorted(runs[0]["arrived"].items(), key=lambda kv: kv[1])) + " |",
         f"| real-time ratio, media / wall time, 60 ms extra per frame, 1280x800 | {rt['ratio']:.3f} "
         f"({rt['fps']:.1f} frames/s drawn over {rt['wall']:.1f} s) |",
+    ]
+    lines += [
+        "",
+        "The first frame waits for the downloads (the line above) and then for WebGL to compile the",
+        "avatar's shaders (skinned, 52 morph targets, six materials), which software WebGL does on the",
+        "CPU: on these 2 cores that is most of the time to first frame (a CPU profile of the load spends it
+in shader compile and link).",
+        "The real-time ratio is measured at the drawn frames (media time unwrapped across loops).",
     ]
     text = "\n".join(lines)
     print(text)
