@@ -162,8 +162,8 @@ def main() -> None:
         "",
         "The first frame waits for the downloads (the line above) and then for WebGL to compile the",
         "avatar's shaders (skinned, 52 morph targets, six materials), which software WebGL does on the",
-        "CPU: on these 2 cores that is most of the time to first frame (a CPU profile of the load spends it
-in shader compile and link).",
+        "CPU: on these 2 cores that is most of the time to first frame (a CPU profile of the load spends it",
+        "in shader compile and link).",
         "The real-time ratio is measured at the drawn frames (media time unwrapped across loops).",
     ]
     text = "\n".join(lines)
