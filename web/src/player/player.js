@@ -83,6 +83,10 @@ export class MmsPlayer extends EventTarget {
     const { avatarUrl, customAvatar } = this.options;
     const avatar = await instantiateAvatar(avatarUrl);
     if (this._disposed) return this;
+    // The avatar's shaders are compiled now, while the animation may still be on its way (and in
+    // parallel where the browser can), not in the first frame; `ready` includes them.
+    await this.renderer.compileAsync(avatar, this.camera, this.scene);
+    if (this._disposed) return this;
     this.avatarRig = customAvatar ? avatarRig(await loadAvatarGltf(avatarUrl)) : null;
     if (this.avatar) { // a swap: the old instance goes (its geometry stays shared in the cache)
       this.scene.remove(this.avatar, this.skeletonHelper);
