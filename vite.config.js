@@ -1,7 +1,9 @@
-// Two builds into web/dist/: the pages (editor, render page; `vite build`) and the widget
+// Three builds into web/dist/: the pages (editor, render page; `vite build`), the widget
 // (`vite build --mode widget`: one self-contained, minified ES module, three bundled, at
-// web/dist/mms-player.js). The widget is built as an app entry, not in library mode: vite's library
-// mode keeps the whitespace of ES output (for other bundlers' tree shaking), 60 % more bytes.
+// web/dist/mms-player.js) and the in-page video export modules (`vite build --mode export`:
+// web/dist/export/install.js, mms-export.js and mediabunny.mjs, the MP4 muxer). The server serves only
+// web/dist at run time. The widget is built as an app entry, not in library mode: vite's library mode
+// keeps the whitespace of ES output (for other bundlers' tree shaking), 60 % more bytes.
 import { resolve } from 'node:path';
 import { defineConfig } from 'vite';
 
@@ -23,6 +25,28 @@ export default defineConfig(({ mode }) => {
           input: resolve(web, 'src/widget/mms-player.js'),
           preserveEntrySignatures: 'exports-only', // the element's class stays exported
           output: { format: 'es', entryFileNames: 'mms-player.js', inlineDynamicImports: true },
+        },
+      },
+    };
+  }
+  if (mode === 'export') {
+    return {
+      root: web,
+      publicDir: false,
+      build: {
+        outDir: resolve(web, 'dist', 'export'),
+        emptyOutDir: false,
+        target: 'es2022',
+        minify: 'esbuild',
+        lib: {
+          entry: {
+            install: resolve(web, 'src/export/install.js'),
+            'mms-export': resolve(web, 'src/export/mms-export.js'),
+            // the muxer's own minified bundle (node_modules only at build time)
+            mediabunny: resolve(import.meta.dirname, 'node_modules/mediabunny/dist/bundles/mediabunny.min.mjs'),
+          },
+          formats: ['es'],
+          fileName: (_format, name) => (name === 'mediabunny' ? 'mediabunny.mjs' : `${name}.js`),
         },
       },
     };
