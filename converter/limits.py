@@ -7,7 +7,7 @@ naming the limit. The numbers themselves are the caller's (CLI defaults, server 
 from __future__ import annotations
 
 
-class LimitExceeded(ValueError):
+class LimitExceeded(ValueError):  # noqa: N818 - the name is the shared interface (engine, CLI, server)
     """A request is valid but bigger than a stated limit (name, limit, actual)."""
 
     def __init__(self, name: str, limit: float, actual: float, message: str, hint: str | None = None) -> None:

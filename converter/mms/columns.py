@@ -23,6 +23,7 @@ assert len(ALL_COLUMNS) == 46
 # Hard bounds (inclusive). A value outside is an error: it is a typo or a unit mix-up (mm for cm,
 # degrees for radians, hours for seconds), never a sign a human could perform.
 MAX_ROW_SECONDS = 60.0  # one row (duration, hold, framestart..frameend span)
+MIN_ROW_SECONDS = 0.001  # the shortest row: shorter is no sign (and below a frame at any frame rate)
 MAX_TIMELINE_SECONDS = 24 * 3600.0  # framestart / frameend / the whole plan (a day of signing)
 MAX_TRANSITION_SECONDS = 60.0
 MIN_PERCENT, MAX_PERCENT = 1.0, 1000.0  # `N%` durations

@@ -16,6 +16,7 @@ from .collect import Collector, RowContext
 from .decode import load_source
 from .diagnostics import error, warning
 from .nonmanual import NONMANUAL_COLUMNS, parse_nonmanuals
+from .size import MAX_ROWS, measure, size_problem
 from .table import MmsRow, MmsTable, is_hold
 from .values import TIMING_BOUNDS, durations, inflection_groups, numbers
 
@@ -84,6 +85,12 @@ def _read_text(text: str, name: str, out: Collector, inflections: bool) -> MmsTa
     skipped = lead.group().count("\n") if lead else 0  # blank lines above the header still count
     text = text[lead.end():] if lead else text
     sep = detect_delimiter(text)
+    # Measured before the table is built: building it costs per cell.
+    too_big = size_problem(measure(text, sep, first_line=skipped + 1), MAX_ROWS)
+    if too_big is not None:
+        out.add(error(f"too-many-{too_big.name}", too_big.message, line=too_big.line,
+                      value=str(too_big.actual), hint=too_big.hint))
+        return MmsTable((), (), out.result(), delimiter=sep, source=name)
     try:
         frame = _parse_frame(text, sep)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, csv.Error, ValueError) as exc:
@@ -189,15 +196,30 @@ def _map_header(header: list[str], data: np.ndarray, out: Collector, hl: int) ->
                         "read as maingloss", line=hl, column="maingloss", value=header[0],
                         hint=f"rename the first column {header[0]!r} to maingloss"))
     for j in unknown:
-        near = difflib.get_close_matches(cols.canonical(header[j]), KNOWN_COLUMNS, n=1, cutoff=0.75)
+        if not out.wants(False):  # capped: the "did you mean" is only looked for when it is shown
+            out.drop(False)
+            continue
+        near = _close_column(cols.canonical(header[j]))
         out.add(warning("unknown-column", f"unknown column {header[j]!r} is ignored", line=hl,
                         column=header[j], value=header[j],
-                        hint=f"did you mean {near[0]}?" if near else "see docs/mms-format.md"))
+                        hint=f"did you mean {near}?" if near else "see docs/mms-format.md"))
     if "maingloss" not in col_of:
         out.add(error("missing-maingloss", "the header has no maingloss column", line=hl,
                       column="maingloss", value=",".join(header)[:200],
                       hint="the first line must name the columns, one of them maingloss"))
     return col_of
+
+
+_LONGEST_COLUMN = max(len(c) for c in KNOWN_COLUMNS)
+
+
+def _close_column(name: str) -> str | None:
+    """The known column spelled most like `name` (similarity >= 0.75), or None. A name more than twice
+    as long as any column cannot reach that similarity: not compared (it would cost per character)."""
+    if len(name) > 2 * _LONGEST_COLUMN:
+        return None
+    near = difflib.get_close_matches(name, KNOWN_COLUMNS, n=1, cutoff=0.75)
+    return near[0] if near else None
 
 
 def _check_extra_cells(header: list[str], data: np.ndarray, ctx: RowContext) -> None:

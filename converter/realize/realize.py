@@ -12,6 +12,7 @@ import numpy as np
 from ..dictionary.base import Dictionary
 from ..face import ARKIT_BLENDSHAPES
 from ..gloss import GlossRef
+from ..limits import LimitExceeded
 from ..motion import Annotation, Motion
 from ..timeline.plan import Plan, PlannedRow
 from .contact import Adjustment, keep_hands_apart
@@ -19,6 +20,7 @@ from .inflect import apply_inflections
 from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
 from .mirror import mirror_motion, mirror_points
 from .pose import Pose
+from .report import capped
 from .resample import clip_times, sample_many
 from .rest import rest_pose
 from .rig import Rig
@@ -37,6 +39,7 @@ class RealizeOptions:
     fps: float = 60.0
     mirror: bool = False  # left-handed signer: the sides swap
     lead_out: float = LEAD_OUT  # s after the last row to return to the rest pose (0: hold the last pose)
+    max_frame_joints: int | None = None  # refuse (LimitExceeded) a motion bigger than frames x joints
 
 
 @dataclass(frozen=True)
@@ -247,6 +250,38 @@ def _annotation(row: PlannedRow) -> Annotation:
     )
 
 
+def _total_frames(spans: np.ndarray, duration: float, fps: float, lead_out: float) -> int:
+    if not len(spans):
+        return 1  # an empty plan: the rest pose
+    total = int(max(spans[-1, 1] + 1, math.floor(duration * fps + 1e-6) + 1))
+    return total + round(max(lead_out, 0.0) * fps)
+
+
+def output_frames(plan: Plan, fps: float, lead_out: float = LEAD_OUT) -> int:
+    """The frames `realize` will produce for `plan` at `fps` (computed from the plan alone: cheap)."""
+    rows = sorted(plan.rows, key=lambda r: (r.start, r.part or 0))
+    spans = _spans(rows, fps) if rows else np.zeros((0, 2), dtype=np.int64)
+    return _total_frames(spans, plan.duration, fps, lead_out)
+
+
+def check_output_size(plan: Plan, fps: float, joints: int, max_frame_joints: int,
+                      lead_out: float = LEAD_OUT) -> int:
+    """Raise `LimitExceeded("frames-x-joints", ...)` when realising `plan` at `fps` on a skeleton of
+    `joints` joints would make more than `max_frame_joints` frames x joints (the size of every array
+    of the motion, and of what the writers write); else return the frame count. Nothing is allocated."""
+    frames = output_frames(plan, fps, lead_out)
+    size = frames * joints
+    if size > max_frame_joints:
+        limit_s = max_frame_joints / (joints * fps)
+        raise LimitExceeded(
+            "frames-x-joints", max_frame_joints, size,
+            f"the animation would have {frames} frames x {joints} joints = {size}, more than the "
+            f"{max_frame_joints} allowed ({plan.duration:.1f} s at {fps:g} fps; the limit is about "
+            f"{limit_s:.0f} s at this frame rate)",
+            "lower the frame rate, or split the MMS into shorter ones")
+    return frames
+
+
 def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None) -> RealizeResult:
     """Realise a plan on the dictionary's skeleton (see docs/realization.md)."""
     options = options or RealizeOptions()
@@ -262,9 +297,10 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
         return RealizeResult(motion, warnings)
     rows = sorted(plan.rows, key=lambda r: (r.start, r.part or 0))
     spans = _spans(rows, fps)
-    total = int(max(spans[-1, 1] + 1, math.floor(plan.duration * fps + 1e-6) + 1))
-    total += round(max(options.lead_out, 0.0) * fps)
     J = skeleton.joint_count
+    if options.max_frame_joints is not None:  # before any frame-sized array exists
+        check_output_size(plan, fps, J, options.max_frame_joints, options.lead_out)
+    total = _total_frames(spans, plan.duration, fps, options.lead_out)
     rot = np.empty((total, J, 4))
     root = np.empty((total, 3))
     face = np.empty((total, len(ARKIT_BLENDSHAPES)))
@@ -290,6 +326,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
         w["line"] = lines.get(w["row"], w["line"])
+    warnings = capped(warnings)
     if options.mirror:
         motion = mirror_motion(motion, rig)
         paths = [HandPath(p.row, p.side, p.times, mirror_points(p.before), mirror_points(p.after))

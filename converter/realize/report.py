@@ -10,3 +10,15 @@ def warning(code: str, row: int | None, message: str, column: str | None = None,
     line = None if row is None else row + 1  # header = line 1
     return diagnostics.warning(code, message, row=row, line=line, column=column,
                                value=None if value is None else str(value), hint=hint).to_dict()
+
+
+def capped(warnings: list[dict]) -> list[dict]:
+    """The warnings cut at the reader's cap (converter/mms/collect.py), with its one summary."""
+    from ..mms.collect import MAX_DIAGNOSTICS, Collector
+
+    if len(warnings) <= MAX_DIAGNOSTICS:
+        return warnings
+    out = Collector()
+    for w in warnings:
+        out.add(diagnostics.Diagnostic(**w))
+    return [d.to_dict() for d in out.result()]

@@ -11,8 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..gloss import DEFAULT_CLASS, GlossRef, Lexicon, closest_glosses
-from ..mms.columns import MAX_TIMELINE_SECONDS
-from ..mms.diagnostics import Diagnostic, error, errors_of, warning, warnings_of
+from ..mms.collect import Collector
+from ..mms.columns import MAX_TIMELINE_SECONDS, MIN_ROW_SECONDS
+from ..mms.diagnostics import error, errors_of, warning, warnings_of
 from ..mms.table import MmsRow, MmsTable, is_hold
 from .plan import ArmOverride, Plan, PlannedRow
 from .result import DEFAULT_TRANSITION, MODES, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
@@ -43,7 +44,9 @@ class _Planner:
         self.rows = table.rows
         self.lexicon = lexicon
         self.opt = options
-        self.diags: list[Diagnostic] = []
+        self.out = Collector()  # capped like the reader's: the table's findings first, then the plan's
+        self.out.absorb(table.diagnostics)
+        self._near: dict[str, str] = {}  # "did you mean" per unknown text
         self._cache: dict[str, _Resolved | None] = {}
         self._known: list[GlossRef] | None = None
         self.frame = 1.0 / options.fps
@@ -51,13 +54,13 @@ class _Planner:
     # -- diagnostics -------------------------------------------------------------------------
     def err(self, r: MmsRow | None, column: str | None, code: str, message: str, value: str | None,
             hint: str) -> None:
-        self.diags.append(error(code, message, row=r.row if r else None, line=r.line if r else None,
-                                column=column, value=value, hint=hint))
+        self.out.add(error(code, message, row=r.row if r else None, line=r.line if r else None,
+                           column=column, value=value, hint=hint))
 
     def warn(self, r: MmsRow, column: str | None, code: str, message: str, value: str | None,
              hint: str) -> None:
-        self.diags.append(warning(code, message, row=r.row, line=r.line, column=column, value=value,
-                                  hint=hint))
+        self.out.add(warning(code, message, row=r.row, line=r.line, column=column, value=value,
+                             hint=hint))
 
     # -- glosses -----------------------------------------------------------------------------
     def resolve(self, r: MmsRow, text: str, column: str, compounds: bool = True) -> _Resolved | None:
@@ -73,6 +76,9 @@ class _Planner:
         return res
 
     def _spelled(self, r: MmsRow, text: str, column: str, res: _Resolved) -> None:
+        if not self.out.wants(False):
+            self.out.drop(False)
+            return
         self.warn(r, column, "fingerspelled", f"the dictionary has no gloss {text!r}: it is fingerspelled "
                   f"({' '.join(str(x) for x in res.parts)})", text,
                   "add the sign to the dictionary, or write the letters as a compound (fa:A-B)")
@@ -98,6 +104,9 @@ class _Planner:
 
     def _unknown(self, r: MmsRow, text: str, column: str) -> None:
         assert self.lexicon is not None
+        if not self.out.wants(True):  # capped: no "did you mean" search for a finding not shown
+            self.out.drop(True)
+            return
         g = GlossRef.parse(text)
         if self._known is None:
             self._known = list(self.lexicon.glosses())
@@ -106,9 +115,11 @@ class _Planner:
             lacking = [p for p in g.name.split("-") if not p.strip() or
                        self.lexicon.nominal(GlossRef(g.cls, p.strip())) is None]
             missing = f"; as a compound, its parts {', '.join(repr(p) for p in lacking)} are unknown too"
-        near = closest_glosses(g, self._known)
-        hint = (f"did you mean {', '.join(str(x) for x in near)}?" if near
-                else "check the spelling and the class prefix (fa:, num:, ...)")
+        if text not in self._near:
+            near = closest_glosses(g, self._known)
+            self._near[text] = (f"did you mean {', '.join(str(x) for x in near)}?" if near
+                                else "check the spelling and the class prefix (fa:, num:, ...)")
+        hint = self._near[text]
         self.err(r, column, "unknown-gloss", f"the dictionary has no gloss {str(g)!r}{missing}", text, hint)
 
     # -- timing ------------------------------------------------------------------------------
@@ -206,6 +217,9 @@ class _Planner:
                 self.err(r, "duration", "zero-duration", "the row lasts 0 s in relative timing",
                          r.duration_text or "", "give a positive duration (seconds or N%)")
                 ok = False
+            elif length < MIN_ROW_SECONDS:
+                self._too_short(r, "duration", length, r.duration_text or "")
+                ok = False
             else:
                 d[i] = length
             t[i] = DEFAULT_TRANSITION if r.transition is None else r.transition
@@ -247,7 +261,16 @@ class _Planner:
                          f"{r.frameend:g}" if r.frameend is not None else "",
                          "frameend must be later than framestart (both in seconds)")
                 ok = False
+            elif e[i] - s[i] < MIN_ROW_SECONDS:
+                value = f"{r.frameend:g}" if r.frameend is not None else ""
+                self._too_short(r, "frameend", e[i] - s[i], value)
+                ok = False
         return (s, e) if ok else None
+
+    def _too_short(self, r: MmsRow, column: str, length: float, value: str) -> None:
+        self.err(r, column, "too-short", f"the row lasts {length:.3g} s, less than the shortest row "
+                 f"({MIN_ROW_SECONDS:g} s)", value, f"give the row at least {MIN_ROW_SECONDS:g} s "
+                 "(durations are in seconds: 0.5 is half a second)")
 
     # -- the plan ----------------------------------------------------------------------------
     def run(self) -> PlanResult:
@@ -256,7 +279,7 @@ class _Planner:
         mode = self.mode()
         resolved = [None if r.hold else self.resolve(r, r.maingloss, "maingloss") for r in self.rows]
         arms = [self._arms(r) for r in self.rows]
-        if errors_of(self.diags) or self.table.errors or mode is None:
+        if self.out.has_error or mode is None:
             return self._result(None, mode)
         noms = self.row_nominals(resolved)
         spans = self.relative_spans(noms) if mode == "relative" else self.absolute_spans(noms)
@@ -352,7 +375,7 @@ class _Planner:
             ps = float(bounds[k])
             pe = ps + PART_FILL * float(bounds[k + 1] - bounds[k])
             n0 = float(noms[k])
-            speed = n0 / (pe - ps) if n0 > 0 else 1.0
+            speed = n0 / (pe - ps) if n0 > 0 and pe > ps else 1.0
             if speed > self.opt.max_speed:
                 self._too_fast(r, timing_col, str(g), speed, n0, pe - ps)
             tr = gap if k == 0 else ps - parts[-1].end
@@ -368,7 +391,7 @@ class _Planner:
                   f"signs faster than {self.opt.max_speed:g}x rarely look human; give the row more time")
 
     def _result(self, plan: Plan | None, mode: str | None) -> PlanResult:
-        allx = list(self.table.diagnostics) + self.diags
+        allx = list(self.out.result())
         errs = errors_of(allx)
         return PlanResult(None if errs else plan, errs, warnings_of(allx), mode)
 

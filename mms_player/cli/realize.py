@@ -12,6 +12,9 @@ from .options import add_mirror_option, add_plan_options, plan_options
 
 EXIT_OK = 0
 EXIT_INVALID = 2
+# frames x joints: 21 minutes at 60 fps on the 53-joint avatar; realising costs about 120 bytes per
+# frame-joint, the JSON writer about 860 (docs/performance.md), so this stays within a few GB.
+DEFAULT_MAX_SIZE = 4_000_000
 FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json", ".fbx": "fbx", ".blend": "blend"}
 
 
@@ -25,6 +28,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_plan_options(p)
     add_mirror_option(p)
     p.add_argument("--fps", type=float, default=60.0, metavar="N", help="output frame rate (default 60)")
+    p.add_argument("--max-size", type=int, default=DEFAULT_MAX_SIZE, metavar="N",
+                   help="refuse an animation larger than N frames x joints, before computing it "
+                        f"(default {DEFAULT_MAX_SIZE:,}: about 21 min at 60 fps)")
     p.add_argument("--embed-avatar", action="store_true",
                    help="include the avatar in the .glb/.gltf: one file any glTF viewer plays")
     p.set_defaults(func=run, mode="auto")
@@ -38,6 +44,7 @@ def _fail(message: str, err: TextIO) -> int:
 def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
     out, err = out or sys.stdout, err or sys.stderr
     from converter.dictionary import load_dictionary
+    from converter.limits import LimitExceeded
     from converter.mms import Diagnostic, check
     from converter.realize import RealizeOptions, realize
     from converter.writers import write_motion
@@ -49,6 +56,8 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
                      + ", ".join(FORMATS), err)
     if not (args.fps > 0 and args.fps <= 240):
         return _fail(f"--fps {args.fps:g}: give a frame rate between 1 and 240", err)
+    if args.max_size < 1:
+        return _fail(f"--max-size {args.max_size}: give a positive number of frames x joints", err)
     if not Path(args.file).is_file():
         return _fail(f"{args.file}: no such file", err)
     try:
@@ -62,7 +71,10 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
         print(f"INVALID: {len(result.errors)} error(s)", file=err)
         return EXIT_INVALID
     try:
-        realised = realize(result.plan, dictionary, RealizeOptions(fps=args.fps, mirror=args.mirror))
+        realised = realize(result.plan, dictionary, RealizeOptions(fps=args.fps, mirror=args.mirror,
+                                                                   max_frame_joints=args.max_size))
+    except LimitExceeded as exc:
+        return _fail(f"{exc.message}; {exc.hint} (or raise --max-size)" if exc.hint else exc.message, err)
     except ValueError as exc:
         return _fail(str(exc), err)
     for w in realised.warnings:
