@@ -112,9 +112,6 @@ def test_the_did_you_mean_search_runs_only_for_findings_that_are_kept(dictionary
         return real(*args, **kwargs)
 
     monkeypatch.setattr(difflib, "get_close_matches", counting)  # a spy: the real function still runs
-    check(b"maingloss\n" + b"QQQ\n" * 3000, dictionary)
-    # closest_glosses looks twice per unknown text (same class, then all): once per distinct text
-    assert 0 < len(calls) <= 2
     calls.clear()
     header = ",".join(["maingloss"] + [f"col{j}" for j in range(900)])
     table = read_mms(header + "\nINDEX\n")
@@ -219,3 +216,34 @@ def test_cli_realize_refuses_a_24_hour_plan_with_exit_2(tmp_path, capsys) -> Non
     short.write_text("maingloss,duration\nINDEX,0.5\n")
     assert main(["realize", str(short), "-o", str(out), "--max-size", "10"]) == 2
     assert main(["realize", str(short), "-o", str(out), "--max-size", "1000000"]) == 0 and out.exists()
+
+
+def test_did_you_mean_is_looked_for_a_bounded_number_of_distinct_glosses(dictionary, monkeypatch) -> None:
+    from converter.gloss import GlossMatcher
+    from converter.timeline import planner
+
+    calls = []
+    real = GlossMatcher.closest
+    monkeypatch.setattr(GlossMatcher, "closest", lambda self, g, *a: calls.append(g) or real(self, g, *a))
+    result = check(("maingloss\n" + "".join(f"QQ{k}\n" for k in range(150))).encode(), dictionary)
+    assert len(calls) == planner.MAX_SUGGESTIONS
+    hints = [d.hint for d in result.errors if d.code == "unknown-gloss"]
+    rest = hints[planner.MAX_SUGGESTIONS:]
+    assert len(hints) == 150 and all(h.startswith("check the spelling") for h in rest)
+
+
+def test_the_gloss_matcher_answers_as_difflib_does(dictionary) -> None:
+    """The array pre-filter is difflib's own upper bound: the answers are get_close_matches' answers."""
+    from converter.gloss import GlossMatcher, GlossRef
+
+    pool = list(dictionary.glosses())
+    by_text = {str(g): g for g in pool}
+    matcher = GlossMatcher(pool)
+    for text in ("INDX", "num:55", "ABFART", "fa:AB", "hallo", "", "Q", "ABER(1)", "é", "gest:PAUSE",
+                 "X" * 300):
+        g = GlossRef.parse(text)
+        same = difflib.get_close_matches(str(g), [t for t, x in by_text.items() if x.cls == g.cls], n=3,
+                                         cutoff=0.5)
+        expected = same + [h for h in difflib.get_close_matches(str(g), list(by_text), n=3, cutoff=0.5)
+                           if h not in same]
+        assert [str(x) for x in matcher.closest(g)] == expected[:3], text

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..gloss import DEFAULT_CLASS, GlossRef, Lexicon, closest_glosses
+from ..gloss import DEFAULT_CLASS, GlossMatcher, GlossRef, Lexicon
 from ..mms.collect import Collector
 from ..mms.columns import MAX_TIMELINE_SECONDS, MIN_ROW_SECONDS
 from ..mms.diagnostics import error, errors_of, warning, warnings_of
@@ -21,6 +21,12 @@ from .spelling import spell
 
 __all__ = ["DEFAULT_TRANSITION", "MODES", "PART_FILL", "PlanOptions", "PlanResult", "plan_mms",
            "plan_rows_dict"]
+
+
+# "Did you mean" compares the text with every gloss of the dictionary (tens of ms each on a large one):
+# only this many distinct unknown texts get one; the others get the general hint.
+MAX_SUGGESTIONS = 20
+_SPELLING = "check the spelling and the class prefix (fa:, num:, ...)"
 
 
 @dataclass
@@ -48,7 +54,7 @@ class _Planner:
         self.out.absorb(table.diagnostics)
         self._near: dict[str, str] = {}  # "did you mean" per unknown text
         self._cache: dict[str, _Resolved | None] = {}
-        self._known: list[GlossRef] | None = None
+        self._matcher: GlossMatcher | None = None  # built on the first unknown gloss
         self.frame = 1.0 / options.fps
 
     # -- diagnostics -------------------------------------------------------------------------
@@ -108,18 +114,17 @@ class _Planner:
             self.out.drop(True)
             return
         g = GlossRef.parse(text)
-        if self._known is None:
-            self._known = list(self.lexicon.glosses())
         missing = ""
         if g.cls != DEFAULT_CLASS and "-" in g.name:
             lacking = [p for p in g.name.split("-") if not p.strip() or
                        self.lexicon.nominal(GlossRef(g.cls, p.strip())) is None]
             missing = f"; as a compound, its parts {', '.join(repr(p) for p in lacking)} are unknown too"
-        if text not in self._near:
-            near = closest_glosses(g, self._known)
-            self._near[text] = (f"did you mean {', '.join(str(x) for x in near)}?" if near
-                                else "check the spelling and the class prefix (fa:, num:, ...)")
-        hint = self._near[text]
+        if text not in self._near and len(self._near) < MAX_SUGGESTIONS:
+            if self._matcher is None:
+                self._matcher = GlossMatcher(self.lexicon.glosses())
+            near = self._matcher.closest(g)
+            self._near[text] = f"did you mean {', '.join(str(x) for x in near)}?" if near else _SPELLING
+        hint = self._near.get(text, _SPELLING)
         self.err(r, column, "unknown-gloss", f"the dictionary has no gloss {str(g)!r}{missing}", text, hint)
 
     # -- timing ------------------------------------------------------------------------------
