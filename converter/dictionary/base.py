@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
-from ..gloss import GlossRef, Nominal, closest_glosses
+from ..gloss import GlossMatcher, GlossRef, Nominal
 from ..motion import Motion
 from ..skeleton import Skeleton
 
@@ -92,6 +92,7 @@ class Dictionary:
         self._entries: dict[GlossRef, Entry] = {e.gloss: e for e in entries}
         self._load_clip = load_clip
         self._clips: dict[GlossRef, Motion] = {}
+        self._matcher: GlossMatcher | None = None
 
     def __len__(self) -> int:
         return len(self._entries)
@@ -118,6 +119,12 @@ class Dictionary:
             self._clips[gloss] = self._load_clip(self._entries[gloss])
         return self._clips[gloss]
 
+    def gloss_matcher(self) -> GlossMatcher:
+        """The 'did you mean' index of this dictionary's glosses (built once: the entries never change)."""
+        if self._matcher is None:
+            self._matcher = GlossMatcher(self.glosses())
+        return self._matcher
+
     def nearest(self, gloss: GlossRef, n: int = 3) -> list[GlossRef]:
         """Closest known glosses by spelling, same class first (for 'did you mean')."""
-        return closest_glosses(gloss, self._entries, n)
+        return self.gloss_matcher().closest(gloss, n)

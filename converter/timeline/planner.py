@@ -120,8 +120,9 @@ class _Planner:
                        self.lexicon.nominal(GlossRef(g.cls, p.strip())) is None]
             missing = f"; as a compound, its parts {', '.join(repr(p) for p in lacking)} are unknown too"
         if text not in self._near and len(self._near) < MAX_SUGGESTIONS:
-            if self._matcher is None:
-                self._matcher = GlossMatcher(self.lexicon.glosses())
+            if self._matcher is None:  # a dictionary keeps its own; another lexicon gets one per plan
+                own = getattr(self.lexicon, "gloss_matcher", None)
+                self._matcher = own() if callable(own) else GlossMatcher(self.lexicon.glosses())
             near = self._matcher.closest(g)
             self._near[text] = f"did you mean {', '.join(str(x) for x in near)}?" if near else _SPELLING
         hint = self._near.get(text, _SPELLING)
