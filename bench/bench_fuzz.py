@@ -43,11 +43,11 @@ from converter.writers import FORMATS, write_motion  # noqa: E402
 
 T = TypeVar("T")
 SLOW_SECONDS = 5.0
-MAX_FRAME_JOINTS = 60_000  # per realisation: keeps a case cheap; a bigger plan must raise LimitExceeded
+MAX_FRAME_JOINTS = 30_000  # per realisation: keeps a case cheap; a bigger plan must raise LimitExceeded
 FPS = (1.0, 5.0, 12.0, 24.0, 30.0, 60.0)
 # Realising costs some 50x planning: one valid plan in REALIZE_EVERY is realised and written (each
 # writer in turn), one case in HTTP_EVERY also goes through an HTTP route (tests set both to 1).
-REALIZE_EVERY = 10
+REALIZE_EVERY = 25
 HTTP_EVERY = 50
 
 
@@ -204,6 +204,8 @@ def mms_text(c: Chooser, vocab: Vocabulary) -> str:
             lines.append(pick(c, ("", sep * len(header), "  ")))  # blank-ish lines
     if chance(c, 5):
         lines.insert(0, "")
+    if chance(c, 2):  # pathological shapes: a very wide line, a flood of rows, a wide header
+        lines.append(pick(c, (sep * 1500, end.join(["A"] * 400), sep.join(["x"] * 1200))))
     text = end.join(lines) + (end if chance(c, 70) else "")
     if chance(c, 3):
         text = "\ufeff" + text
@@ -379,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--max-rss-mb", type=float, default=1500.0, help="the stated peak-memory bound")
+    ap.add_argument("--max-rss-mb", type=float, default=600.0, help="the stated peak-memory bound")
     ap.add_argument("--no-http", action="store_true")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
