@@ -26,6 +26,7 @@ import traceback
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Protocol, TypeVar
 
@@ -273,7 +274,7 @@ class Campaign:
     realize_every: int = REALIZE_EVERY
     http_every: int = HTTP_EVERY
 
-    @property
+    @cached_property
     def vocabulary(self) -> Vocabulary:
         return Vocabulary(tuple(sorted(str(g) for g in self.dictionary.glosses())))
 
