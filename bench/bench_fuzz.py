@@ -356,7 +356,9 @@ def make_campaign(http: bool = True, work_dir: str | None = None) -> Campaign:
 
         from server.app import create_app
 
-        app = create_app({"work_dir": work_dir or tempfile.mkdtemp(prefix="mms-fuzz-"), "max_rows": 200})
+        # Small request limits keep a case cheap (a 10-minute animation legitimately takes seconds).
+        app = create_app({"work_dir": work_dir or tempfile.mkdtemp(prefix="mms-fuzz-"), "max_rows": 200,
+                          "max_duration": 60.0})
         client = app.test_client()
     return Campaign(load_dictionary(None), client)
 
