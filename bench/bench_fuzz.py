@@ -356,9 +356,10 @@ def make_campaign(http: bool = True, work_dir: str | None = None) -> Campaign:
 
         from server.app import create_app
 
-        # Small request limits keep a case cheap (a 10-minute animation legitimately takes seconds).
+        # Small request limits keep a case cheap: a 10-minute animation legitimately takes many seconds,
+        # and the 5 s budget is per call (the limits bound the work; they are what is fuzzed).
         app = create_app({"work_dir": work_dir or tempfile.mkdtemp(prefix="mms-fuzz-"), "max_rows": 200,
-                          "max_duration": 60.0})
+                          "max_duration": 30.0})
         client = app.test_client()
     return Campaign(load_dictionary(None), client)
 
