@@ -150,6 +150,12 @@ def test_separators_inside_quotes_are_not_cells() -> None:
     assert "too-many-cells-per-row" not in _codes(read_mms(text).diagnostics)
 
 
+def test_a_quoted_cell_spanning_lines_is_one_cell() -> None:
+    text = 'maingloss,duration\n"a' + "\n,,,," * (MAX_CELLS // 4) + '",0.5\n'  # per line: few separators
+    shape = check_size(text)
+    assert shape.widest == 2 and shape.cells == 2 * shape.lines
+
+
 def test_a_quoted_record_too_wide_is_refused() -> None:
     text = 'maingloss,duration\n"a",' + "," * 2000 + "\n"
     assert _codes(read_mms(text).diagnostics) == ["too-many-cells-per-row"]

@@ -47,17 +47,25 @@ def _normalised(text: str) -> str:
     return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
 
 
-def measure(text: str, sep: str, max_cells_per_row: int = MAX_CELLS_PER_ROW, first_line: int = 1) -> Shape:
-    """The shape of `text` (already decoded) split on `sep`. Separators inside quotes are not cells:
-    with quotes present the records are counted by the csv module (one record in memory at a time;
-    it stops at the first record wider than `max_cells_per_row`). `first_line`: the number of the
-    first line of `text` in the file (lines the caller skipped above it)."""
+def measure(text: str, sep: str, max_cells_per_row: int = MAX_CELLS_PER_ROW, max_cells: int = MAX_CELLS,
+            first_line: int = 1) -> Shape:
+    """The shape of `text` (already decoded) split on `sep`. `first_line`: the number of the first line
+    of `text` in the file (lines the caller skipped above it).
+
+    Separators inside quotes are not cells. Counting separators per line is exact without quotes; with
+    quotes it is an upper bound as long as no quoted cell spans lines (every line has an even number
+    of `"`), which is enough when the bound is within the limits. Otherwise the csv module counts the
+    records (one in memory at a time; it stops at the first wider than `max_cells_per_row`)."""
     text = _normalised(text)
-    lines = text.count("\n") + 1
+    rows = text.split("\n")
+    counts = [line.count(sep) for line in rows]
+    at = max(range(len(counts)), key=counts.__getitem__)
+    bound = Shape(len(rows), counts[at] + 1, at + first_line, len(rows) * (counts[at] + 1))
     if '"' not in text:
-        counts = [line.count(sep) for line in text.split("\n")]
-        at = max(range(len(counts)), key=counts.__getitem__)
-        return Shape(lines, counts[at] + 1, at + first_line, lines * (counts[at] + 1))
+        return bound
+    if (bound.widest <= max_cells_per_row and bound.cells <= max_cells
+            and not any(line.count('"') % 2 for line in rows)):
+        return bound
     widest, widest_line = 1, first_line
     reader = csv.reader(io.StringIO(text), delimiter=sep)
     try:
@@ -68,7 +76,7 @@ def measure(text: str, sep: str, max_cells_per_row: int = MAX_CELLS_PER_ROW, fir
                     break  # already too wide: the rest cannot make it acceptable
     except csv.Error:
         pass  # the reader reports malformed CSV itself
-    return Shape(lines, widest, widest_line, lines * widest)
+    return Shape(len(rows), widest, widest_line, len(rows) * widest)
 
 
 @dataclass(frozen=True)
@@ -120,7 +128,7 @@ def check_size(data: str | bytes, max_rows: int | None = None, max_cells_per_row
     else:
         text = data
     text = text.lstrip("\ufeff")
-    shape = measure(text, detect_delimiter(text), max_cells_per_row)
+    shape = measure(text, detect_delimiter(text), max_cells_per_row, max_cells)
     problem = size_problem(shape, max_rows, max_cells_per_row, max_cells)
     if problem is not None:
         raise LimitExceeded(problem.name, problem.limit, problem.actual, problem.message, problem.hint)
