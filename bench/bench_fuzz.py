@@ -7,7 +7,7 @@ commas, percentages), three separators, CR / LF / CRLF, quotes, BOM and other en
 cells, then byte-level mutations. Every case must end in a result or an expected error (diagnostics;
 `LimitExceeded`; an HTTP 4xx with a JSON body): anything else is an unexpected exception.
 
-    .venv/bin/python bench/bench_fuzz.py [--cases 100000] [--seed 1]
+    .venv/bin/python bench/bench_fuzz.py [--cases 100000] [--seed 1] [--workers 2]
 
 prints cases, unexpected exceptions (must be 0), calls over 5 s (must be 0) and the peak memory
 (ru_maxrss, must stay under --max-rss-mb). tests/test_fuzz.py runs the same campaign at a small budget
@@ -381,31 +381,57 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def _worker(job: tuple[int, int, bool, int]) -> dict:
+    """One process's share: its own campaign (engine, app) on its own seed; a plain summary back."""
+    cases, seed, http, index = job
+    campaign = make_campaign(http=http)
+    base = peak_rss_mb()
+    tally = run_random(campaign, cases, seed, progress=index == 0)
+    return {"cases": tally.cases, "calls": tally.calls, "expected": tally.expected,
+            "unexpected": tally.unexpected, "slow": tally.slow, "slowest": tally.slowest,
+            "base": base, "peak": peak_rss_mb()}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--max-rss-mb", type=float, default=600.0, help="the stated peak-memory bound")
+    ap.add_argument("--workers", type=int, default=2, help="processes (seeds seed, seed + 1, ...)")
+    ap.add_argument("--max-rss-mb", type=float, default=600.0,
+                    help="the stated peak-memory bound, per process")
     ap.add_argument("--no-http", action="store_true")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    campaign = make_campaign(http=not args.no_http)
-    base = peak_rss_mb()
-    tally = run_random(campaign, args.cases, args.seed, progress=True)
+    share = [args.cases // args.workers + (k < args.cases % args.workers) for k in range(args.workers)]
+    jobs = [(n, args.seed + k, not args.no_http, k) for k, n in enumerate(share)]
+    if args.workers == 1:
+        parts = [_worker(jobs[0])]
+    else:
+        import multiprocessing
+
+        with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+            parts = pool.map(_worker, jobs)
     elapsed = time.perf_counter() - t0
-    peak = peak_rss_mb()
-    for u in tally.unexpected[:10]:
+    cases = sum(p["cases"] for p in parts)
+    calls: Counter = sum((p["calls"] for p in parts), Counter())
+    expected: Counter = sum((p["expected"] for p in parts), Counter())
+    unexpected = [u for p in parts for u in p["unexpected"]]
+    slow = [x for p in parts for x in p["slow"]]
+    peak = max(p["peak"] for p in parts)
+    for u in unexpected[:10]:
         print("UNEXPECTED:", u)
-    for s in tally.slow[:10]:
-        print("SLOW:", s)
-    print(f"cases: {tally.cases} (seed {args.seed}) in {elapsed:.0f} s")
-    print("calls: " + ", ".join(f"{k} {v}" for k, v in sorted(tally.calls.items())))
-    print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(tally.expected.items())))
-    print(f"unexpected exceptions: {len(tally.unexpected)} (must be 0)")
-    print(f"calls over {SLOW_SECONDS:g} s: {len(tally.slow)} (must be 0); slowest {tally.slowest:.2f} s")
-    print(f"peak memory (ru_maxrss): {peak:.0f} MB (after loading {base:.0f} MB; "
-          f"bound {args.max_rss_mb:g} MB)")
-    ok = not tally.unexpected and not tally.slow and peak <= args.max_rss_mb
+    for x in slow[:10]:
+        print("SLOW:", x)
+    print(f"cases: {cases} (seeds {args.seed}..{args.seed + args.workers - 1}, {args.workers} processes) "
+          f"in {elapsed:.0f} s")
+    print("calls: " + ", ".join(f"{k} {v}" for k, v in sorted(calls.items())))
+    print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(expected.items())))
+    print(f"unexpected exceptions: {len(unexpected)} (must be 0)")
+    print(f"calls over {SLOW_SECONDS:g} s: {len(slow)} (must be 0); "
+          f"slowest {max(p['slowest'] for p in parts):.2f} s")
+    print(f"peak memory (ru_maxrss, per process): {peak:.0f} MB (after loading "
+          f"{max(p['base'] for p in parts):.0f} MB; bound {args.max_rss_mb:g} MB)")
+    ok = not unexpected and not slow and peak <= args.max_rss_mb
     print("OK" if ok else "FAILED")
     return 0 if ok else 1
 
