@@ -12,8 +12,8 @@ from .options import add_mirror_option, add_plan_options, plan_options
 
 EXIT_OK = 0
 EXIT_INVALID = 2
-# frames x joints: 21 minutes at 60 fps on the 53-joint avatar; realising costs about 120 bytes per
-# frame-joint, the JSON writer about 860 (docs/performance.md), so this stays within a few GB.
+# frames x joints: 21 minutes at 60 fps on the 53-joint avatar; realising costs about 115 bytes per
+# frame-joint, the JSON writer about 710 (docs/performance.md), so this stays within a few GB.
 DEFAULT_MAX_SIZE = 4_000_000
 FORMATS = {".glb": "glb", ".gltf": "gltf", ".bvh": "bvh", ".json": "json", ".fbx": "fbx", ".blend": "blend"}
 
