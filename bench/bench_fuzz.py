@@ -34,11 +34,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from converter.limits import LimitExceeded  # noqa: E402
-from converter.mms import check  # noqa: E402
-from converter.mms.columns import ALL_COLUMNS  # noqa: E402
+from converter.mms.columns import ALL_COLUMNS, INFLECTION_GROUPS  # noqa: E402
 from converter.mms.nonmanual import BY_NAME, NONMANUAL_COLUMNS, Choice  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import RealizeOptions, realize  # noqa: E402
-from converter.timeline.plan import INFLECTION_GROUPS  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 from converter.writers import FORMATS, write_motion  # noqa: E402
 

@@ -18,7 +18,7 @@ sys.path.insert(0, str(ROOT))
 
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.limits import LimitExceeded  # noqa: E402
-from converter.mms import check  # noqa: E402
+from converter.pipeline import check  # noqa: E402
 from converter.realize import RealizeOptions, realize  # noqa: E402
 from converter.writers import FORMATS, write_motion  # noqa: E402
 

@@ -13,10 +13,11 @@ import pytest
 
 from converter.dictionary import load_dictionary
 from converter.limits import LimitExceeded
-from converter.mms import check, read_mms
+from converter.mms import read_mms
 from converter.mms.collect import MAX_DIAGNOSTICS
 from converter.mms.columns import MIN_ROW_SECONDS
 from converter.mms.size import MAX_CELLS, MAX_CELLS_PER_ROW, MAX_ROWS, check_size, line_count
+from converter.pipeline import check
 from converter.realize import RealizeOptions, check_output_size, output_frames, realize
 from converter.realize.report import capped
 from converter.realize.report import warning as realize_warning

@@ -13,6 +13,7 @@ import io
 from dataclasses import dataclass
 
 from ..limits import LimitExceeded
+from .csvtext import detect_delimiter, normalise
 
 # The format has about 70 columns; a row of 1000 cells is no MMS. The grid bound keeps the reader's
 # table (one Python object per cell) in the hundreds of MB even for a 32 MB file.
@@ -43,10 +44,6 @@ def line_count(data: str | bytes) -> int:
     return data.count(b"\n") + data.count(b"\r") - data.count(b"\r\n") + 1
 
 
-def _normalised(text: str) -> str:
-    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
-
-
 def measure(text: str, sep: str, max_cells_per_row: int = MAX_CELLS_PER_ROW, max_cells: int = MAX_CELLS,
             first_line: int = 1) -> Shape:
     """The shape of `text` (already decoded) split on `sep`. `first_line`: the number of the first line
@@ -56,7 +53,7 @@ def measure(text: str, sep: str, max_cells_per_row: int = MAX_CELLS_PER_ROW, max
     quotes it is an upper bound as long as no quoted cell spans lines (every line has an even number
     of `"`), which is enough when the bound is within the limits. Otherwise the csv module counts the
     records (one in memory at a time; it stops at the first wider than `max_cells_per_row`)."""
-    text = _normalised(text)
+    text = normalise(text)
     rows = text.split("\n")
     counts = [line.count(sep) for line in rows]
     at = max(range(len(counts)), key=counts.__getitem__)
@@ -115,7 +112,6 @@ def check_size(data: str | bytes, max_rows: int | None = None, max_cells_per_row
     the first limit it breaks: "rows" (lines after the header, blank ones included, so a caller with
     a strict row limit should allow slack or count again after parsing), "cells-per-row", "cells"."""
     from .decode import decode_bytes
-    from .reader import detect_delimiter
 
     if isinstance(data, (bytes, bytearray, memoryview)):
         if max_rows is not None and line_count(bytes(data)) - 1 > max_rows:  # before decoding

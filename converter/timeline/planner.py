@@ -12,11 +12,11 @@ import numpy as np
 
 from ..gloss import DEFAULT_CLASS, GlossMatcher, GlossRef, Lexicon
 from ..mms.collect import Collector
-from ..mms.columns import MAX_TIMELINE_SECONDS, MIN_ROW_SECONDS
+from ..mms.columns import MAX_TIMELINE_SECONDS, MIN_ROW_SECONDS, MODES
 from ..mms.diagnostics import error, errors_of, warning, warnings_of
 from ..mms.table import MmsRow, MmsTable, is_hold
 from .plan import ArmOverride, Plan, PlannedRow
-from .result import DEFAULT_TRANSITION, MODES, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
+from .result import DEFAULT_TRANSITION, PART_FILL, PlanOptions, PlanResult, plan_rows_dict
 from .spelling import spell
 
 __all__ = ["DEFAULT_TRANSITION", "MODES", "PART_FILL", "PlanOptions", "PlanResult", "plan_mms",
