@@ -42,6 +42,7 @@ def mms_schema() -> dict[str, object]:
         "inflection_groups": [_group(g) for g in cols.INFLECTION_GROUPS],
         "limits": {
             "max_fps": MAX_FPS,
+            "min_row_seconds": cols.MIN_ROW_SECONDS,
             "max_row_seconds": cols.MAX_ROW_SECONDS,
             "max_timeline_seconds": cols.MAX_TIMELINE_SECONDS,
             "max_transition_seconds": cols.MAX_TRANSITION_SECONDS,
