@@ -31,8 +31,9 @@ def test_webvtt_cues_skip_holds_and_empty_rows():
         {"row": 4, "gloss": "", "start": 4, "end": 5},
         {"row": 5, "gloss": "A --> B\nC", "start": 5, "end": 5},
     ])
+    # issue 15: captions show the gloss as the user reads it, without the dictionary class (num:)
     assert text.splitlines() == ["WEBVTT", "", "1", "00:00:00.200 --> 00:00:00.700", "INDEX", "",
-                                 "2", "01:01:01.250 --> 01:01:02.000", "num:1-5"]
+                                 "2", "01:01:01.250 --> 01:01:02.000", "1-5"]
 
 
 def test_webvtt_text_cannot_break_the_cue_syntax():

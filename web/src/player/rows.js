@@ -3,9 +3,12 @@
 /** A row that is a sign of its own (not one of the parts a row was split into, which carry part_of). */
 export const isMainRow = (r) => r.part_of === null || r.part_of === undefined;
 
+/** A row's caption text: the server's `caption` (converter/captions.py), else its gloss as written. */
+export const captionText = (r) => (typeof r.caption === 'string' ? r.caption : r.gloss);
+
 /**
  * The rows a caption shows of the rows playing: those the server captioned (each animation row carries
- * `caption`, converter/captions.py: holds, empty and zero-length rows have none). No rule of its own.
+ * `caption`, converter/captions.py: holds, gestures, empty and zero-length rows have none). No rule of its own.
  */
 export function captionRows(rows) {
   return rows.filter((r) => typeof r.caption === 'string' && r.caption !== '');
