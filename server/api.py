@@ -3,17 +3,14 @@
 from __future__ import annotations
 
 import functools
-import json
 from pathlib import Path
 
 from flask import Blueprint, Response, jsonify, request
 
-from converter.realize import RealizeResult
-
+from . import tasks
 from .avatar_rig import AvatarRig, avatar_of
 from .engine import FORMATS, MIME, PlanSettings, RealizeSettings
 from .inputs import Options, check_row_limit, mms_bytes, options_of
-from .jsonable import jsonable
 from .state import state
 
 bp = Blueprint("api", __name__, url_prefix="/api")
@@ -52,16 +49,8 @@ def check():
     settings = plan_settings(opts)
     opts.raise_if_bad()
     data = read_mms()
-    s = state()
-    status, body = s.compute.run(lambda: s.engine.check_json(data, settings))
+    status, body = state().compute.run(tasks.check, data, settings)
     return jsonify(body), status
-
-
-def _paths_json(result: RealizeResult, **extra: object) -> bytes:
-    """format=paths: the rows and each row's hand paths (before/after inflection), plus `extra`."""
-    body = {"rows": jsonable(list(result.motion.annotations)), "hand_paths": jsonable(result.hand_paths),
-            **extra}
-    return json.dumps(body).encode("utf-8")
 
 
 @bp.post("/realize")
@@ -73,17 +62,7 @@ def realize():
     opts.raise_if_bad()
     data = read_mms()
     avatar = avatar_of(request)  # a user's avatar: retarget onto it (server/avatar_rig.py)
-    s = state()
-
-    def work():
-        planned, result = s.engine.plan_and_realize(data, psettings, rsettings)
-        warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
-        if fmt == "paths":
-            return _paths_json(result, duration=planned.plan.duration, fps=result.motion.fps,
-                               warnings=warnings), warnings
-        return s.engine.write(result, fmt, embed_avatar=embed, avatar=avatar), warnings
-
-    body, warnings = s.compute.run(work)
+    body, warnings = state().compute.run(tasks.realize, data, psettings, rsettings, fmt, embed, avatar)
     return _with_avatar(_attachment(body, fmt, "animation", warnings), avatar)
 
 
@@ -97,12 +76,11 @@ def _with_avatar(resp: Response, avatar: AvatarRig | None) -> Response:
 def upstream_animation():
     """Upstream's REST route: multipart `file` (or the body) -> upstream's animation JSON."""
     opts = options_of(request)
-    s = state()
     psettings, rsettings = plan_settings(opts), realize_settings(opts)
     opts.raise_if_bad()
     data = read_mms()
-    return jsonify(s.compute.run(lambda: s.engine.upstream_json(
-        s.engine.plan_and_realize(data, psettings, rsettings)[1])))
+    body = state().compute.run(tasks.upstream_animation, data, psettings, rsettings)
+    return Response(body, mimetype="application/json")
 
 
 @bp.get("/dictionary")
@@ -121,12 +99,7 @@ def dictionary_sign(gloss: str):
     avatar = avatar_of(request) if request.method == "POST" else None
     s = state()
     ref = s.engine.lookup(gloss)
-
-    def work():
-        result = s.engine.realize_plan(s.engine.sign_plan(ref), rsettings)
-        return _paths_json(result) if fmt == "paths" else s.engine.write(result, fmt, avatar=avatar)
-
-    body = s.compute.run(work)
+    body = s.compute.run(tasks.sign, ref, rsettings, fmt, avatar)
     return _with_avatar(_attachment(body, fmt, "sign", []), avatar)
 
 

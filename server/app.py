@@ -13,6 +13,7 @@ from .config import ServerConfig
 from .cors import install_cors
 from .engine import Engine
 from .errors import install_error_handlers
+from .guard import install_guard
 from .state import ServerState
 from .video import routes as video_routes
 from .video.jobs import prune_dead_instances
@@ -33,12 +34,15 @@ def create_app(config: Mapping[str, object] | None = None) -> Flask:
     if settings.work_dir is None:
         prune_dead_instances(settings.work_path.parent)
     prepare_work_dir(settings)
-    pool = ComputePool(settings.compute_workers, settings.compute_queue, settings.compute_timeout)
-    s = ServerState(config=settings, engine=Engine(settings), compute=pool)
+    engine = Engine(settings)
+    pool = ComputePool(settings.compute_workers, settings.compute_queue, settings.compute_timeout,
+                       context=engine)
+    s = ServerState(config=settings, engine=engine, compute=pool)
     app.extensions["mms_player"] = s
     atexit.register(s.close)
     install_error_handlers(app)
-    install_cors(app, settings.cors_origins)
+    install_cors(app, settings.cors_origins, settings.allowed_origins)
+    install_guard(app, settings)
     app.register_blueprint(video_routes.bp)  # before api: /api/video beats the API's catch-all
     app.register_blueprint(api.bp)
     app.register_blueprint(web.bp)

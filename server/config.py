@@ -9,6 +9,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+SERVER_PID_ENV = "MMS_PLAYER_SERVER_PID"  # set by `mms-player serve` for its worker processes
 
 
 @dataclass(frozen=True)
@@ -21,6 +22,9 @@ class ServerConfig:
     max_rows: int = 2_000
     max_duration: float = 600.0  # seconds of signing per request
     max_fps: float = 120.0
+    # Output per request: frames x joints of the motion, checked from the plan before realising (a 60 s
+    # MMS at 60 fps on the built-in 53-joint skeleton is 190,800; the default allows about 5 minutes).
+    max_output_values: int = 1_000_000
     compute_workers: int = 4  # realisations running at once
     compute_queue: int = 32  # waiting beyond the running ones -> 503
     compute_timeout: float = 60.0  # seconds a realisation may take before the request gets a 503
@@ -35,7 +39,20 @@ class ServerConfig:
     video_max_frames: int = 36_000
     video_keep_jobs: int = 50  # finished jobs kept (with their files); older ones are deleted
     redis_url: str | None = None  # redis://HOST:PORT/DB: video jobs go to RQ workers (pip install '.[queue]')
+    # Who may call what (docs/api.md, "Access"). Reading routes: CORS for these origins ("*" = any site,
+    # so the widget embeds anywhere). Job routes (POST/DELETE /api/video): this server's own origin plus
+    # these (comma-separated; "*" = any), an optional API key, and a per-client rate.
     cors_origins: str = "*"
+    allowed_origins: str = ""
+    api_key: str = ""
+    job_rate: int = 20  # video jobs one client (address) may start per job_rate_window; 0 = no limit
+    job_rate_window: float = 600.0
+    # HTTP serving (mms-player serve): a request (headers and body) must arrive within read_timeout
+    # seconds; an idle kept-alive connection is closed after keepalive seconds.
+    read_timeout: float = 30.0
+    keepalive: float = 5.0
+    http_workers: int = 2  # server processes (each with its threads and compute workers)
+    http_threads: int = 8  # requests at once per server process
 
     @classmethod
     def from_sources(cls, overrides: Mapping[str, object] | None = None,
@@ -60,8 +77,12 @@ class ServerConfig:
 
     @property
     def work_path(self) -> Path:
-        """Where video files go. The default is per process, so two servers never clean up each other."""
-        return Path(self.work_dir) if self.work_dir else default_work_root() / f"pid-{os.getpid()}"
+        """Where video files go. The default is per server, so two servers never clean up each other: the
+        process's own folder, or its master's when it is one of several worker processes of a server
+        (they share one folder so each answers for the others' jobs; MMS_PLAYER_SERVER_PID names it)."""
+        if self.work_dir:
+            return Path(self.work_dir)
+        return default_work_root() / f"pid-{os.environ.get(SERVER_PID_ENV) or os.getpid()}"
 
     @property
     def render_page_path(self) -> Path:

@@ -13,8 +13,9 @@ from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
 from converter.hamnosys.fields import notation_fields
+from converter.limits import LimitExceeded
 from converter.mms import check
-from converter.realize import RealizeOptions, RealizeResult, realize
+from converter.realize import LEAD_OUT, RealizeOptions, RealizeResult, realize
 from converter.rigs import rig_for
 from converter.timeline.plan import Plan, PlannedRow
 from converter.timeline.planner import PlanOptions, PlanResult
@@ -50,6 +51,14 @@ class PlanSettings:
 class RealizeSettings:
     fps: float = 60.0
     mirror: bool = False
+
+
+def planned_frames(duration: float, fps: float) -> int:
+    """The frames a realisation of a plan this long will have (its rows, then the lead-out).
+
+    Computed here from the plan alone, before anything is allocated (the engine's own count may be a
+    frame more where a row ends past the plan's duration)."""
+    return int(duration * fps + 1e-6) + 1 + round(LEAD_OUT * fps)
 
 
 def _dicts(diagnostics) -> list[dict]:
@@ -95,11 +104,19 @@ class Engine:
                                hint="split it, or shorten durations and transitions")
 
     # -- realisation ------------------------------------------------------------------------------
+    def check_output(self, plan: Plan, fps: float) -> None:
+        """LimitExceeded before realising when the motion would exceed max_output_values (frames x joints)."""
+        joints = self.dictionary.skeleton.joint_count
+        values = planned_frames(plan.duration, fps) * joints
+        limit = self.config.max_output_values
+        if values > limit:
+            raise LimitExceeded("max_output_values", limit, values,
+                                f"the animation would have {values:,} frame x joint values, more than "
+                                f"the {limit:,} this server makes per request",
+                                hint="lower fps, or a shorter MMS")
+
     def realize_plan(self, plan: Plan, settings: RealizeSettings) -> RealizeResult:
-        frames = plan.duration * settings.fps
-        if frames > self.config.max_duration * self.config.max_fps:
-            raise ApiError.one(413, "the animation would have too many frames", code="too-many-frames",
-                               value=f"{frames:.0f}", field="fps", hint="lower fps")
+        self.check_output(plan, settings.fps)
         return realize(plan, self.dictionary, RealizeOptions(fps=settings.fps, mirror=settings.mirror))
 
     def plan_and_realize(self, data: bytes, plan: PlanSettings,

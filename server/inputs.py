@@ -7,6 +7,7 @@ a file name, and a request must never name a file.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 
 from flask import Request
@@ -16,6 +17,8 @@ from .errors import ApiError, problem
 MMS_FIELD = "file"
 _TRUE = {"1", "true", "yes", "on", ""}
 _FALSE = {"0", "false", "no", "off"}
+# A number as a query writes it, ASCII only: no `1_0`, no full-width or other Unicode digits, no inf/nan.
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
 
 
 def _is_form(request: Request) -> bool:
@@ -72,13 +75,18 @@ class Options:
     def __init__(self, values: Mapping[str, str]) -> None:
         self.values = values
         self.errors: list[dict] = []
+        self.used: set[str] = set()  # the names the route asked for; any other one is refused
 
-    def _bad(self, name: str, raw: str, why: str, hint: str) -> None:
+    def get(self, name: str) -> str | None:
+        self.used.add(name)
+        return self.values.get(name)
+
+    def bad(self, name: str, raw: str, why: str, hint: str) -> None:
         self.errors.append(problem(f"parameter '{name}': {why}", code="bad-parameter", field=name,
                                    value=raw, hint=hint))
 
     def flag(self, name: str, default: bool = False) -> bool:
-        raw = self.values.get(name)
+        raw = self.get(name)
         if raw is None:
             return default
         low = raw.strip().lower()
@@ -86,40 +94,44 @@ class Options:
             return True
         if low in _FALSE:
             return False
-        self._bad(name, raw, "not a yes/no value", "use true or false")
+        self.bad(name, raw, "not a yes/no value", "use true or false")
         return default
 
     def number(self, name: str, default: float, lo: float, hi: float) -> float:
-        raw = self.values.get(name)
+        raw = self.get(name)
         if raw is None or raw.strip() == "":
             return default
-        try:
-            value = float(raw)
-        except ValueError:
-            value = math.nan
+        value = float(raw) if _NUMBER.fullmatch(raw.strip()) else math.nan
         if not math.isfinite(value) or not lo <= value <= hi:
-            self._bad(name, raw, f"must be a number from {lo:g} to {hi:g}", f"e.g. {name}={default:g}")
+            self.bad(name, raw, f"must be a number from {lo:g} to {hi:g}", f"e.g. {name}={default:g}")
             return default
         return value
 
     def integer(self, name: str, default: int, lo: int, hi: int) -> int:
         value = self.number(name, default, lo, hi)
         if value != int(value):
-            self._bad(name, self.values.get(name, ""), "must be a whole number", f"e.g. {name}={default}")
+            self.bad(name, self.values.get(name, ""), "must be a whole number", f"e.g. {name}={default}")
             return default
         return int(value)
 
     def choice(self, name: str, default: str, allowed: tuple[str, ...]) -> str:
-        raw = self.values.get(name)
+        raw = self.get(name)
         if raw is None or raw.strip() == "":
             return default
         value = raw.strip().lower()
         if value not in allowed:
-            self._bad(name, raw, f"must be one of {', '.join(allowed)}", f"e.g. {name}={default}")
+            self.bad(name, raw, f"must be one of {', '.join(allowed)}", f"e.g. {name}={default}")
             return default
         return value
 
     def raise_if_bad(self) -> None:
+        """400 with every bad value, and every parameter the route did not ask for (a typo, or an option
+        of another route that would silently do nothing here)."""
+        for name in sorted(set(self.values) - self.used):
+            self.errors.append(problem(f"parameter '{name}' is not used by this route",
+                                       code="unknown-parameter", field=name,
+                                       value=str(self.values[name])[:100],
+                                       hint="see docs/api.md for the parameters of each route"))
         if self.errors:
             raise ApiError(400, self.errors)
 
@@ -128,6 +140,6 @@ def options_of(request: Request) -> Options:
     """Query parameters, with form fields (multipart uploads) filling in what the query lacks."""
     values: dict[str, str] = {}
     if _is_form(request):
-        values.update({k: v for k, v in request.form.items() if k not in (MMS_FIELD, "mms")})
+        values.update({k: v for k, v in request.form.items() if k not in (MMS_FIELD, "mms", "rig")})
     values.update(request.args.items())
     return Options(values)

@@ -1,4 +1,8 @@
-"""`mms-player serve`: the web player, the API and video export on one local HTTP server."""
+"""`mms-player serve`: the web player, the API and video export on one HTTP server.
+
+By default the production server (gunicorn: worker processes with threads, read deadlines, JSON errors;
+server/http_server.py); `--dev` runs werkzeug's development server in this process instead.
+"""
 
 from __future__ import annotations
 
@@ -20,20 +24,41 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--redis", metavar="URL", default=None,
                    help="put video jobs on RQ at this Redis (redis://HOST:PORT/0; env "
                         "MMS_PLAYER_REDIS_URL); `mms-player worker` renders them")
+    p.add_argument("--workers", type=int, default=None,
+                   help="server processes (default 2; env MMS_PLAYER_HTTP_WORKERS)")
+    p.add_argument("--dev", action="store_true",
+                   help="werkzeug's development server in one process (no read deadlines: local use only)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from werkzeug.serving import make_server
-
     from server import close_app, create_app
+    from server.config import ServerConfig
 
     config = {k: v for k, v in {"dictionary": args.dictionary, "work_dir": args.work_dir,
-                                "video_workers": args.video_workers, "redis_url": args.redis}.items()
+                                "video_workers": args.video_workers, "redis_url": args.redis,
+                                "http_workers": args.workers}.items()
               if v is not None}
-    app = create_app(config)
+    settings = ServerConfig.from_sources(config)  # bad settings fail here, before any process starts
+    if args.dev:
+        return _dev(args, create_app(config), close_app)
+    from server.http_server import listen, serve
+
+    sock = listen(args.host, args.port)
+    host = f"[{args.host}]" if ":" in args.host else args.host
+    print(f"MMS Player on http://{host}:{sock.getsockname()[1]}/  (Ctrl-C stops)", file=sys.stderr,
+          flush=True)
+    serve(lambda: create_app(config), sock, workers=settings.http_workers, threads=settings.http_threads,
+          read_timeout=settings.read_timeout, keepalive=settings.keepalive)
+    return 0
+
+
+def _dev(args: argparse.Namespace, app, close_app) -> int:
+    from werkzeug.serving import make_server
+
     httpd = make_server(args.host, args.port, app, threaded=True)
-    print(f"MMS Player on http://{args.host}:{httpd.server_port}/  (Ctrl-C stops)", file=sys.stderr)
+    print(f"MMS Player on http://{args.host}:{httpd.server_port}/  (development server; Ctrl-C stops)",
+          file=sys.stderr, flush=True)
     try:
         httpd.serve_forever()
     except KeyboardInterrupt:

@@ -18,6 +18,7 @@ from .spec import CAMERAS, MAX_CHUNKS, ROUTES, RenderRequest, output_size
 
 bp = Blueprint("video", __name__, url_prefix="/api/video")
 JOB_ID = re.compile(r"^[0-9a-f]{32}$")
+MIN_SIDE = 16  # pixels, either side of the video
 HEARTBEAT = 15.0  # seconds between SSE comments while nothing changes
 
 
@@ -35,8 +36,8 @@ def _param(opts: Options, name: str) -> str:
 def render_request(opts: Options) -> RenderRequest:
     """The export the options ask for (the animation is filled in once realised); errors collect on `opts`."""
     c = state().config
-    res_x = opts.integer(_param(opts, "res-x"), 1080, 16, c.video_max_side)
-    res_y = opts.integer(_param(opts, "res-y"), 1920, 16, c.video_max_side)
+    res_x = opts.integer(_param(opts, "res-x"), 1080, MIN_SIDE, c.video_max_side)
+    res_y = opts.integer(_param(opts, "res-y"), 1920, MIN_SIDE, c.video_max_side)
     pct = opts.number(_param(opts, "render-size-pct"), 100.0, 1.0, 100.0)
     fps = opts.integer("fps", 60, 1, int(c.max_fps))
     subtitles = opts.flag("subtitles")
@@ -44,6 +45,11 @@ def render_request(opts: Options) -> RenderRequest:
     route = opts.choice("route", c.video_route if c.video_route in ROUTES else "auto", (*ROUTES, "auto"))
     chunks = opts.integer("chunks", 0, 0, MAX_CHUNKS)  # 0: the server's choice
     width, height = output_size(res_x, res_y, pct)
+    if min(width, height) < MIN_SIDE:  # the size filmed, after the percentage, keeps the minimum too
+        name = _param(opts, "render-size-pct")
+        opts.bad(name, opts.values.get(name, ""), f"the video would be {width}x{height} px; each side "
+                 f"must be at least {MIN_SIDE} px after the percentage",
+                 "a larger render-size-pct, or larger res-x/res-y")
     return RenderRequest(animation=b"", duration=0.0, width=width, height=height, fps=fps,
                          subtitles=subtitles, camera=camera, route=route, chunks=chunks)
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 import threading
 from dataclasses import replace
 
-from converter.writers.glb import annotation_dicts
-
-from ..engine import PlanSettings, RealizeSettings
+from .. import tasks
+from ..engine import PlanSettings
 from ..errors import ApiError
 from ..state import ServerState
 from .jobs import InProcessRunner, JobRunner, clean_work_dir
@@ -60,15 +59,8 @@ def check_frames(config, fps: int, duration: float) -> None:
 def prepare_export(s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,
                    mirror: bool = False) -> RenderRequest:
     """`request` with the animation the MMS `data` makes at the video's fps (ApiError for bad input)."""
-    def work() -> RenderRequest:
-        planned = s.engine.plan(data, plan)
-        check_frames(s.config, request.fps, planned.plan.duration)
-        result = s.engine.realize_plan(planned.plan, RealizeSettings(fps=float(request.fps), mirror=mirror))
-        glb = s.engine.write(result, "glb")
-        return replace(request, animation=glb, duration=float(result.motion.duration),
-                       rows=tuple(annotation_dicts(result.motion)))
-
-    return s.compute.run(work)
+    glb, duration, rows = s.compute.run(tasks.export_animation, data, plan, request.fps, mirror)
+    return replace(request, animation=glb, duration=duration, rows=rows)
 
 
 def start_export(app, s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,

@@ -27,13 +27,17 @@ const state = { checks: 0, realized: 0, lastDiagnostics: [], valid: false, busy:
 window.mmsEditor = { player, doc, state, api, setText: (t) => doc.setText(t, 'load'), chooseAvatar };
 
 // ---- options ----
-function realizeParams() {
+// The planning options (what /api/check takes; the server refuses a parameter a route does not use).
+function planParams() {
   return {
     mode: $('opt-mode').value === 'auto' ? undefined : $('opt-mode').value,
     without_inflection: $('opt-noinfl').checked,
     ignore_gloss_duration: $('opt-ignoredur').checked,
-    mirror: $('opt-mirror').checked,
   };
+}
+
+function realizeParams() {
+  return { ...planParams(), mirror: $('opt-mirror').checked };
 }
 
 // ---- check + realise pipeline (latest edit wins) ----
@@ -48,7 +52,7 @@ async function refresh({ keepTime = false } = {}) {
   setStatus('busy', 'Checking…');
   let result;
   try {
-    result = await api.check(mms, realizeParams());
+    result = await api.check(mms, planParams());
   } catch (err) {
     if (seq === state.seq) setStatus('error', err.message);
     return;
