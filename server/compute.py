@@ -10,6 +10,8 @@ the server holding its peak for good.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import logging
 import multiprocessing
 import os
@@ -36,6 +38,15 @@ def _rss(pid: int) -> int:
             return int(f.read().split()[1]) * _PAGE
     except (OSError, ValueError, IndexError):
         return 0
+
+
+def _trim() -> None:
+    """Give freed heap back to the system (glibc keeps it otherwise): a worker's resident memory
+    returns to about its start after a big task."""
+    try:
+        ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
 
 
 def _serve(conn: Connection, context: object, parent: int) -> None:
@@ -68,6 +79,8 @@ def _serve(conn: Connection, context: object, parent: int) -> None:
             conn.send(reply)
         except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
             conn.send(("crash", f"the result could not be sent back: {exc}"))
+        del reply, task, fn, args
+        _trim()
 
 
 def _api_args(exc: ApiError) -> tuple[int, list[dict], list[dict]]:
@@ -108,7 +121,7 @@ class ComputePool:
     """`run(fn, *args)` on a worker process; 503 when saturated or past the deadline."""
 
     def __init__(self, workers: int, queue_size: int, timeout: float, context: object = None,
-                 max_rss_growth: int = 512 * 2**20) -> None:
+                 max_rss_growth: int = 128 * 2**20) -> None:
         self.workers = max(1, workers)
         self.timeout = timeout
         self.context = context

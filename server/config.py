@@ -23,8 +23,8 @@ class ServerConfig:
     max_duration: float = 600.0  # seconds of signing per request
     max_fps: float = 120.0
     # Output per request: frames x joints of the motion, checked from the plan before realising (a 60 s
-    # MMS at 60 fps on the built-in 53-joint skeleton is 190,800; the default allows about 5 minutes).
-    max_output_values: int = 1_000_000
+    # MMS at 60 fps on the built-in 53-joint skeleton is 190,800; the default allows about 3 minutes).
+    max_output_values: int = 600_000
     compute_workers: int = 4  # realisations running at once
     compute_queue: int = 32  # waiting beyond the running ones -> 503
     compute_timeout: float = 60.0  # seconds a realisation may take before the request gets a 503

@@ -44,7 +44,11 @@ class ApiError(Exception):
 def limit_error(exc: LimitExceeded) -> ApiError:
     """The engine's LimitExceeded as a 413 naming the limit (field = the limit's name)."""
     return ApiError.one(413, exc.message, code="limit-exceeded", field=exc.name,
-                        value=f"{exc.actual:g} (limit {exc.limit:g})", hint=exc.hint)
+                        value=f"{_number(exc.actual)} (limit {_number(exc.limit)})", hint=exc.hint)
+
+
+def _number(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else f"{x:g}"
 
 
 CLOSE_AFTER = (408, 413, 414, 431)  # the client may still be sending: the connection is not reused

@@ -20,8 +20,10 @@ import sys
 import time
 from collections.abc import Callable
 
+from flask import Flask, jsonify
 from gunicorn import util as gunicorn_util
 from gunicorn.app.base import BaseApplication
+from gunicorn.http.errors import NoMoreData, ParseException
 from gunicorn.workers.gthread import ThreadWorker
 
 from .config import SERVER_PID_ENV
@@ -115,6 +117,20 @@ def _closing(app: Callable) -> Callable:
     return wrapped
 
 
+def install_body_errors(app: Flask) -> Flask:
+    """A body that breaks HTTP framing while the app reads it (a bad chunk, a connection cut short) is
+    the client's 400, not an application error."""
+    @app.errorhandler(ParseException)
+    @app.errorhandler(NoMoreData)
+    def _bad_body(exc: Exception):
+        response = jsonify({"errors": [problem(f"malformed request body: {exc}", code="http-400")]})
+        response.status_code = 400
+        response.headers["Connection"] = "close"
+        return response
+
+    return app
+
+
 class Worker(ThreadWorker):
     read_timeout = 30.0  # set by serve() in the master; the forked workers inherit it
 
@@ -158,7 +174,7 @@ class _Application(BaseApplication):
             self.cfg.set(key, value)
 
     def load(self):
-        return self.factory()
+        return install_body_errors(self.factory())
 
 
 def listen(host: str, port: int) -> socket.socket:
@@ -182,7 +198,7 @@ def serve(factory: Callable, sock: socket.socket, *, workers: int, threads: int,
         "worker_class": f"{__name__}.Worker",
         "workers": max(1, workers),
         "threads": max(1, threads),
-        "keepalive": keepalive,
+        "keepalive": max(1, round(keepalive)),
         "timeout": 120,  # a worker process whose main loop is stuck this long is replaced
         "graceful_timeout": 10,
         "limit_request_line": 8190,

@@ -54,7 +54,8 @@ def mms_bytes(request: Request) -> bytes:
 
 
 def count_lines(data: bytes) -> int:
-    return data.count(b"\n") + 1
+    """Lines as the reader counts them: CRLF, a lone CR and a lone LF each end one."""
+    return data.count(b"\n") + data.count(b"\r") - data.count(b"\r\n") + 1
 
 
 def check_row_limit(data: bytes, max_rows: int) -> None:
