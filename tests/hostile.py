@@ -1,4 +1,5 @@
-"""Hostile HTTP requests against a real `mms-player serve` (tests/test_server_hostile.py, bench/bench_hostile.py).
+"""Hostile HTTP requests against a real `mms-player serve` (tests/test_server_hostile.py,
+bench/bench_hostile.py).
 
 Raw sockets, so malformed and slow requests are sent exactly as written; the server's process tree is
 read from /proc (memory as PSS, so pages its forked workers share are counted once).
@@ -104,8 +105,8 @@ def _read_reply(sock: socket.socket, deadline: float) -> Reply:
     for line in lines[1:]:
         k, _, v = line.partition(":")
         headers[k.strip().lower()] = v.strip()
-    length = int(headers.get("content-length", "0")) if "chunked" not in headers.get("transfer-encoding", "") \
-        else None
+    chunked = "chunked" in headers.get("transfer-encoding", "")
+    length = None if chunked else int(headers.get("content-length", "0"))
     while length is not None and len(rest) < length:
         chunk = _recv(sock, deadline)
         if not chunk:
@@ -211,6 +212,14 @@ def csv_body(rows: list[str], header: str = "maingloss,duration") -> bytes:
     return ("\n".join([header, *rows]) + "\n").encode("utf-8")
 
 
+FORM = "multipart/form-data; boundary=x"
+
+
+def part(name: str, value: bytes) -> bytes:
+    """One part of a multipart body with the boundary `x`."""
+    return f"--x\r\nContent-Disposition: form-data; name={name}\r\n\r\n".encode() + value + b"\r\n"
+
+
 def hostile_requests(port: int, max_bytes: int) -> list[tuple[str, bytes | list]]:
     """(name, raw request) pairs: each must get a 4xx JSON answer, never a 5xx."""
     host = f"Host: 127.0.0.1:{port}\r\n"
@@ -234,7 +243,8 @@ def hostile_requests(port: int, max_bytes: int) -> list[tuple[str, bytes | list]
         ("oversized declared, never sent", (f"POST /api/check HTTP/1.1\r\n{host}Content-Type: text/csv\r\n"
                                             f"Content-Length: {10 * max_bytes}\r\n\r\n").encode()),
         ("oversized chunked body", (f"POST /api/check HTTP/1.1\r\n{host}Content-Type: text/csv\r\n"
-                                    "Transfer-Encoding: chunked\r\n\r\n").encode() + chunked_big + b"0\r\n\r\n"),
+                                    "Transfer-Encoding: chunked\r\n\r\n").encode()
+         + chunked_big + b"0\r\n\r\n"),
         ("CR-only line ends", post("/api/check", cr_only)),
         ("100,000 columns", post("/api/check", columns)),
         ("700,000 commas on one line", post("/api/realize", commas)),
@@ -290,17 +300,16 @@ def hostile_requests(port: int, max_bytes: int) -> list[tuple[str, bytes | list]
         ("CR-only request line ends", b"GET / HTTP/1.1\r" + host.encode().replace(b"\r\n", b"\r") + b"\r"),
         ("obsolete line folding", get("/", "X-A: a\r\n b\r\n")),
         ("space before colon", get("/", "X-A : b\r\n")),
-        ("negative Content-Length", f"POST /api/check HTTP/1.1\r\n{host}Content-Length: -5\r\n\r\n".encode()),
-        ("non-numeric Content-Length", f"POST /api/check HTTP/1.1\r\n{host}Content-Length: 1e3\r\n\r\n".encode()),
+        ("negative Content-Length", f"POST /api/check HTTP/1.1\r\n{host}Content-Length: -5\r\n\r\n"
+         .encode()),
+        ("non-numeric Content-Length", f"POST /api/check HTTP/1.1\r\n{host}Content-Length: 1e3\r\n\r\n"
+         .encode()),
         ("not UTF-8 MMS", post("/api/check", b"\xff\xfe\x00m\x00a\xc3\x28\xa0\xa1")),
         ("binary MMS", post("/api/check", bytes(range(256)) * 20)),
         ("empty body", post("/api/realize", b"")),
-        ("multipart without file", post("/api/realize", b"--x\r\nContent-Disposition: form-data; name=a\r\n\r\n1\r\n"
-                                                       b"--x--\r\n", ctype="multipart/form-data; boundary=x")),
-        ("multipart, too many parts", post("/api/check", b"".join(
-            b"--x\r\nContent-Disposition: form-data; name=p%d\r\n\r\n1\r\n" % i for i in range(200)) + b"--x--\r\n",
-            ctype="multipart/form-data; boundary=x")),
-        ("bad avatar rig", post("/api/realize", b"--x\r\nContent-Disposition: form-data; name=file\r\n\r\n" + MMS
-                                + b"\r\n--x\r\nContent-Disposition: form-data; name=rig\r\n\r\n{\"nodes\": 5}\r\n"
-                                b"--x--\r\n", ctype="multipart/form-data; boundary=x")),
+        ("multipart without file", post("/api/realize", part("a", b"1") + b"--x--\r\n", ctype=FORM)),
+        ("multipart, too many parts", post("/api/check", b"".join(part(f"p{i}", b"1") for i in range(200))
+                                           + b"--x--\r\n", ctype=FORM)),
+        ("bad avatar rig", post("/api/realize", part("file", MMS) + part("rig", b'{"nodes": 5}')
+                                + b"--x--\r\n", ctype=FORM)),
     ]

@@ -9,7 +9,6 @@ import threading
 import time
 
 import pytest
-
 from hostile import MMS, Server, csv_body, hostile_requests, pss_bytes, start_server, stop_server
 
 MAX_BYTES = 1_000_000
@@ -30,8 +29,8 @@ def server(tmp_path_factory):
         "MMS_PLAYER_MAX_OUTPUT_VALUES": "2000000",
     })
     # Warm up: a few requests at once, so each worker process has forked its compute workers.
-    threads = [threading.Thread(target=s.request, args=("POST", "/api/check", MMS, {"Content-Type": "text/csv"}))
-               for _ in range(6)]
+    check = ("POST", "/api/check", MMS, {"Content-Type": "text/csv"})
+    threads = [threading.Thread(target=s.request, args=check) for _ in range(6)]
     for t in threads:
         t.start()
     for t in threads:
@@ -61,7 +60,8 @@ def test_named_answers(server):
     def post(path: str, body: bytes = MMS, headers: dict | None = None):
         return server.request("POST", path, body, {"Content-Type": "text/csv", **(headers or {})})
 
-    amp = post("/api/mms/animation?fps=120", csv_body(["INDEX,59.85,0.05"] * 10, "maingloss,duration,transition"))
+    amp = post("/api/mms/animation?fps=120",
+               csv_body(["INDEX,59.85,0.05"] * 10, "maingloss,duration,transition"))
     err = json.loads(amp.body)["errors"][0]
     assert amp.status == 413 and err["field"] == "max_output_values" and amp.seconds < 10, amp
     assert json.loads(post("/api/check?fps=-1").body)["errors"][0]["field"] == "fps"
@@ -132,7 +132,8 @@ def test_job_routes_rate_limit_per_client(server):
 def test_overrunning_work_is_killed_at_the_deadline(server):
     # Within every limit, but its animation JSON takes far longer than the compute deadline.
     long = csv_body(["INDEX,28.0"] * 10)
-    reply = server.request("POST", "/api/mms/animation?fps=60", long, {"Content-Type": "text/csv"}, timeout=60)
+    reply = server.request("POST", "/api/mms/animation?fps=60", long, {"Content-Type": "text/csv"},
+                           timeout=60)
     assert reply.status == 503 and json.loads(reply.body)["errors"][0]["code"] == "timeout", reply
     assert reply.seconds < COMPUTE_TIMEOUT + 10
     # The work stopped with the answer: the server is idle, not computing on for minutes.
