@@ -47,7 +47,8 @@ def test_job_routes_accept_only_their_own_origin_by_default(make):
     # Reading routes stay open to any site, for the widget.
     read = c.post("/api/check", data=MMS, content_type="text/plain", headers={"Origin": "https://evil.example"})
     assert read.status_code == 200 and read.headers["Access-Control-Allow-Origin"] == "*"
-    pre = c.options("/api/video", headers={"Origin": "https://evil.example", "Access-Control-Request-Method": "POST"})
+    pre = c.options("/api/video", headers={"Origin": "https://evil.example",
+                                           "Access-Control-Request-Method": "POST"})
     assert "Access-Control-Allow-Origin" not in pre.headers
 
 
@@ -56,7 +57,8 @@ def test_allowed_origins_and_their_preflight(make):
     ok = c.post(BAD_JOB, data=MMS, content_type="text/csv", headers={"Origin": "https://b.example"})
     assert ok.status_code == 400 and ok.headers["Access-Control-Allow-Origin"] == "https://b.example"
     assert c.post(BAD_JOB, data=MMS, headers={"Origin": "https://c.example"}).status_code == 403
-    pre = c.options("/api/video", headers={"Origin": "https://a.example", "Access-Control-Request-Method": "POST",
+    pre = c.options("/api/video", headers={"Origin": "https://a.example",
+                                           "Access-Control-Request-Method": "POST",
                                            "Access-Control-Request-Headers": "Authorization"})
     assert pre.headers["Access-Control-Allow-Origin"] == "https://a.example"
     assert "Authorization" in pre.headers["Access-Control-Allow-Headers"]
