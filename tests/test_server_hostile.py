@@ -5,11 +5,16 @@ from __future__ import annotations
 
 import http.client
 import json
+import os
+import re
+import subprocess
+import sys
 import threading
 import time
+import urllib.request
 
 import pytest
-from hostile import MMS, Server, csv_body, hostile_requests, pss_bytes, start_server, stop_server
+from hostile import MMS, ROOT, Server, csv_body, hostile_requests, pss_bytes, start_server, stop_server
 
 MAX_BYTES = 1_000_000
 READ_TIMEOUT = 2.0
@@ -151,3 +156,19 @@ def test_memory_is_back_after_the_suite(server):
     each = {p: pss_bytes(p) >> 20 for p in server.pids()}
     assert after <= 1.10 * server.start_pss, (server.start_pss >> 20, after >> 20, server.start_each, each)
     assert all(r.status < 500 or json.loads(r.body)["errors"][0]["code"] == "timeout" for r in server.replies)
+
+
+def test_the_development_server_only_on_request(tmp_path):
+    env = {**os.environ, "MMS_PLAYER_WORK_DIR": str(tmp_path)}
+    cmd = [sys.executable, "-m", "mms_player.cli", "serve", "--port", "0", "--dev"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stderr.readline()
+        assert "development server" in line, line
+        port = re.search(r"127\.0\.0\.1:(\d+)/", line).group(1)
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/dictionary", timeout=30) as resp:
+            assert resp.status == 200 and "gunicorn" not in resp.headers.get("Server", "")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+        proc.stderr.close()
