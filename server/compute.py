@@ -49,8 +49,28 @@ def _trim() -> None:
         pass
 
 
+def _close_inherited(keep: int) -> None:
+    """Close the sockets and pipes the fork copied from the server (its listening socket, client
+    connections, the browser driver's pipes, other workers' pipes): a copy held here would keep a
+    connection the server closed open, or a pipe from ever ending. Files (the dictionary's) stay."""
+    for name in os.listdir("/proc/self/fd"):
+        fd = int(name)
+        if fd <= 2 or fd == keep:
+            continue
+        try:
+            target = os.readlink(f"/proc/self/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith(("socket:", "pipe:")):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+
+
 def _serve(conn: Connection, context: object, parent: int) -> None:
     """A worker's loop: run (fn, args) tasks until told to stop or the server process is gone."""
+    _close_inherited(conn.fileno())
     while True:
         if os.getppid() != parent:
             return
@@ -134,6 +154,17 @@ class ComputePool:
         self._lock = threading.Lock()
         self._closed = False
         self.killed = 0  # workers killed at the deadline (tests and logs)
+
+    def start(self) -> None:
+        """Fork every worker now (a server process calls it at start, while it has one thread)."""
+        waiting = []
+        while True:
+            try:
+                waiting.append(self._idle.get_nowait())
+            except queue.Empty:
+                break
+        for worker in waiting:
+            self._idle.put(worker if worker is not None else self._spawn(None))
 
     def run(self, fn: Callable[..., T], *args: object) -> T:
         """fn(context, *args) on a worker; fn must be a module-level function, args picklable."""

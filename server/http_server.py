@@ -174,7 +174,9 @@ class _Application(BaseApplication):
             self.cfg.set(key, value)
 
     def load(self):
-        return install_body_errors(self.factory())
+        app = install_body_errors(self.factory())
+        app.extensions["mms_player"].compute.start()  # forked now, before this process has threads
+        return app
 
 
 def listen(host: str, port: int) -> socket.socket:

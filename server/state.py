@@ -19,9 +19,9 @@ class ServerState:
     video: object | None = None  # a server.video.jobs.JobRunner, started on first use
 
     def close(self) -> None:
+        self.compute.close()  # first: its processes hold nothing the video runner waits for
         if self.video is not None:
             self.video.close()
-        self.compute.close()
 
 
 def state() -> ServerState:
