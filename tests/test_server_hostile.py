@@ -154,7 +154,8 @@ def test_memory_is_back_after_the_suite(server):
     time.sleep(1.0)
     after = server.pss()
     each = {p: pss_bytes(p) >> 20 for p in server.pids()}
-    assert after <= 1.10 * server.start_pss, f"{server.start_pss >> 20} -> {after >> 20} MB: {server.start_each} -> {each}"
+    assert after <= 1.10 * server.start_pss, \
+        f"{server.start_pss >> 20} -> {after >> 20} MB: {server.start_each} -> {each}"
     assert all(r.status < 500 or json.loads(r.body)["errors"][0]["code"] == "timeout" for r in server.replies)
 
 
