@@ -10,8 +10,6 @@ the server holding its peak for good.
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import logging
 import multiprocessing
 import os
@@ -25,6 +23,7 @@ from typing import Any, TypeVar
 from converter.limits import LimitExceeded
 
 from .errors import ApiError, limit_error
+from .memory import trim
 
 log = logging.getLogger(__name__)
 T = TypeVar("T")
@@ -38,15 +37,6 @@ def _rss(pid: int) -> int:
             return int(f.read().split()[1]) * _PAGE
     except (OSError, ValueError, IndexError):
         return 0
-
-
-def _trim() -> None:
-    """Give freed heap back to the system (glibc keeps it otherwise): a worker's resident memory
-    returns to about its start after a big task."""
-    try:
-        ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
-    except (OSError, AttributeError):
-        pass
 
 
 def _close_inherited(keep: int) -> None:
@@ -100,7 +90,7 @@ def _serve(conn: Connection, context: object, parent: int) -> None:
         except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
             conn.send(("crash", f"the result could not be sent back: {exc}"))
         del reply, task, fn, args
-        _trim()
+        trim()  # the worker's memory returns to about its start after a big task
 
 
 def _api_args(exc: ApiError) -> tuple[int, list[dict], list[dict]]:

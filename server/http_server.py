@@ -28,6 +28,7 @@ from gunicorn.workers.gthread import ThreadWorker
 
 from .config import SERVER_PID_ENV
 from .errors import SlowClient, problem
+from .memory import trim
 
 SEND_TIMEOUT = 60.0  # seconds one send may block on a client that does not read
 
@@ -146,6 +147,7 @@ class Worker(ThreadWorker):
             return super().handle(conn)
         finally:
             conn.sock.deadline = None  # the drain and the graceful close have their own bounds
+            trim(min_interval=1.0)  # request bodies and answers of up to MBs: not held after
 
     def _keepalive_after(self, conn, keepalive):
         if isinstance(conn.sock, DeadlineSocket) and conn.sock.close_after:

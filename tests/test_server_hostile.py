@@ -33,13 +33,18 @@ def server(tmp_path_factory):
         # above the default, so the overrunning request below is inside every limit and meets the deadline
         "MMS_PLAYER_MAX_OUTPUT_VALUES": "2000000",
     })
-    # Warm up: a few requests at once, so each worker process has forked its compute workers.
-    check = ("POST", "/api/check", MMS, {"Content-Type": "text/csv"})
-    threads = [threading.Thread(target=s.request, args=check) for _ in range(6)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    # Warm up: every kind of work, several at once, so the compute workers of both server processes
+    # have loaded what they load on first use (the baseline is a served server, not a cold one).
+    warm = ["/api/check", "/api/realize?format=glb", "/api/realize?format=gltf", "/api/realize?format=bvh",
+            "/api/realize?format=json", "/api/realize?format=paths", "/api/mms/animation"]
+    for _ in range(2):
+        threads = [threading.Thread(target=s.request, args=("POST", path, MMS, {"Content-Type": "text/csv"}))
+                   for path in warm for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    time.sleep(1.5)
     s.start_pss = s.pss()
     s.start_each = {p: pss_bytes(p) >> 20 for p in s.pids()}
     yield s
