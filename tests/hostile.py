@@ -176,9 +176,13 @@ def cpu_seconds(pid: int) -> float:
         return 0.0
 
 
-def start_server(work_dir: Path, log: Path, env: dict[str, str] | None = None) -> Server:
-    """`mms-player serve --port 0` (the production server) with `env` settings; ready to answer."""
-    environ = {**os.environ, "MMS_PLAYER_WORK_DIR": str(work_dir), **(env or {})}
+def start_server(work_dir: Path | None, log: Path, env: dict[str, str] | None = None) -> Server:
+    """`mms-player serve --port 0` (the production server) with `env` settings; ready to answer.
+    `work_dir` None: the server's default video folder."""
+    environ = {**os.environ, **(env or {})}
+    environ.pop("MMS_PLAYER_WORK_DIR", None)
+    if work_dir is not None:
+        environ["MMS_PLAYER_WORK_DIR"] = str(work_dir)
     out = open(log, "w")  # noqa: SIM115 - the server's log for the test's failure message
     proc = subprocess.Popen([sys.executable, "-m", "mms_player.cli", "serve", "--port", "0"], cwd=ROOT,
                             env=environ, stderr=out, stdout=out)

@@ -16,6 +16,8 @@ import urllib.request
 import pytest
 from hostile import MMS, ROOT, Server, csv_body, hostile_requests, pss_bytes, start_server, stop_server
 
+from server.config import default_work_root
+
 MAX_BYTES = 1_000_000
 READ_TIMEOUT = 2.0
 KEEPALIVE = 2.0
@@ -178,3 +180,19 @@ def test_the_development_server_only_on_request(tmp_path):
         proc.terminate()
         proc.wait(timeout=30)
         proc.stderr.close()
+
+
+def test_worker_processes_share_the_masters_video_folder(tmp_path):
+    s = start_server(None, tmp_path / "server.log", {"MMS_PLAYER_HTTP_WORKERS": "2"})
+    try:
+        workers = [p for p in s.pids() if p != s.proc.pid and _is_http_worker(p, s.proc.pid)]
+        assert len(workers) == 2
+        assert (default_work_root() / f"pid-{s.proc.pid}").is_dir()
+        assert not [p for p in workers if (default_work_root() / f"pid-{p}").exists()]
+    finally:
+        stop_server(s)
+
+
+def _is_http_worker(pid: int, master: int) -> bool:
+    with open(f"/proc/{pid}/stat") as f:
+        return int(f.read().rsplit(")", 1)[1].split()[1]) == master
