@@ -14,6 +14,7 @@ import logging
 import multiprocessing
 import os
 import queue
+import signal
 import threading
 import time
 from collections.abc import Callable
@@ -61,6 +62,11 @@ def _close_inherited(keep: int) -> None:
 def _serve(conn: Connection, context: object, parent: int) -> None:
     """A worker's loop: run (fn, args) tasks until told to stop or the server process is gone."""
     _close_inherited(conn.fileno())
+    # The server's signal handlers (gunicorn's) are not ours; Ctrl-C reaches the whole process group,
+    # and the server stops its workers itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for sig in (signal.SIGTERM, signal.SIGQUIT, signal.SIGHUP, signal.SIGUSR1, signal.SIGUSR2):
+        signal.signal(sig, signal.SIG_DFL)
     while True:
         if os.getppid() != parent:
             return
