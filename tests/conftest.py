@@ -52,8 +52,29 @@ def browser():
 
     with sync_api.sync_playwright() as pw:
         b = launch_chromium(pw)
-        yield b
+        yield _TestBrowser(b)
         b.close()
+
+
+class _TestBrowser:
+    """The browser, whose pages and contexts ignore a page's Content-Security-Policy unless asked
+    (`bypass_csp=False`): Playwright evaluates string predicates (`wait_for_function("...")`) with
+    eval, which the editor's strict policy forbids. tests/test_web_csp.py loads the editor with the
+    policy enforced."""
+
+    def __init__(self, browser) -> None:
+        self._browser = browser
+
+    def __getattr__(self, name: str):
+        return getattr(self._browser, name)
+
+    def new_page(self, **kwargs):
+        kwargs.setdefault("bypass_csp", True)
+        return self._browser.new_page(**kwargs)
+
+    def new_context(self, **kwargs):
+        kwargs.setdefault("bypass_csp", True)
+        return self._browser.new_context(**kwargs)
 
 
 @contextlib.contextmanager

@@ -24,7 +24,7 @@ def base_url(tmp_path_factory):
     from werkzeug.serving import make_server
 
     build_web()
-    app = create_app({"work_dir": str(tmp_path_factory.mktemp("video"))})
+    app = create_app({"work_dir": str(tmp_path_factory.mktemp("video")), "job_rate": 0})
     httpd = make_server("127.0.0.1", 0, app, threaded=True)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()

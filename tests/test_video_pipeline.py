@@ -24,7 +24,8 @@ SMALL = {"res-x": "320", "res-y": "568", "render-size-pct": "50", "fps": "10"}  
 @pytest.fixture(scope="module")
 def video_app(tmp_path_factory):
     app = create_app({"work_dir": str(tmp_path_factory.mktemp("video")),
-                      "render_page": str(ROOT_PAGES / "video_render.html"), "video_queue": 2})
+                      "render_page": str(ROOT_PAGES / "video_render.html"), "video_queue": 2,
+                      "job_rate": 0})  # this module starts more exports than one client may
     yield app
     close_app(app)
 
