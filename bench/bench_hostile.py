@@ -24,6 +24,19 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from hostile import MMS, hostile_requests, start_server, stop_server  # noqa: E402
 
+WARM = ["/api/check", "/api/realize?format=glb", "/api/realize?format=gltf", "/api/realize?format=bvh",
+        "/api/realize?format=json", "/api/realize?format=paths", "/api/mms/animation"]
+
+
+def warm_up(server) -> None:
+    """Every kind of work, several at once, so each compute worker has loaded what it loads on first
+    use: the memory baseline is a served server, not a cold one."""
+    for _ in range(2):
+        with ThreadPoolExecutor(8) as pool:
+            list(pool.map(lambda path: server.request("POST", path, MMS, {"Content-Type": "text/csv"}),
+                          WARM * 2))
+    time.sleep(1.5)
+
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -37,8 +50,7 @@ def main() -> int:
             valid = ("valid realize", f"POST /api/realize?format=glb HTTP/1.1\r\nHost: x\r\nContent-Type: "
                      f"text/csv\r\nContent-Length: {len(MMS)}\r\n\r\n".encode() + MMS)
             cases = hostile_requests(server.port, 1_000_000) + [valid] * 10
-            for _ in range(3):  # warm up every worker process
-                server.exchange(valid[1])
+            warm_up(server)
             start = server.pss()
             peak = [start]
             stop = threading.Event()
