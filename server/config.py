@@ -8,6 +8,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
+from converter.limits import MAX_FPS
+
 ROOT = Path(__file__).resolve().parent.parent
 SERVER_PID_ENV = "MMS_PLAYER_SERVER_PID"  # set by `mms-player serve` for its worker processes
 
@@ -21,7 +23,7 @@ class ServerConfig:
     max_request_bytes: int = 1_000_000
     max_rows: int = 2_000
     max_duration: float = 600.0  # seconds of signing per request
-    max_fps: float = 120.0
+    max_fps: float = MAX_FPS  # converter/limits.py: the one frame-rate limit (a server may set less)
     # Output per request: frames x joints of the motion, checked from the plan before realising (a 60 s
     # MMS at 60 fps on the built-in 53-joint skeleton is 190,800; the default allows about 3 minutes).
     max_output_values: int = 600_000

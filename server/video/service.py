@@ -10,8 +10,9 @@ from __future__ import annotations
 import threading
 from dataclasses import replace
 
+from converter.pipeline import PlanOptions
+
 from .. import tasks
-from ..engine import PlanSettings
 from ..errors import ApiError
 from ..state import ServerState
 from .jobs import InProcessRunner, JobRunner, clean_work_dir
@@ -56,14 +57,14 @@ def check_frames(config, fps: int, duration: float) -> None:
                            hint="lower fps, or a shorter MMS")
 
 
-def prepare_export(s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,
+def prepare_export(s: ServerState, data: bytes, plan: PlanOptions, request: RenderRequest,
                    mirror: bool = False) -> RenderRequest:
     """`request` with the animation the MMS `data` makes at the video's fps (ApiError for bad input)."""
     glb, duration, rows = s.compute.run(tasks.export_animation, data, plan, request.fps, mirror)
     return replace(request, animation=glb, duration=duration, rows=rows)
 
 
-def start_export(app, s: ServerState, data: bytes, plan: PlanSettings, request: RenderRequest,
+def start_export(app, s: ServerState, data: bytes, plan: PlanOptions, request: RenderRequest,
                  mirror: bool = False) -> str:
     """Plan, realise and queue an export -> the job id (QueueFullError when the queue is full)."""
     request = prepare_export(s, data, plan, request, mirror)
