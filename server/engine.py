@@ -15,7 +15,7 @@ from converter.gloss import GlossRef
 from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
-from converter.realize import LEAD_OUT
+from converter.realize import check_output_size
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
 
@@ -32,14 +32,6 @@ MIME = {
     "json": "application/json",
     "paths": "application/json",
 }
-
-
-def planned_frames(duration: float, fps: float) -> int:
-    """The frames a realisation of a plan this long will have (its rows, then the lead-out).
-
-    Computed here from the plan alone, before anything is allocated (the engine's own count may be a
-    frame more where a row ends past the plan's duration)."""
-    return int(duration * fps + 1e-6) + 1 + round(LEAD_OUT * fps)
 
 
 def _dicts(diagnostics) -> list[dict]:
@@ -85,15 +77,19 @@ class Engine:
 
     # -- realisation ------------------------------------------------------------------------------
     def check_output(self, plan: Plan, fps: float) -> None:
-        """LimitExceeded before realising when the motion would exceed max_output_values (frames x joints)."""
+        """LimitExceeded before realising when the motion would exceed max_output_values (frames x joints).
+
+        The frame count is the engine's own (converter.realize.output_frames); the error names the
+        server's setting, which is what an operator can change."""
         joints = self.dictionary.skeleton.joint_count
-        values = planned_frames(plan.duration, fps) * joints
         limit = self.config.max_output_values
-        if values > limit:
-            raise LimitExceeded("max_output_values", limit, values,
-                                f"the animation would have {values:,} frame x joint values, more than "
+        try:
+            check_output_size(plan, fps, joints, limit)
+        except LimitExceeded as exc:
+            raise LimitExceeded("max_output_values", limit, exc.actual,
+                                f"the animation would have {exc.actual:,} frame x joint values, more than "
                                 f"the {limit:,} this server makes per request",
-                                hint="lower fps, or a shorter MMS")
+                                hint="lower fps, or a shorter MMS") from None
 
     def realize_plan(self, plan: Plan, options: RealizeOptions) -> RealizeResult:
         self.check_output(plan, options.fps)

@@ -12,6 +12,8 @@ from collections.abc import Mapping
 
 from flask import Request
 
+from converter.mms.size import line_count
+
 from .errors import ApiError, problem
 
 MMS_FIELD = "file"
@@ -53,14 +55,9 @@ def mms_bytes(request: Request) -> bytes:
     return data
 
 
-def count_lines(data: bytes) -> int:
-    """Lines as the reader counts them: CRLF, a lone CR and a lone LF each end one."""
-    return data.count(b"\n") + data.count(b"\r") - data.count(b"\r\n") + 1
-
-
 def check_row_limit(data: bytes, max_rows: int) -> None:
     """Cheap pre-check before parsing: more lines than header + max_rows (+ blank slack) is refused."""
-    lines = count_lines(data)
+    lines = line_count(data)  # as the reader counts them (converter/mms/size.py)
     if lines > 2 * max_rows + 1:  # blank lines are tolerated by the reader; the exact count follows parsing
         raise too_many_rows(lines - 1, max_rows)
 
