@@ -103,8 +103,42 @@ def main() -> None:
     print(f"  first hand symbol:        handshape class {hs:.1%}, palm facing {pa:.1%}")
     m, hs, pa = agreement(first_right)
     print(f"  first right-hand symbol:  handshape class {hs:.1%}, palm facing {pa:.1%}")
+    worst_categories(ok)
     print(f"\nplausibility: {len(ok)} clips pass every check (the build keeps no other); "
           f"{sum(1 for r in results if r.check_problems)} synthesised entries were refused by a check")
+
+
+def worst_categories(ok, top: int = 8) -> None:
+    """Where the synthesis and the first hand symbol disagree most (by the notated handshape and by
+    the notated orientation), and the best any mapping from those notated categories alone could do:
+    one answer per category, the one the SignWriting transcriptions give most often (an upper bound
+    for a synthesis whose start handshape or palm depends on the notated category only)."""
+    rows = [(r, first_hand(r.entry.signwriting)) for r in ok if r.start is not None]
+    rows = [(r, sw) for r, sw in rows if sw is not None]
+
+    def table(title, key, ours, theirs):
+        seen: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+        miss: collections.Counter[str] = collections.Counter()
+        for r, sw in rows:
+            k = key(r)
+            seen[k][theirs(sw)] += 1
+            miss[k] += ours(r) != theirs(sw)
+        bound = sum(max(c.values()) for c in seen.values()) / len(rows)
+        print(f"\n{title}: most disagreements (the notation's category: misses of entries, "
+              f"SignWriting's answers); best one answer per category could reach {bound:.1%}")
+        for k, c in miss.most_common(top):
+            answers = ", ".join(f"{a} {n}" for a, n in seen[k].most_common(3))
+            print(f"  {k:44s} {c:3d} of {sum(seen[k].values()):3d}   ({answers})")
+
+    table("handshape", lambda r: r.description.dominant.handshape.describe(),
+          lambda r: handshape_class(r.start.shape), lambda sw: sw_group(sw.base))
+
+    def orientation(r):
+        o = r.description.dominant.orientation
+        f = o.extfinger + (f"/{o.extfinger_between}" if o.extfinger_between else "")
+        return f"fingers {f}, palm {o.palm}" + (f"/{o.palm_between}" if o.palm_between else "")
+
+    table("palm facing", orientation, lambda r: palm_seen(r.start.palm), lambda sw: sw.palm_seen)
 
 
 if __name__ == "__main__":

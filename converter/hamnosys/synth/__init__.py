@@ -4,9 +4,9 @@
     motion = synth.clip(description, gloss)    # rest -> preparation -> stroke -> retraction -> rest
 
 Key poses come from `plan.plan_sign`; the clip is compiled by the demo dictionary's compiler
-(converter/dictionary/demo/compile.py: minimum-jerk key interpolation, two-bone IK of the arms from
-the shoulders, hand aiming, finger angles), so the arm IK of both dictionaries is in one place:
-`compile._solve_arm`.
+(converter/dictionary/demo/compile.py: minimum-jerk key interpolation, wrist paths, hand aiming,
+finger angles), then both arms are solved again by the realiser's arm solver (`arms.solve_arms`,
+converter.realize.arm: the elbow's swivel a person gives it, the back plane, the forearm's twist).
 """
 
 from __future__ import annotations
@@ -17,8 +17,10 @@ from ...dictionary.demo.compile import Rig, compile_sign
 from ...dictionary.demo.spec import Sign
 from ...gloss import GlossRef
 from ...motion import Motion
+from ...realize.rig import Rig as ArmRig
 from ...skeleton import Skeleton
 from ..model import SignDescription
+from .arms import solve_arms
 from .body import BodyModel
 from .handshapes import UnsupportedHandshapeError
 from .plan import State, UnsupportedSignError, plan_sign
@@ -38,6 +40,7 @@ class Synthesiser:
 
             skeleton = load_avatar_skeleton()
         self.rig = Rig(skeleton)
+        self.arm_rig = ArmRig(skeleton)
         self.body = body or BodyModel.load()
 
     def keys(
@@ -52,8 +55,8 @@ class Synthesiser:
         return plan_sign(desc, self.rig, self.body, gloss, source, on_state)
 
     def compile(self, sign: Sign, fps: float = FPS) -> Motion:
-        """The clip of key poses: the one call into the arm IK (compile._solve_arm)."""
-        return compile_sign(sign, self.rig, fps, WRIST_LIMITS)
+        """The clip of key poses, its arms solved by converter.realize.arm (`arms.solve_arms`)."""
+        return solve_arms(compile_sign(sign, self.rig, fps, WRIST_LIMITS), self.arm_rig, WRIST_LIMITS)
 
     def clip(self, desc: SignDescription, gloss: GlossRef, fps: float = FPS) -> Motion:
         return self.compile(self.keys(desc, gloss), fps)
