@@ -126,3 +126,15 @@ def test_elbows_hang_down_and_out_and_stay_in_front_of_the_back(vocab, gloss):
         assert np.all(np.sum(across * -up, -1)[raised] > 0.0)  # below the line
         assert np.all(np.sum(across * out, -1)[raised] > -0.01)  # not in towards the body
         assert np.all(np.sum((e - point) * normal, -1) < 0.0)
+
+
+def test_a_hooked_index_without_thumb_modifier_curls_onto_the_thumb(vocab):
+    """finger2 + hooked, thumb unmarked (SCHLÜSSEL): the thumb lies along the hand under the curled
+    index, its pad at the index's side; with the thumb across it stays folded over the fingers."""
+    from converter.hamnosys.synth.hand_points import hand_points
+
+    key = hand_points(vocab.synth.rig, "right", synth_handshape(Handshape("finger2", bend="hooked")))
+    assert np.linalg.norm(key.named["Thumb.fingerpad"] - key.named["Index.fingerside"]) < 0.005
+    across = synth_handshape(Handshape("finger2", thumb="across", bend="hooked"))
+    pts = hand_points(vocab.synth.rig, "right", across)
+    assert np.linalg.norm(pts.named["Thumb.fingerpad"] - pts.named["Index.fingerside"]) > 0.02

@@ -37,6 +37,10 @@ SPREAD5 = (14.0, 3.0, 10.0, 18.0)
 SPREAD_V = (14.0, 10.0, 0.0, 0.0)
 TOGETHER_2 = (-3.0, 3.0, 0.0, 0.0)
 THUMB_FLAT_SIDE = hs.Thumb((0.70, 0.55, 0.45), (0.95, 0.30, 0.10), ip=5.0)  # flat hand: along the index
+# A hooked index without a thumb modifier: the thumb keeps its unmarked place along the hand, and the
+# index curls onto it, its pad against the side of the index's middle joint (the key grip; SignWriting
+# writes these signs, e.g. SCHLÜSSEL, with the symbol "fist, index curved, thumb under", S1EA).
+THUMB_UNDER_HOOK = hs.Thumb((0.95, 0.10, 0.30), (0.98, 0.17, 0.10), ip=20.0)
 
 # base -> (selected fingers (0 index .. 3 little), curl of the selected, curl of the others, thumb, spread)
 _BASES: dict[str, tuple[tuple[int, ...], Curl, Curl, hs.Thumb, tuple[float, float, float, float]]] = {
@@ -91,6 +95,8 @@ def synth_handshape(n: Notation) -> hs.Handshape:
             curls[k] = bend
     if n.thumb is not None:
         thumb = (_FIST_THUMBS if n.base == "fist" else _THUMBS)[n.thumb]
+    elif n.base == "finger2" and n.bend == "hooked":
+        thumb = THUMB_UNDER_HOOK
         if n.base in _ROUND_BASES and n.thumb == "open":
             thumb = hs.THUMB_CUP
             curls = [CEE_OPEN if c in (PINCH, CEE) else c for c in curls]
