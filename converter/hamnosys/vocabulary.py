@@ -167,22 +167,34 @@ class Vocabulary:
 
     def synthesise_description(self, res: EntryResult) -> EntryResult:
         """The clip and its checks for a read entry (nothing when it did not parse completely)."""
-        if not res.parsed:
-            return res
-        states: dict[str, State] = {}
-        gloss = GlossRef("signs", res.entry.glosses[0])
-        try:
-            sign = self.synth.keys(res.description, gloss, on_state=states.setdefault)
-            res.motion = self.synth.compile(sign)
+        return self.synthesise_descriptions([res])[0]
+
+    def synthesise_descriptions(self, results: list[EntryResult]) -> list[EntryResult]:
+        """`synthesise_description` of several read entries, their arms solved in one call."""
+        planned = []
+        for res in results:
+            if not res.parsed:
+                continue
+            states: dict[str, State] = {}
+            gloss = GlossRef("signs", res.entry.glosses[0])
+            try:
+                sign = self.synth.keys(res.description, gloss, on_state=states.setdefault)
+            except (UnsupportedSignError, UnsupportedHandshapeError) as exc:
+                res.unsupported = str(exc)
+                continue
             res.stroke = (round(sign.keys[0].t, 4), round(sign.keys[-2].t, 4))
-        except (UnsupportedSignError, UnsupportedHandshapeError) as exc:
-            res.unsupported = str(exc)
-            return res
-        res.start = states.get("start")
-        res.check_problems = clip_problems(res.motion, self.rest, DURATIONS) + body_problems(
-            res.motion, self.synth.body
-        )
-        return res
+            res.start = states.get("start")
+            planned.append((res, sign))
+        motions = self.synth.compile_many([sign for _, sign in planned])
+        for (res, _), motion in zip(planned, motions, strict=True):
+            res.motion = motion
+            res.check_problems = clip_problems(motion, self.rest, DURATIONS) + body_problems(
+                motion, self.synth.body
+            )
+        return results
+
+
+BATCH = 64  # entries whose arms are solved in one call: the solver's cost is mostly per call
 
 
 def synthesise_all(
@@ -191,11 +203,13 @@ def synthesise_all(
     progress: Callable[[int], None] | None = None,
 ) -> list[EntryResult]:
     v = vocabulary or Vocabulary()
-    out = []
-    for k, e in enumerate(entries):
-        out.append(v.synthesise(e))
+    entries = list(entries)
+    out: list[EntryResult] = []
+    for a in range(0, len(entries), BATCH):
+        out += v.synthesise_descriptions([v.read(e) for e in entries[a:a + BATCH]])
         if progress is not None:
-            progress(k)
+            for k in range(a, len(out)):
+                progress(k)
     return out
 
 

@@ -56,7 +56,12 @@ class Synthesiser:
 
     def compile(self, sign: Sign, fps: float = FPS) -> Motion:
         """The clip of key poses, its arms solved by converter.realize.arm (`arms.solve_arms`)."""
-        return solve_arms(compile_sign(sign, self.rig, fps, WRIST_LIMITS), self.arm_rig, WRIST_LIMITS)
+        return self.compile_many([sign], fps)[0]
+
+    def compile_many(self, signs: list[Sign], fps: float = FPS) -> list[Motion]:
+        """`compile` of several signs, their arms solved in one call (much faster than one by one)."""
+        demo = [compile_sign(s, self.rig, fps, WRIST_LIMITS) for s in signs]
+        return solve_arms(demo, self.arm_rig, WRIST_LIMITS)
 
     def clip(self, desc: SignDescription, gloss: GlossRef, fps: float = FPS) -> Motion:
         return self.compile(self.keys(desc, gloss), fps)

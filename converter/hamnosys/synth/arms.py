@@ -26,19 +26,27 @@ from ...realize.rig import SIDES
 from ...realize.rig import Rig as ArmRig
 
 
-def solve_arms(motion: Motion, rig: ArmRig, limits: tuple[float, float]) -> Motion:
-    """The clip with both arms re-solved by `reach` to the same wrist positions and hand orientations
-    (fingers, spine and head unchanged)."""
-    sk = motion.skeleton
-    pose = Pose(sk, motion.rotations, motion.root_translation)
+def solve_arms(motions: list[Motion], rig: ArmRig, limits: tuple[float, float]) -> list[Motion]:
+    """The clips with both arms re-solved by `reach` to the same wrist positions and hand orientations
+    (fingers, spine and head unchanged). The clips (all on `rig.skeleton`) are solved together, one
+    run of frames each (`reach`'s segments), as fast as one long clip: the solver's cost is mostly per
+    call, not per frame."""
+    if not motions:
+        return []
+    sk = motions[0].skeleton
+    lengths = [m.frames for m in motions]
+    runs = np.repeat(np.arange(len(motions)), lengths)
+    starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
+    pose = Pose(sk, np.concatenate([m.rotations for m in motions]),
+                np.concatenate([m.root_translation for m in motions]))
     for side in SIDES:
         arm = rig.arm(side)
         chain = [arm["UpperArm"], arm["LowerArm"], arm["Hand"]]
         target = pose.position(arm["Hand"]).copy()
         hand_world = pose.world_quat(arm["Hand"]).copy()
-        for j in chain:  # the reference arm: the rest pose's, in every frame
-            pose.set_local_q(j, np.broadcast_to(pose.rotations[0, j], (pose.frames, 4)).copy())
-        reach(pose, rig, side, target, hand_world=hand_world)
+        for j in chain:  # the reference arm: each clip's first frame (the rest pose), in all its frames
+            pose.set_local_q(j, pose.rotations[starts[runs], j].copy())
+        reach(pose, rig, side, target, hand_world=hand_world, segments=runs)
         lo, hand = arm["LowerArm"], arm["Hand"]
         axis = sk.offsets[hand] / np.linalg.norm(sk.offsets[hand])
         rest = Rotation.from_quat(sk.rest_rotations[[lo, hand]])
@@ -46,10 +54,8 @@ def solve_arms(motion: Motion, rig: ArmRig, limits: tuple[float, float]) -> Moti
         hand_local = rest[1].inv() * Rotation.from_quat(pose.rotations[:, hand])
         kept = _clamp_wrist(hand_local, lower_local, axis, limits)
         pose.set_local_q(hand, (rest[1] * kept).as_quat())
-    return Motion(
-        skeleton=sk,
-        fps=motion.fps,
-        rotations=pose.rotations,
-        root_translation=motion.root_translation,
-        face=motion.face,
-    )
+    return [
+        Motion(skeleton=sk, fps=m.fps, rotations=pose.rotations[a:a + m.frames].copy(),
+               root_translation=m.root_translation, face=m.face)
+        for m, a in zip(motions, starts, strict=True)
+    ]
