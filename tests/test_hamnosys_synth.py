@@ -138,3 +138,33 @@ def test_a_hooked_index_without_thumb_modifier_curls_onto_the_thumb(vocab):
     across = synth_handshape(Handshape("finger2", thumb="across", bend="hooked"))
     pts = hand_points(vocab.synth.rig, "right", across)
     assert np.linalg.norm(pts.named["Thumb.fingerpad"] - pts.named["Index.fingerside"]) > 0.02
+
+
+def test_arms_solved_together_equal_arms_solved_one_by_one(vocab):
+    signs = [vocab.synth.keys(parse_hamnosys(t, gloss=g), GlossRef("signs", g)) for g, t in SIGNS.items()]
+    together = vocab.synth.compile_many(signs)
+    for sign, clip in zip(signs, together, strict=True):
+        alone = vocab.synth.compile(sign)
+        assert clip.frames == alone.frames
+        np.testing.assert_allclose(clip.rotations, alone.rotations, atol=1e-9)
+
+
+@pytest.mark.parametrize("gloss", ["KREIS", "TABLETT"])
+def test_the_forearm_not_the_wrist_turns_to_hold_the_palm(vocab, gloss):
+    """Palm up or down with the fingers out or across: the pronation or supination is the forearm's
+    (converter.realize.arm), the wrist keeps the roll it has at rest."""
+    from converter.quat import twist_angle
+
+    _, _, clip = _solved(vocab, SIGNS[gloss], gloss)
+    sk = clip.skeleton
+    lo, hand = sk.role_index("rightLowerArm"), sk.role_index("rightHand")
+    axis = sk.offsets[hand] / np.linalg.norm(sk.offsets[hand])
+    rest = Rotation.from_quat(sk.rest_rotations[[lo, hand]])
+
+    def roll(k: int, j: int) -> np.ndarray:  # the joint's twist about the forearm from its rest, degrees
+        local = rest[k].inv() * Rotation.from_quat(clip.rotations[:, j])
+        return np.degrees(twist_angle(local.as_quat(), axis))
+
+    wrist, forearm = roll(1, hand), roll(0, lo)
+    assert np.abs(wrist - wrist[0]).max() < 2.0
+    assert np.abs(forearm - forearm[0]).max() > 40.0
