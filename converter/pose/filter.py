@@ -82,6 +82,32 @@ def rate_limit(x: np.ndarray, fps: float, max_rate: float) -> np.ndarray:
     return 0.5 * (run(x) + run(x[::-1])[::-1]) if len(x) > 1 else x.copy()
 
 
+def rate_limit_rotation(q: np.ndarray, fps: float, max_rate: float) -> np.ndarray:
+    """Unit quaternions q (T, 4) turned by at most max_rate rad/s between frames: each step of a
+    forwards and a backwards pass is cut to that angle (about the step's own axis), and the two
+    passes averaged (the normalised mean of two rotations each within the bound of its neighbour)."""
+    from ..quat import quat_exp, quat_inv, quat_log, quat_mul
+
+    q = np.asarray(q, float)
+    step = max_rate / fps
+
+    def run(seq: np.ndarray) -> np.ndarray:
+        out = np.empty_like(seq)
+        out[0] = seq[0]
+        for t in range(1, len(seq)):
+            v = quat_log(quat_mul(quat_inv(out[t - 1]), seq[t]))
+            angle = np.linalg.norm(v)
+            out[t] = quat_mul(out[t - 1], quat_exp(v * min(1.0, step / max(angle, 1e-12))))
+        return out
+
+    if len(q) < 2:
+        return q.copy()
+    a, b = run(q), run(q[::-1])[::-1]
+    b = np.where(np.sum(a * b, axis=-1, keepdims=True) < 0, -b, b)
+    mean = a + b
+    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
+
+
 def viterbi(unary: np.ndarray, pairwise: np.ndarray) -> np.ndarray:
     """The state per frame (T,) minimising sum of unary[t, state] (T, K) plus pairwise[t, prev, cur]
     between consecutive frames ((T-1, K, K), or (K, K) for every step): dynamic programming."""

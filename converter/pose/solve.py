@@ -27,7 +27,7 @@ from ..skeleton import Skeleton
 from . import landmarks as lm
 from .arm import image_to_world, solve_arm
 from .face import solve_face
-from .filter import fill_gaps, median3, one_euro, rate_limit
+from .filter import fill_gaps, median3, one_euro, rate_limit, rate_limit_rotation
 from .format import PoseFile
 from .hand import HandFit, HandModel, fit_hand
 
@@ -42,6 +42,10 @@ FILTER_MIN_CUTOFF, FILTER_BETA = 5.0, 1.0
 # Finger joint parameters change at most this fast (rad/s): fast voluntary finger flexion peaks at
 # about 1000-2000 deg/s (17-35 rad/s); blurred entry frames of a recording would otherwise flick.
 FINGER_RATE = 16.0
+# The hand's world rotation and the forearm's twist change at most this fast (rad/s, about 1400 deg/s):
+# above what the held letters and their movements need (their fidelity is unchanged by it), below the
+# spins a fit shows on the blurred frames where the hand enters the picture (up to 90 rad/s).
+HAND_RATE = 25.0
 
 
 class PoseSolveError(ValueError):
@@ -163,7 +167,7 @@ def _filter_hand(fit: HandFit, fps: float) -> tuple[np.ndarray, np.ndarray]:
     flip = np.concatenate([[1.0], np.sign(np.sum(q[1:] * q[:-1], axis=1))])
     q = q * np.cumprod(flip)[:, None]  # continuous sign
     q = one_euro(q, fps, FILTER_MIN_CUTOFF, FILTER_BETA)
-    return P, q / np.linalg.norm(q, axis=1, keepdims=True)
+    return P, rate_limit_rotation(q / np.linalg.norm(q, axis=1, keepdims=True), fps, HAND_RATE)
 
 
 def solve_poses(poses: Sequence[PoseFile], skeleton: Skeleton, base: np.ndarray | None = None,
@@ -279,8 +283,12 @@ def _assemble(p: _Prepared, sk: Skeleton, models: dict[str, HandModel],
         # got wrong bends no further), and half the twist given to the elbow joint, as a forearm does.
         axis = sk.offsets[hand_j] / np.linalg.norm(sk.offsets[hand_j])
         hand_local = quat_mul(quat_inv(arm.lower), hand_q)
-        twist = np.clip(twist_angle(hand_local, axis), -FOREARM_TWIST, FOREARM_TWIST)
-        swing = Rotation.from_quat(quat_mul(hand_local, _quat_about(axis, -twist_angle(hand_local, axis))))
+        raw = twist_angle(hand_local, axis)
+        # unwrapped along the clip (a twist near half a turn does not flip sides from frame to frame)
+        twist = np.unwrap(raw)
+        twist = twist - 2 * np.pi * np.round(np.median(twist) / (2 * np.pi))
+        twist = np.clip(rate_limit(twist, fps, HAND_RATE), -FOREARM_TWIST, FOREARM_TWIST)
+        swing = Rotation.from_quat(quat_mul(hand_local, _quat_about(axis, -raw)))
         sv = swing.as_rotvec()
         size = np.linalg.norm(sv, axis=1, keepdims=True)
         sv = sv * np.minimum(1.0, WRIST_BEND / np.maximum(size, 1e-9))
