@@ -546,7 +546,7 @@ def fit_hand(model: HandModel, target: np.ndarray, weights: np.ndarray | None = 
     for a, b in segments:
         clip_scale[a:b] = np.quantile(scale[a:b], 0.8)
     prob = _Problem(model, target, w, depth, clip_scale, scale_prior=True)
-    P, G, log_s, _ = _lm(prob, P, G, max(6, iterations // 2), np.log(scale / clip_scale))
+    P, G, log_s, _ = _lm(prob, P, G, max(REFIT_ITERATIONS, iterations // 2), np.log(scale / clip_scale))
     scale = clip_scale * np.exp(log_s)
     res, _ = _similarity_residual(project(model.points(P, G)), target, w, size, scale)
     cost = (res ** 2).sum(axis=(1, 2)) / np.maximum(w.sum(1), 1)
@@ -558,6 +558,9 @@ def fit_hand(model: HandModel, target: np.ndarray, weights: np.ndarray | None = 
 TIP_WEIGHT = 0.5
 POINT_WEIGHTS = np.where(np.isin(np.arange(21), [4, 8, 12, 16, 20]), TIP_WEIGHT, 1.0)
 HYPOTHESES = 2  # palm orientations carried into the full fit
+# Iterations of the last refit (one hypothesis per frame, so cheap): a hand whose bones cannot lay
+# every joint on its landmarks (the avatar's short proximal phalanges) converges slowly there.
+REFIT_ITERATIONS = 30
 FINGER_STARTS = 2  # finger configurations each is fitted from
 WRIST_FREE = np.radians(75.0)  # wrist bend (flexion/extension, deviation) that costs nothing
 TWIST_FREE = np.radians(90.0)  # forearm twist from rest (pronation/supination) that costs nothing
