@@ -9,7 +9,8 @@ Needs the spoken-to-signed 0.4.0 wheel (cached, or pip-downloaded once). Prints:
   (converter/pose/fidelity.py): hand-joint error / hand size after a 2D similarity (median and mean
   over the frames), finger-segment 2D direction error, wrist vs shoulders; the same measure for the
   demo's synthetic letter and for the worst wrong recorded letter, for scale;
-- plausibility: joint-range problems, finger angular speed, the closest handshape pairs.
+- plausibility: joint-range problems, the arms' measures of converter/realize/plausibility.py (elbow
+  behind the back plane, joint limits, swivel jumps), finger angular speed, the closest handshape pairs.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ from converter.pose.fidelity import (  # noqa: E402
 )
 from converter.pose.format import parse_pose  # noqa: E402
 from converter.pose.solve import solve_poses  # noqa: E402
+from converter.realize.plausibility import measure  # noqa: E402
 
 
 def main() -> int:
@@ -107,6 +109,15 @@ def main() -> int:
     problems = {k: v for k, v in problems.items() if v}
     speed = np.concatenate([finger_angular_speed(letters.clip(g)).ravel() for g in rec])
     print(f"\njoint-range problems: {problems or 'none'}")
+    arms = {str(g): measure(letters.clip(g)) for g in rec}
+    counts = {k: sum(getattr(r, k) for r in arms.values())
+              for k in ("elbow_behind", "joint_limits", "swivel_jumps")}
+    deepest = max(arms, key=lambda k: arms[k].elbow_depth)
+    arm_frames = sum(r.frames for r in arms.values())
+    print(f"arms (converter/realize/plausibility.py, {arm_frames} frames at 60 fps): "
+          f"elbow > 3 cm behind the back plane {counts['elbow_behind']} frames, beyond a joint range "
+          f"{counts['joint_limits']}, swivel jumps {counts['swivel_jumps']}; deepest elbow "
+          f"{100 * arms[deepest].elbow_depth:.1f} cm behind the plane ({deepest})")
     print(f"finger joint angular speed: max {speed.max():.1f} rad/s ({np.degrees(speed.max()):.0f} deg/s), "
           f"95th percentile {np.quantile(speed, 0.95):.1f} rad/s, median {np.median(speed):.1f} rad/s")
     shapes = {str(g): handshape(letters.clip(g)) for g in rec}

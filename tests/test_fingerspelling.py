@@ -93,6 +93,20 @@ def test_letters_are_plausible(letters) -> None:
     assert s.max() < FINGER_PEAK and np.quantile(s, 0.95) < FINGER_P95
 
 
+def test_letters_arms_are_human(letters) -> None:
+    """The solved arms, measured as the realised examples are (converter/realize/plausibility.py): no
+    elbow behind the back plane, no joint beyond its range, no swivel jump, in any recorded letter."""
+    from converter.realize.plausibility import measure
+
+    found = {}
+    for e in letters.entries():
+        report = measure(letters.clip(e.gloss))
+        counts = {k: getattr(report, k) for k in ("elbow_behind", "joint_limits", "swivel_jumps")}
+        if any(counts.values()):
+            found[str(e.gloss)] = counts
+    assert not found, found
+
+
 def test_handshapes_are_pairwise_distinct(letters) -> None:
     shapes = {e.gloss: handshape(letters.clip(e.gloss)) for e in letters.entries()}
     keys = list(shapes)

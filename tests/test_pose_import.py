@@ -190,3 +190,23 @@ def test_left_handed_recording_is_mirrored_onto_the_right_hand(skeleton) -> None
     assert np.array_equal(auto.rotations, mirrored.rotations)
     with pytest.raises(PoseSolveError, match="never tracked"):
         solve_pose(pose, skeleton)  # read as right-handed, its right hand is lost
+
+
+def test_rotation_rate_limit_bounds_steps_and_keeps_slow_turns() -> None:
+    """The hand's rotation filter: a turn slower than the bound passes unchanged; a jump (a fit that
+    spins on a blurred frame) is spread over frames, none turning faster than the bound."""
+    from scipy.spatial.transform import Rotation
+
+    from converter.pose.filter import rate_limit_rotation
+
+    fps, bound = 30.0, 10.0
+    t = np.arange(40) / fps
+    slow = Rotation.from_rotvec(np.outer(2.0 * t, [0.0, 0.0, 1.0])).as_quat()  # 2 rad/s
+    same = np.abs(np.sum(rate_limit_rotation(slow, fps, bound) * slow, axis=-1))
+    np.testing.assert_allclose(same, 1.0, atol=1e-9)
+    jump = slow.copy()
+    jump[10:] = Rotation.from_rotvec([0.0, 2.5, 0.0]).as_quat()  # 2.5 rad in one frame
+    out = rate_limit_rotation(jump, fps, bound)
+    step = 2 * np.arccos(np.clip(np.abs(np.sum(out[1:] * out[:-1], axis=-1)), 0.0, 1.0))
+    assert step.max() <= 1.01 * bound / fps
+    np.testing.assert_allclose(np.abs(np.sum(out[[0, -1]] * jump[[0, -1]], axis=-1)), 1.0, atol=1e-9)
