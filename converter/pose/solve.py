@@ -46,9 +46,6 @@ FINGER_RATE = 16.0
 # above what the held letters and their movements need (their fidelity is unchanged by it), below the
 # spins a fit shows on the blurred frames where the hand enters the picture (up to 90 rad/s).
 HAND_RATE = 25.0
-# The wrist's speed in the picture plane, per image axis (m/s): the first frame of several recordings
-# jumps 15-20 cm from the next (5-6 m/s, the hand blurred as it enters); signing hands stay below it.
-WRIST_SPEED = 3.0
 
 
 class PoseSolveError(ValueError):
@@ -238,7 +235,6 @@ def _solve_arm(p: _Prepared, sk: Skeleton, side: str):
         _, rest = sk.rest_world()
         elbow_xy = np.broadcast_to(rest[sk.role_index(side + "LowerArm")][:2], (T, 2)).copy()
     wrist_xy = one_euro(image_to_world(p.hands[side][:, 0], shoulder_px, m_per_px, mid_world), fps, 3.0, 2.0)
-    wrist_xy = rate_limit(wrist_xy, fps, WRIST_SPEED)
     depth = None
     if p.world_depth is not None:  # metres of the signer, scaled to the avatar's shoulders
         sh = p.world_depth[:, lm.SHOULDER[side]]
