@@ -1,6 +1,6 @@
 """The recorded DGS finger alphabet: import speed, fidelity to its landmarks, plausibility.
 
-    .venv/bin/python bench/bench_pose.py [--repeat 3]
+    .venv/bin/python bench/bench_pose.py [--repeat 3]   (--repeat 0: no speed runs, the measures only)
 
 Needs the spoken-to-signed 0.4.0 wheel (cached, or pip-downloaded once). Prints:
 - import speed: reading the 30 `.pose` files from the wheel and solving them (one batch), and the
@@ -48,7 +48,7 @@ from converter.realize.plausibility import measure  # noqa: E402
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="speed runs (0: only the clips' measures)")
     args = ap.parse_args()
     wheel = wheel_path()
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
@@ -68,10 +68,11 @@ def main() -> int:
             t = time.perf_counter()
             build_fingerspelling("gsg", Path(tmp) / "fs", wheel=wheel)
             build.append(time.perf_counter() - t)
-    frames = sum(p.frames for p in poses)
-    print(f"import speed, 30 letters ({frames} frames at 30 fps): read + solve best {min(solve):.2f} s "
-          f"(median {statistics.median(solve):.2f} s); build-fingerspelling best {min(build):.2f} s "
-          f"(median {statistics.median(build):.2f} s)")
+    if args.repeat > 0:
+        frames = sum(p.frames for p in poses)
+        print(f"import speed, 30 letters ({frames} frames at 30 fps): read + solve best {min(solve):.2f} s "
+              f"(median {statistics.median(solve):.2f} s); build-fingerspelling best {min(build):.2f} s "
+              f"(median {statistics.median(build):.2f} s)")
     # -- fidelity ---------------------------------------------------------------------------------
     letters, demo = load_dictionary(FINGERSPELLING_GSG), load_dictionary(DEMO_DICTIONARY)
     with zipfile.ZipFile(wheel) as z:
