@@ -29,8 +29,8 @@ FRONT = 0.12  # metres in front of the shoulder joint where the grid prefers the
 _DEPTHS = np.linspace(-0.10, 0.45, 45)  # wrist depth candidates relative to the shoulder, metres
 _SWIVELS = np.radians(np.arange(-180.0, 180.0, 10.0))  # from the natural swivel
 DEPTH_SPEED = 0.4  # m/s of wrist depth change that costs as much as a poor elbow fit
-# rad/s of swivel change that costs as much: an arm that holds a letter keeps its elbow; a jump of
-# the swivel from one frame to the next (the elbow's mirror place in 2D) costs far more than a fit
+# rad/s of swivel change that costs as much: at 30 fps a 10 deg step costs 0.07, a 40 deg jump (to
+# the elbow's mirror place in 2D) 1.1, more than a poor elbow fit does (its weight is the confidence)
 SWIVEL_SPEED = 20.0
 ELBOW_CLEARANCE = 0.02  # m: the grid's price for an elbow starts this far in front of the back plane
 
