@@ -1,6 +1,6 @@
 """The recorded DGS finger alphabet: import speed, fidelity to its landmarks, plausibility.
 
-    .venv/bin/python bench/bench_pose.py [--repeat 3]
+    .venv/bin/python bench/bench_pose.py [--repeat 3]   (--repeat 0: no speed runs, the measures only)
 
 Needs the spoken-to-signed 0.4.0 wheel (cached, or pip-downloaded once). Prints:
 - import speed: reading the 30 `.pose` files from the wheel and solving them (one batch), and the
@@ -9,7 +9,8 @@ Needs the spoken-to-signed 0.4.0 wheel (cached, or pip-downloaded once). Prints:
   (converter/pose/fidelity.py): hand-joint error / hand size after a 2D similarity (median and mean
   over the frames), finger-segment 2D direction error, wrist vs shoulders; the same measure for the
   demo's synthetic letter and for the worst wrong recorded letter, for scale;
-- plausibility: joint-range problems, finger angular speed, the closest handshape pairs.
+- plausibility: joint-range problems, the arms' measures of converter/realize/plausibility.py (elbow
+  behind the back plane, joint limits, swivel jumps), finger angular speed, the closest handshape pairs.
 """
 
 from __future__ import annotations
@@ -42,11 +43,12 @@ from converter.pose.fidelity import (  # noqa: E402
 )
 from converter.pose.format import parse_pose  # noqa: E402
 from converter.pose.solve import solve_poses  # noqa: E402
+from converter.realize.plausibility import measure  # noqa: E402
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="speed runs (0: only the clips' measures)")
     args = ap.parse_args()
     wheel = wheel_path()
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
@@ -66,10 +68,11 @@ def main() -> int:
             t = time.perf_counter()
             build_fingerspelling("gsg", Path(tmp) / "fs", wheel=wheel)
             build.append(time.perf_counter() - t)
-    frames = sum(p.frames for p in poses)
-    print(f"import speed, 30 letters ({frames} frames at 30 fps): read + solve best {min(solve):.2f} s "
-          f"(median {statistics.median(solve):.2f} s); build-fingerspelling best {min(build):.2f} s "
-          f"(median {statistics.median(build):.2f} s)")
+    if args.repeat > 0:
+        frames = sum(p.frames for p in poses)
+        print(f"import speed, 30 letters ({frames} frames at 30 fps): read + solve best {min(solve):.2f} s "
+              f"(median {statistics.median(solve):.2f} s); build-fingerspelling best {min(build):.2f} s "
+              f"(median {statistics.median(build):.2f} s)")
     # -- fidelity ---------------------------------------------------------------------------------
     letters, demo = load_dictionary(FINGERSPELLING_GSG), load_dictionary(DEMO_DICTIONARY)
     with zipfile.ZipFile(wheel) as z:
@@ -107,6 +110,15 @@ def main() -> int:
     problems = {k: v for k, v in problems.items() if v}
     speed = np.concatenate([finger_angular_speed(letters.clip(g)).ravel() for g in rec])
     print(f"\njoint-range problems: {problems or 'none'}")
+    arms = {str(g): measure(letters.clip(g)) for g in rec}
+    counts = {k: sum(getattr(r, k) for r in arms.values())
+              for k in ("elbow_behind", "joint_limits", "swivel_jumps")}
+    deepest = max(arms, key=lambda k: arms[k].elbow_depth)
+    arm_frames = sum(r.frames for r in arms.values())
+    print(f"arms (converter/realize/plausibility.py, {arm_frames} frames at 60 fps): "
+          f"elbow > 3 cm behind the back plane {counts['elbow_behind']} frames, beyond a joint range "
+          f"{counts['joint_limits']}, swivel jumps {counts['swivel_jumps']}; deepest elbow "
+          f"{100 * arms[deepest].elbow_depth:.1f} cm behind the plane ({deepest})")
     print(f"finger joint angular speed: max {speed.max():.1f} rad/s ({np.degrees(speed.max()):.0f} deg/s), "
           f"95th percentile {np.quantile(speed, 0.95):.1f} rad/s, median {np.median(speed):.1f} rad/s")
     shapes = {str(g): handshape(letters.clip(g)) for g in rec}

@@ -15,6 +15,7 @@ from converter.gloss import GlossRef
 from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
+from converter.realize import check_output_size
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
 
@@ -75,7 +76,23 @@ class Engine:
                                hint="split it, or shorten durations and transitions")
 
     # -- realisation ------------------------------------------------------------------------------
+    def check_output(self, plan: Plan, fps: float) -> None:
+        """LimitExceeded before realising when the motion would exceed max_output_values (frames x joints).
+
+        The frame count is the engine's own (converter.realize.output_frames); the error names the
+        server's setting, which is what an operator can change."""
+        joints = self.dictionary.skeleton.joint_count
+        limit = self.config.max_output_values
+        try:
+            check_output_size(plan, fps, joints, limit)
+        except LimitExceeded as exc:
+            raise LimitExceeded("max_output_values", limit, exc.actual,
+                                f"the animation would have {exc.actual:,} frame x joint values, more than "
+                                f"the {limit:,} this server makes per request",
+                                hint="lower fps, or a shorter MMS") from None
+
     def realize_plan(self, plan: Plan, options: RealizeOptions) -> RealizeResult:
+        self.check_output(plan, options.fps)
         try:
             return pipeline.realise(plan, self.dictionary, options,
                                     max_frames=self.config.max_duration * self.config.max_fps)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import http.server
+import sys
 import threading
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,6 +22,7 @@ def load_bench(name: str):
 
     spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up while the script runs
     spec.loader.exec_module(module)
     return module
 
@@ -52,8 +54,29 @@ def browser():
 
     with sync_api.sync_playwright() as pw:
         b = launch_chromium(pw)
-        yield b
+        yield _TestBrowser(b)
         b.close()
+
+
+class _TestBrowser:
+    """The browser, whose pages and contexts ignore a page's Content-Security-Policy unless asked
+    (`bypass_csp=False`): Playwright evaluates string predicates (`wait_for_function("...")`) with
+    eval, which the editor's strict policy forbids. tests/test_web_csp.py loads the editor with the
+    policy enforced."""
+
+    def __init__(self, browser) -> None:
+        self._browser = browser
+
+    def __getattr__(self, name: str):
+        return getattr(self._browser, name)
+
+    def new_page(self, **kwargs):
+        kwargs.setdefault("bypass_csp", True)
+        return self._browser.new_page(**kwargs)
+
+    def new_context(self, **kwargs):
+        kwargs.setdefault("bypass_csp", True)
+        return self._browser.new_context(**kwargs)
 
 
 @contextlib.contextmanager
