@@ -8,8 +8,10 @@ behind the back plane while its wrist is in front, the deepest hand-hand and han
 capsules (cm), frames with a joint beyond its range, frames with a swivel jump > 20 deg. The same
 measures of the recorded clips the case plays (each clip alone, as recorded) say what the recordings
 themselves do. A case passes when every count is 0 where the recorded clips' count is 0, and every
-depth is within TOLERANCE or the recorded clips' own depth. Cases whose glosses a dictionary lacks
-are skipped.
+depth is within TOLERANCE, or within the recorded clips' own depth plus the contact guard's tolerance
+(converter/realize/contact.py: where a recording overlaps, our edits may add no more than that).
+Cases whose glosses a dictionary lacks are skipped. Last, the wrist speed at the recorded and the
+authored letter clips' ends (`end_speeds`).
 """
 
 from __future__ import annotations
@@ -27,7 +29,9 @@ from bench.shared import shared_dir  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
 from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
+from converter.realize.contact import TOLERANCE as GUARD_TOLERANCE  # noqa: E402
 from converter.realize.plausibility import measure  # noqa: E402
+from converter.realize.rest import REST_GLOSS  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
 
 TOLERANCE = 0.002  # m: overlaps below this count as contact, not penetration
@@ -47,10 +51,16 @@ def dictionaries(shared: Path) -> dict:
 
 def clips_report(plan, dictionary) -> dict:
     """The recorded clips a plan plays (maingloss and arm overrides), each measured as recorded:
-    counts summed, depths the deepest."""
+    counts summed, depths the deepest; and the rest gesture's first frame, where the dictionary has
+    one (the lead-in and lead-out start from and return to it as recorded, converter/realize/rest.py)."""
     glosses = {r.gloss for r in plan.rows if r.gloss is not None}
     glosses |= {a.gloss for r in plan.rows for a in r.arms if a.gloss is not None}
     reports = [measure(dictionary.clip(g)) for g in sorted(glosses, key=str)]
+    if REST_GLOSS in dictionary:
+        rest = dictionary.clip(REST_GLOSS)
+        first = rest.with_(rotations=rest.rotations[:1], root_translation=rest.root_translation[:1],
+                           face=rest.face[:1])
+        reports.append(measure(first))
     out = {k: sum(getattr(r, k) for r in reports) for k in COUNTS}
     out.update({k: max((getattr(r, k) for r in reports), default=-1.0) for k in DEPTHS})
     return out
@@ -70,9 +80,9 @@ def measure_case(path: Path, dictionary, options: PlanOptions | None = None) -> 
 
 def passes(ours, recorded) -> list[str]:
     """The measures where `ours` fails: above zero (counts) or TOLERANCE (depths) and above the
-    recorded clip's own figure."""
+    recorded clip's own figure (depths: plus the guard's tolerance)."""
     bad = [k for k in COUNTS if getattr(ours, k) > 0 and recorded[k] == 0]
-    bad += [k for k in DEPTHS if getattr(ours, k) > max(TOLERANCE, recorded[k] + 1e-6)]
+    bad += [k for k in DEPTHS if getattr(ours, k) > max(TOLERANCE, recorded[k] + GUARD_TOLERANCE)]
     return bad
 
 
@@ -87,6 +97,30 @@ def measure_all(shared: Path) -> list[dict]:
                          "ours": got["ours"], "recorded": got["recorded"],
                          "fails": passes(got["ours"], got["recorded"])})
     return rows
+
+
+def end_speeds(dictionary, cls: str) -> tuple[int, float, float]:
+    """The dominant wrist's speed (m/s) over the first and over the last frame step of every clip
+    of a gloss class: (clips, median, max) of the faster end. A transition carries a clip's end
+    velocity on into the gap (converter/realize/transitions.py), so fast ends swing the made-up
+    frames far."""
+    import numpy as np
+
+    from converter.realize.pose import Pose
+    from converter.realize.rig import Rig
+
+    fastest = []
+    for g in dictionary.glosses():
+        if g.cls != cls:
+            continue
+        clip = dictionary.clip(g)
+        if clip.frames < 2:
+            continue
+        hand = Rig(clip.skeleton).arm("dom")["Hand"]
+        w = Pose(clip.skeleton, clip.rotations, clip.root_translation, copy=False).position(hand)
+        step = np.linalg.norm(np.diff(w[[0, 1, -2, -1]], axis=0)[[0, 2]], axis=1) * clip.fps
+        fastest.append(float(step.max()))
+    return len(fastest), float(np.median(fastest)) if fastest else 0.0, max(fastest, default=0.0)
 
 
 def _cm(depth: float) -> str:
@@ -114,6 +148,14 @@ def main() -> None:
               f"{o['swivel_jumps']:4d} ({c['swivel_jumps']:3d})  "
               f"{','.join(r['fails'])}")
     print("(in brackets: the recorded clips the case plays, each measured alone)")
+    from converter.dictionary.load import DEMO_DICTIONARY
+
+    letters = ROOT / "assets" / "dictionary" / "fingerspelling-gsg"
+    for name, folder, cls in (("fingerspelling-gsg (recorded)", letters, "fa"),
+                              ("demo (authored)", DEMO_DICTIONARY, "fa")):
+        n, med, top = end_speeds(load_dictionary(folder), cls)
+        print(f"wrist speed at the clip ends, {cls}: letters of {name}: {n} clips, median {med:.2f} m/s, "
+              f"max {top:.2f} m/s")
     print(f"{sum(1 for r in rows if r['fails'])} of {len(rows)} cases fail; measured in {took:.1f} s; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 

@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 from bench.shared import shared_dir  # noqa: E402
 from converter.dictionary import load_dictionary  # noqa: E402
+from converter.dictionary.load import DEMO_DICTIONARY  # noqa: E402
 from converter.pipeline import check  # noqa: E402
 from converter.realize import realize  # noqa: E402
 from converter.timeline.planner import PlanOptions  # noqa: E402
@@ -80,7 +81,7 @@ def main() -> None:
     shared = shared_dir(sys.argv[1] if len(sys.argv) > 1 else None)
     ref = shared / "reference" / "upstream"
     examples = shared / "mms-examples"
-    demo = load_dictionary()
+    demo = load_dictionary(DEMO_DICTIONARY)  # the authored demo (the stack has glosses with spaces)
     refd = load_dictionary(ref / "dictionary")
     work = Path(tempfile.mkdtemp())
     signs = [str(g) for g in demo.glosses() if g.cls == "signs"][:12]

@@ -138,7 +138,9 @@ def keep_wrists(rot: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
       back by a full turn, eased in by the minimum-jerk weight over the run, so both ends keep their
       pose and velocity);
     - bend: carried on past its end, a bend can grow beyond WRIST_BEND; it is capped softly at
-      the larger of WRIST_BEND and the bends at the run's two ends (identity up to SOFT below)."""
+      the larger of WRIST_BEND and the bends at the run's two ends (identity up to SOFT below);
+    - a roll that a fast clip end carries on past WRIST_TWIST either way round is capped softly
+      the same way (at the larger of WRIST_TWIST and the rolls at the run's ends)."""
     from .guard import WRIST_BEND, WRIST_TWIST, swing_twist_q
 
     frames = np.asarray(frames, dtype=np.int64)
@@ -175,6 +177,12 @@ def keep_wrists(rot: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
                 other = roll - 2 * np.pi * np.sign(roll[-1] - roll[0]) * _ease(len(span))
                 if np.abs(other).max() < np.abs(roll).max():
                     roll = other
+                # a roll carried on past the range either way is capped softly, as the bend is
+                roll_cap = max(WRIST_TWIST, abs(roll[0]), abs(roll[-1]))
+                size = np.abs(roll)
+                roll_knee = roll_cap - SOFT
+                capped = roll_knee + SOFT * -np.expm1(-(size - roll_knee) / SOFT)
+                roll = np.sign(roll) * np.where(size > roll_knee, capped, size)
             knee = cap - SOFT
             bend2 = np.where(bend > knee, knee + SOFT * -np.expm1(-(bend - knee) / SOFT), bend)
             bend_vec = bend_vec * (bend2 / np.maximum(bend, 1e-12))[:, None]
@@ -202,7 +210,8 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
     about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
     behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
     slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
-    recordings' own depth). Returns the frames changed."""
+    recordings' own depth). A frame whose turned elbow would end up deeper than before (the wrist
+    itself near the plane, where no swivel helps) keeps its own. Returns the frames changed."""
     from .arm import reach
 
     frames = np.asarray(frames, dtype=np.int64)
@@ -235,6 +244,11 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
         reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
               elbow_allowance=allowed[bad])
-        rot[frames[bad]] = sub.rotations
-        changed[bad] = True
+        # where the wrist itself is near the plane no swivel keeps the elbow in front; a turn that
+        # leaves it deeper than the transition had it is no correction
+        new_plane = body.back_plane(sub)
+        deeper = np.sum((sub.position(arm["LowerArm"]) - new_plane[0]) * new_plane[1], -1) > depth[bad] + 1e-9
+        take = ~deeper
+        rot[frames[bad[take]]] = sub.rotations[take]
+        changed[bad[take]] = True
     return int(changed.sum())
