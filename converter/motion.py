@@ -22,6 +22,7 @@ class Annotation:
     part_of: int | None = None  # compound parts: the row they belong to
     inflections: tuple[str, ...] = ()
     nonmanuals: tuple[tuple[str, object], ...] = ()  # the row's non-manual cells (converter/mms/nonmanual.py)
+    arms: tuple[tuple[str, str, bool], ...] = ()  # domarm / ndomarm: (side, gloss as written, hold)
 
 
 @dataclass(frozen=True, eq=False)

@@ -87,6 +87,31 @@ def realize():
     return _with_avatar(_attachment(body, fmt, "animation", warnings), avatar)
 
 
+@bp.post("/edit")
+def edit():
+    """The editor's one request per edit: plan once, realise, and answer the animation GLB whose root
+    `extras` carry the warnings (and, with `paths=1`, the hand paths); an MMS with errors gets 400
+    {errors, warnings} like /api/check, so the editor marks the cells from the same answer."""
+    opts = options_of(request)
+    psettings, rsettings = plan_settings(opts), realize_settings(opts)
+    with_paths = opts.flag("paths")
+    opts.raise_if_bad()
+    data = read_mms()
+    avatar = avatar_of(request)
+    s = state()
+
+    def work():
+        planned, result = s.engine.plan_and_realize(data, psettings, rsettings)
+        warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+        extras: dict = {"warnings": warnings}
+        if with_paths:
+            extras["hand_paths"] = jsonable(result.hand_paths)
+        return s.engine.edit_glb(result, extras, avatar=avatar), warnings
+
+    body, warnings = s.compute.run(work)
+    return _with_avatar(_attachment(body, "glb", "animation", warnings), avatar)
+
+
 def _with_avatar(resp: Response, avatar: AvatarRig | None) -> Response:
     if avatar is not None:
         resp.headers["X-MMS-Avatar"] = avatar.header()

@@ -12,6 +12,7 @@ from pathlib import Path
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
+from converter.gltf import glb
 from converter.hamnosys.fields import notation_fields
 from converter.mms import check
 from converter.realize import RealizeOptions, RealizeResult, realize
@@ -19,6 +20,7 @@ from converter.rigs import rig_for
 from converter.timeline.plan import Plan, PlannedRow
 from converter.timeline.planner import PlanOptions, PlanResult
 from converter.writers import write_motion, write_upstream_json
+from converter.writers.glb import build_document
 
 from .avatar_rig import AvatarRig
 from .config import ServerConfig
@@ -124,6 +126,13 @@ class Engine:
             opts = {"avatar_skeleton": self.avatar_skeleton,
                     "bvh_format": self.dictionary.meta.get("bvh_format")}
         return write_motion(result.motion, fmt, **opts)
+
+    def edit_glb(self, result: RealizeResult, extras: dict, avatar: AvatarRig | None = None) -> bytes:
+        """The animation GLB (as write(..., "glb")) with `extras` as the document's own extras: what
+        the editor needs besides the motion (diagnostics, hand paths) in the same file."""
+        doc = build_document(result.motion, avatar.skeleton if avatar is not None else self.avatar_skeleton)
+        doc.json["extras"] = extras
+        return glb(doc)
 
     def upstream_json(self, result: RealizeResult) -> dict:
         return write_upstream_json(result.motion, self.rig)

@@ -112,8 +112,8 @@ def inflection_groups(col: dict[str, np.ndarray], n: int, ctx: RowContext,
         missing = [c for c in names if c not in col]
         if missing:
             filled_any = any((col[c] != "").any() for c in present)
-            msg = f"group {group} needs all of its columns; the header lacks {', '.join(missing)}"
-            hint = f"add the columns {', '.join(missing)} (or remove {', '.join(present)})"
+            msg = f"group {group} lacks {', '.join(missing)}"  # the missing columns named once
+            hint = f"add {'it' if len(missing) == 1 else 'them'}, or remove the group's other columns"
             if filled_any:
                 ctx.out.add(error("incomplete-group", msg, line=ctx.header_line, column=missing[0],
                                   hint=hint))

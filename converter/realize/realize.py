@@ -244,6 +244,7 @@ def _annotation(row: PlannedRow) -> Annotation:
         row=row.row, gloss=row.text, start=row.start, end=row.end, hold=row.hold,
         part_of=row.row if row.part is not None else None,
         inflections=tuple(g for g in row.inflections), nonmanuals=tuple(row.nonmanuals.items()),
+        arms=tuple((a.side, a.text, a.hold) for a in row.arms),
     )
 
 

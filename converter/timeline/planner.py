@@ -67,7 +67,8 @@ class _Planner:
         res = self._cache[key]
         # every occurrence reports, cached or not
         if res is None:
-            self._unknown(r, text, column)
+            if text.strip():  # an empty gloss is the reader's error (empty-gloss), reported once
+                self._unknown(r, text, column)
         elif res.spelled:
             self._spelled(r, text, column, res)
         return res

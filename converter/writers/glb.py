@@ -26,11 +26,15 @@ BODY_NODE = "Body"
 
 
 def annotation_dicts(motion: Motion) -> list[dict]:
-    return [
-        {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6), "hold": a.hold,
-         "part_of": a.part_of, "inflections": list(a.inflections)}
-        for a in motion.annotations
-    ]
+    """One dict per row; `arms` (what domarm / ndomarm play: the editor's arm lanes) only when set."""
+    out = []
+    for a in motion.annotations:
+        d = {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6),
+             "hold": a.hold, "part_of": a.part_of, "inflections": list(a.inflections)}
+        if a.arms:
+            d["arms"] = [{"side": side, "gloss": text, "hold": hold} for side, text, hold in a.arms]
+        out.append(d)
+    return out
 
 
 def animation_extras(motion: Motion) -> dict:
