@@ -19,11 +19,18 @@ export function normaliseDictionary(data) {
     description: item.description || '' }));
 }
 
-/** Entries whose gloss or German words contain the query (case-insensitive). */
+/** Entries whose gloss, German words or description contain the query (case-insensitive); the
+ * gloss matches come first, then the words, then the descriptions. */
 export function searchDictionary(entries, query) {
   const q = query.trim().toLowerCase();
   if (!q) return entries;
-  return entries.filter((e) => e.gloss.toLowerCase().includes(q) || e.words.some((w) => w.includes(q)));
+  const rank = (e) => {
+    if (e.gloss.toLowerCase().includes(q)) return 0;
+    if (e.words.some((w) => w.toLowerCase().includes(q))) return 1;
+    return e.description.toLowerCase().includes(q) ? 2 : -1;
+  };
+  const ranked = entries.map((e) => [rank(e), e]).filter(([r]) => r >= 0);
+  return ranked.sort((a, b) => a[0] - b[0]).map(([, e]) => e); // stable: alphabetical within a rank
 }
 
 export class DictionaryPanel extends EventTarget {
@@ -31,8 +38,8 @@ export class DictionaryPanel extends EventTarget {
     super();
     this.api = api;
     this.entries = [];
-    this.search = el('input', { type: 'search', class: 'dict-search', placeholder: 'Search glosses or German words…',
-      'aria-label': 'search glosses', oninput: () => this.render() });
+    this.search = el('input', { type: 'search', class: 'dict-search', placeholder: 'Search glosses, words, descriptions…',
+      'aria-label': 'search the dictionary', oninput: () => this.render() });
     this.count = el('div', { class: 'dict-count' });
     this.detail = el('div', { class: 'dict-detail', hidden: true });
     this.list = el('ul', { class: 'dict-list' });

@@ -28,7 +28,19 @@ export function formatTime(t) {
   return `${m}:${(s - m * 60).toFixed(2).padStart(5, '0')}`;
 }
 
+/** A diagnostic as one line: where (the table's row and the CSV gutter's line, both), what, how to fix. */
 export function diagText(d) {
-  const where = [d.row ? `row ${d.row}` : null, d.column ? d.column : null].filter(Boolean).join(', ');
+  const place = d.row ? `row ${d.row}${d.line ? ` (line ${d.line})` : ''}` : d.line ? `line ${d.line}` : null;
+  const where = [place, d.column || null].filter(Boolean).join(', ');
   return `${where ? `${where}: ` : ''}${d.message || 'problem'}${d.hint ? ` (${d.hint})` : ''}`;
+}
+
+/** File-level first, then by row; errors before warnings within a row; otherwise as the server said. */
+export function sortDiagnostics(diags) {
+  const rank = (d) => [d.row ?? 0, d.severity === 'warning' ? 1 : 0];
+  return diags.map((d, i) => ({ d, i })).sort((a, b) => {
+    const [ra, sa] = rank(a.d);
+    const [rb, sb] = rank(b.d);
+    return ra - rb || sa - sb || a.i - b.i;
+  }).map((x) => x.d);
 }

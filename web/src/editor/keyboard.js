@@ -9,7 +9,8 @@ function typing(target) {
   return tag === 'INPUT' && !['checkbox', 'radio', 'button', 'range'].includes(target.type);
 }
 
-export function installKeyboard(player, onRateChange = () => {}) {
+/** beforePlay(): true when it already took over the key (e.g. leaving a preview, then playing). */
+export function installKeyboard(player, onRateChange = () => {}, { beforePlay = () => false } = {}) {
   const shuttle = (dir) => {
     if (!player.paused && player.direction === dir) {
       const i = RATES.indexOf(player.playbackRate);
@@ -25,7 +26,10 @@ export function installKeyboard(player, onRateChange = () => {}) {
     if (e.ctrlKey || e.metaKey || e.altKey || typing(e.target)) return;
     const key = e.key;
     let handled = true;
-    if (key === ' ' || key === 'Spacebar') { player.direction = 1; player.toggle(); }
+    if (key === ' ' || key === 'Spacebar') {
+      player.direction = 1;
+      if (beforePlay()) player.play(); else player.toggle();
+    }
     else if (key === 'ArrowRight') { if (e.shiftKey) { player.pause(); player.seek(player.currentTime + 1); } else player.step(1); }
     else if (key === 'ArrowLeft') { if (e.shiftKey) { player.pause(); player.seek(player.currentTime - 1); } else player.step(-1); }
     else if (key === 'Home') { player.pause(); player.seek(0); }

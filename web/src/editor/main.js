@@ -1,12 +1,15 @@
 // The editor page: MMS text and table in sync, server diagnostics as you type, the realisation
-// playing as soon as it is valid, timeline, dictionary, inflection tuning, downloads and keyboard.
-import { ApiError, cameraLabel, isMainRow, MmsApi, MmsPlayer } from '../player/index.js';
-import { debounce, diagText, el, formatTime } from './dom.js';
+// playing as soon as it is valid, timeline, dictionary, inflection tuning, downloads, sharing, keyboard.
+// One request per edit (POST /api/edit): the animation and its diagnostics come back together.
+import { cameraLabel, isMainRow, MmsApi, MmsPlayer, readAnimationGlb } from '../player/index.js';
+import { debounce, diagText, el, formatTime, sortDiagnostics } from './dom.js';
 import { DictionaryPanel } from './dictionary.js';
 import { MmsDocument } from './document.js';
 import { downloadRealization, openVideoDialog, saveBlob } from './downloads.js';
+import { coalesce, requestEdit } from './edit.js';
 import { installKeyboard } from './keyboard.js';
 import { TableView } from './table.js';
+import { decodeMms, fragmentMms, openShareDialog } from './share.js';
 import { TextView } from './textview.js';
 import { Timeline } from './timeline.js';
 import { TuningPanel } from './tuning.js';
@@ -15,6 +18,8 @@ const $ = (id) => document.getElementById(id);
 const api = new MmsApi('');
 const doc = new MmsDocument('');
 const player = new MmsPlayer($('view'), { avatarUrl: api.avatarUrl });
+player.canvas.setAttribute('role', 'img');
+player.canvas.setAttribute('aria-label', 'the signing avatar playing the MMS');
 const table = new TableView($('table-view'), doc);
 const text = new TextView($('text-view'), doc);
 const timeline = new Timeline($('timeline'));
@@ -23,8 +28,11 @@ const tuning = new TuningPanel($('tuning'), doc);
 let baseName = 'mms';
 
 // ---- state shared with tests and the benchmark ----
-const state = { checks: 0, realized: 0, lastDiagnostics: [], valid: false, busy: false, seq: 0 };
-window.mmsEditor = { player, doc, state, api, setText: (t) => doc.setText(t, 'load'), chooseAvatar };
+// requests: /api/edit calls made (one per edit); preview: the gloss previewed, or null; stale: the
+// view shows the last valid realisation while the MMS has errors.
+const state = { checks: 0, realized: 0, requests: 0, lastDiagnostics: [], valid: false, busy: false, seq: 0,
+  preview: null, stale: false };
+window.mmsEditor = { player, doc, state, api, timeline, setText: (t) => doc.setText(t, 'load'), chooseAvatar };
 
 // ---- options ----
 function realizeParams() {
@@ -36,8 +44,37 @@ function realizeParams() {
   };
 }
 
-// ---- check + realise pipeline (latest edit wins) ----
-async function refresh({ keepTime = false } = {}) {
+// ---- one request per edit (latest edit wins; at most one in flight, edits meanwhile collapse) ----
+// The document's own realisation, kept while a dictionary preview plays: {animation, info, arms, handPaths}.
+let docShown = null;
+
+function armsOf(rowExtras) {
+  const map = new Map();
+  for (const r of rowExtras) if (Array.isArray(r.arms) && r.arms.length) map.set(Number(r.row), r.arms);
+  return map;
+}
+
+function showRealization(shown, { keepTime }) {
+  const wasPlaying = !player.paused;
+  const info = player.setAnimation(shown.animation, { keepTime, avatarWarnings: shown.avatarWarnings });
+  timeline.setRows(info.rows, info.duration, shown.arms);
+  timeline.setNonmanuals(info.nonmanuals);
+  timeline.setTime(player.currentTime);
+  if (shown.handPaths) player.setHandPaths(shown.handPaths);
+  return { info, wasPlaying };
+}
+
+function setStale(stale) {
+  state.stale = stale;
+  $('stale-note').hidden = !stale;
+  document.querySelector('.view-wrap').classList.toggle('stale', stale);
+  document.querySelector('.view-wrap').dataset.stale = String(stale);
+  timeline.setStale(stale);
+}
+
+const plural = (n, word) => `${n} ${word}${n === 1 ? '' : 's'}`;
+
+async function runEdit({ keepTime }) {
   const seq = ++state.seq;
   const mms = doc.text;
   if (!mms.trim()) {
@@ -45,72 +82,72 @@ async function refresh({ keepTime = false } = {}) {
     setStatus('idle', 'Type or paste an MMS, or open an example.');
     return;
   }
-  setStatus('busy', 'Checking…');
+  setStatus('busy', 'Updating…');
   let result;
   try {
-    result = await api.check(mms, realizeParams());
+    state.requests++;
+    result = await requestEdit(api, mms, realizeParams(), { rig: player.avatarRig, paths: player.handPathsVisible });
   } catch (err) {
     if (seq === state.seq) setStatus('error', err.message);
     return;
   }
   if (seq !== state.seq) return;
   state.checks++;
-  const errors = result.errors || [];
-  const diags = [...errors.map((d) => ({ severity: 'error', ...d })), ...(result.warnings || []).map((d) => ({ severity: 'warning', ...d }))];
+  const errors = result.ok ? [] : result.errors;
+  const diags = sortDiagnostics([...errors.map((d) => ({ severity: 'error', ...d })),
+    ...(result.warnings || []).map((d) => ({ severity: 'warning', ...d }))]);
   showDiagnostics(diags);
-  state.valid = errors.length === 0;
-  if (!state.valid) {
-    setStatus('error', `${errors.length} error${errors.length === 1 ? '' : 's'}`);
+  state.valid = result.ok;
+  if (!result.ok) {
+    setStale(Boolean(docShown));
+    setStatus('error', plural(errors.length, 'error'));
     return;
   }
-  setStatus('busy', 'Realising…');
-  try {
-    const { glb, avatarWarnings } = await api.realizeGlb(mms, realizeParams(), player.avatarRig);
-    if (seq !== state.seq) return;
-    const wasPlaying = !player.paused;
-    const info = await player.loadGlb(glb, { keepTime, avatarWarnings });
-    if (seq !== state.seq) return;
-    state.realized++;
-    timeline.setRows(info.rows, info.duration);
-    timeline.setNonmanuals(info.nonmanuals);
-    timeline.setTime(player.currentTime);
-    const warn = diags.length - errors.length;
-    setStatus('ok', `${info.rows.filter(isMainRow).length} rows · ${info.duration.toFixed(2)} s${warn ? ` · ${warn} warning${warn === 1 ? '' : 's'}` : ''}`);
-    if (!keepTime || wasPlaying) player.play();
-    if (player.handPathsVisible) loadPaths(seq);
-    document.body.dataset.realized = String(state.realized);
-  } catch (err) {
-    if (seq !== state.seq) return;
-    if (err instanceof ApiError && err.errors.length) showDiagnostics(err.errors.map((d) => ({ severity: 'error', ...d })));
-    setStatus('error', err.message);
-  }
+  await player.ready;
+  if (seq !== state.seq) return;
+  docShown = { animation: readAnimationGlb(result.glb), arms: armsOf(result.rowExtras), handPaths: result.handPaths,
+    avatarWarnings: result.avatarWarnings };
+  setStale(false);
+  state.preview = null; // an edit of the document ends a preview
+  const { info, wasPlaying } = showRealization(docShown, { keepTime });
+  state.realized++;
+  const warn = diags.length - errors.length;
+  setStatus('ok', `${plural(info.rows.filter(isMainRow).length, 'row')} · ${info.duration.toFixed(2)} s${warn ? ` · ${plural(warn, 'warning')}` : ''}`);
+  if (!keepTime || wasPlaying) player.play();
+  document.body.dataset.realized = String(state.realized);
 }
 
-async function loadPaths(seq = state.seq) {
-  try {
-    const data = await api.realize(doc.text, 'paths', realizeParams());
-    if (seq === state.seq) player.setHandPaths(data);
-  } catch (err) {
-    toast(`Hand paths unavailable: ${err.message}`);
-  }
-}
-
-const refreshSoon = debounce(() => refresh(), 300);
-const retuneSoon = debounce(() => refresh({ keepTime: true }), 120);
+const refresh = coalesce(runEdit, (a, b) => ({ keepTime: a.keepTime && b.keepTime }));
+const refreshSoon = debounce(() => refresh({ keepTime: false }), 300);
 doc.addEventListener('change', (e) => {
   const src = e.detail.source;
-  if (src.startsWith('tuning')) { refreshSoon.cancel(); retuneSoon(); } else refreshSoon();
+  // A slider is sent at once (the coalescing keeps one request in flight); typing waits for a pause.
+  if (src.startsWith('tuning')) { refreshSoon.cancel(); refresh({ keepTime: true }); } else refreshSoon();
 });
+
+/** Back from a dictionary preview to the document's own realisation (Play after a preview plays it). */
+function leavePreview() {
+  if (!state.preview) return false;
+  state.preview = null;
+  if (docShown) showRealization(docShown, { keepTime: false });
+  else { player.pause(); timeline.setRows([], 0); }
+  setStatus(state.valid ? 'ok' : 'idle', state.valid ? 'Your MMS' : 'Type or paste an MMS, or open an example.');
+  return true;
+}
 
 // ---- diagnostics + status ----
 function showDiagnostics(diags) {
-  state.lastDiagnostics = diags;
-  table.setDiagnostics(diags);
-  text.setDiagnostics(diags);
-  $('diagnostics').replaceChildren(...diags.map((d) => el('li', { class: `diag ${d.severity || 'error'}`,
-    onclick: () => { if (d.row) { switchTab('table'); table.focusCell(d.row, d.column); } } },
-  el('span', { class: 'diag-sev', text: d.severity === 'warning' ? 'Warning' : 'Error' }),
-  el('span', { class: 'diag-msg', text: diagText(d) }))));
+  // One numbering: the row (as the table counts) and the line (as the CSV gutter counts) of the text.
+  const lines = doc.model.lines || [];
+  const shown = diags.map((d) => (d.row && lines[d.row - 1] ? { ...d, line: lines[d.row - 1] } : d));
+  state.lastDiagnostics = shown;
+  table.setDiagnostics(shown);
+  text.setDiagnostics(shown);
+  $('diagnostics').replaceChildren(...shown.map((d) => el('li', { class: `diag ${d.severity || 'error'}` },
+    el('button', { class: 'diag-go', type: 'button', title: d.row ? 'Go to the cell' : undefined,
+      onclick: () => { if (d.row) { switchTab('table'); table.focusCell(d.row, d.column); } } },
+    el('span', { class: 'diag-sev', text: d.severity === 'warning' ? 'Warning' : 'Error' }),
+    el('span', { class: 'diag-msg', text: diagText(d) })))));
 }
 
 function setStatus(kind, message) {
@@ -128,17 +165,35 @@ function toast(message) {
   toastTimer = setTimeout(() => { t.hidden = true; }, 4000);
 }
 
-// ---- tabs ----
-function switchTab(name) {
-  for (const b of document.querySelectorAll('[data-tab]')) b.classList.toggle('active', b.dataset.tab === name);
-  for (const p of document.querySelectorAll('[data-panel]')) p.hidden = p.dataset.panel !== name;
+// ---- tabs (WAI-ARIA tabs: aria-selected, roving tabindex, arrow keys move between tabs) ----
+function tabSet(attr, panelAttr) {
+  const tabs = [...document.querySelectorAll(`[${attr}]`)];
+  const key = (b) => b.getAttribute(attr);
+  const select = (name, focus = false) => {
+    for (const b of tabs) {
+      const on = key(b) === name;
+      b.classList.toggle('active', on);
+      b.setAttribute('aria-selected', String(on));
+      b.tabIndex = on ? 0 : -1;
+      if (on && focus) b.focus();
+    }
+    for (const p of document.querySelectorAll(`[${panelAttr}]`)) p.hidden = p.getAttribute(panelAttr) !== name;
+  };
+  for (const b of tabs) {
+    b.addEventListener('click', () => select(key(b)));
+    b.addEventListener('keydown', (e) => {
+      const i = tabs.indexOf(b);
+      const j = { ArrowRight: i + 1, ArrowLeft: i - 1, Home: 0, End: tabs.length - 1 }[e.key];
+      if (j === undefined) return;
+      e.preventDefault();
+      e.stopPropagation();
+      select(key(tabs[(j + tabs.length) % tabs.length]), true);
+    });
+  }
+  return select;
 }
-for (const b of document.querySelectorAll('[data-tab]')) b.addEventListener('click', () => switchTab(b.dataset.tab));
-function switchSide(name) {
-  for (const b of document.querySelectorAll('[data-side]')) b.classList.toggle('active', b.dataset.side === name);
-  for (const p of document.querySelectorAll('[data-sidepanel]')) p.hidden = p.dataset.sidepanel !== name;
-}
-for (const b of document.querySelectorAll('[data-side]')) b.addEventListener('click', () => switchSide(b.dataset.side));
+const switchTab = tabSet('data-tab', 'data-panel');
+const switchSide = tabSet('data-side', 'data-sidepanel');
 
 // ---- selection (table, timeline, tuning stay on one row) ----
 function selectRow(index) {
@@ -164,7 +219,10 @@ const syncPlay = () => {
 player.addEventListener('play', syncPlay);
 player.addEventListener('pause', syncPlay);
 syncPlay();
-playBtn.addEventListener('click', () => player.toggle());
+playBtn.addEventListener('click', () => {
+  if (leavePreview()) { player.play(); return; }
+  player.toggle();
+});
 player.addEventListener('timeupdate', (e) => {
   $('time').textContent = `${formatTime(e.detail.time)} / ${formatTime(player.duration)}`;
   timeline.setTime(e.detail.time);
@@ -175,19 +233,23 @@ $('loop').addEventListener('change', (e) => { player.loop = e.target.checked; })
 $('skeleton').addEventListener('change', (e) => { player.skeletonVisible = e.target.checked; });
 $('paths').addEventListener('change', (e) => {
   player.handPathsVisible = e.target.checked;
-  if (e.target.checked && state.valid) loadPaths();
+  if (e.target.checked && state.valid && !docShown?.handPaths) refresh({ keepTime: true });
 });
 for (const name of player.cameraPresets) {
   const b = el('button', { class: `seg${name === 'front' ? ' active' : ''}`, text: cameraLabel(name), dataset: { camera: name },
+    'aria-pressed': String(name === 'front'),
     onclick: () => {
       player.setCamera(name);
-      for (const x of $('cameras').children) x.classList.toggle('active', x === b);
+      for (const x of $('cameras').children) {
+        x.classList.toggle('active', x === b);
+        x.setAttribute('aria-pressed', String(x === b));
+      }
     } });
   $('cameras').append(b);
 }
 installKeyboard(player, () => {
   $('speed').value = String(player.playbackRate);
-});
+}, { beforePlay: () => leavePreview() });
 
 // ---- rows: add, dictionary insert/preview ----
 function insertGloss(gloss) {
@@ -201,15 +263,18 @@ function insertGloss(gloss) {
 }
 $('add-row').addEventListener('click', () => insertGloss(''));
 dictionary.addEventListener('insert', (e) => insertGloss(e.detail.gloss));
+// A preview plays the sign alone without touching the document: its realisation is kept (docShown)
+// and comes back with Play, the next edit, or "Back to your MMS".
 dictionary.addEventListener('preview', async (e) => {
   try {
     setStatus('busy', `Preview: ${e.detail.gloss}`);
     const glb = await api.signGlb(e.detail.gloss, player.avatarRig);
-    state.seq++; // a pending realisation must not replace the preview
-    const info = await player.loadGlb(glb);
+    await player.ready;
+    state.preview = e.detail.gloss;
+    const info = player.setAnimation(readAnimationGlb(glb));
     timeline.setRows(info.rows, info.duration);
     timeline.setNonmanuals(info.nonmanuals);
-    setStatus('ok', `Preview: ${e.detail.gloss} · ${info.duration.toFixed(2)} s`);
+    setStatus('ok', `Preview: ${e.detail.gloss} · ${info.duration.toFixed(2)} s (Play: back to your MMS)`);
     player.play();
   } catch (err) {
     setStatus('error', err.message);
@@ -225,6 +290,7 @@ async function chooseAvatar(url, label) {
     state.avatar = url ? label : '';
     document.body.dataset.avatar = state.avatar;
     player.setCamera(player.cameraName);
+    docShown = null;
     await refresh({ keepTime: true });
   } catch (err) {
     setStatus('error', err.message);
@@ -306,9 +372,20 @@ $('download-mp4').addEventListener('click', async () => {
   });
 });
 
-for (const id of ['opt-mode', 'opt-noinfl', 'opt-ignoredur', 'opt-mirror']) $(id).addEventListener('change', () => refresh());
+for (const id of ['opt-mode', 'opt-noinfl', 'opt-ignoredur', 'opt-mirror']) $(id).addEventListener('change', () => refresh({ keepTime: false }));
 
-// ---- start: ?example=<file> opens an example; otherwise the last MMS of this browser comes back ----
+// ---- sharing: a link with the MMS in its fragment, and the widget's embed code ----
+$('share').addEventListener('click', async () => {
+  if (!doc.text.trim()) { toast('Nothing to share yet'); return; }
+  try {
+    await openShareDialog(doc.text, { onCopied: () => toast('Copied') });
+  } catch (err) {
+    toast(`Cannot make a link: ${err.message}`);
+  }
+});
+
+// ---- start: #mms=<deflated base64url> opens a shared MMS; ?example=<file> an example; otherwise the
+// last MMS of this browser comes back ----
 const STORE_KEY = 'mms-player.editor.mms';
 const saveSoon = debounce(() => {
   try { localStorage.setItem(STORE_KEY, JSON.stringify({ text: doc.text, name: baseName })); } catch { /* private mode */ }
@@ -316,6 +393,15 @@ const saveSoon = debounce(() => {
 doc.addEventListener('change', saveSoon);
 
 async function start() {
+  const shared = fragmentMms(location.hash);
+  if (shared) {
+    try {
+      openText(await decodeMms(shared), 'shared');
+      return;
+    } catch {
+      toast('The link\'s MMS cannot be read (cut short?)');
+    }
+  }
   const wanted = new URLSearchParams(location.search).get('example');
   if (wanted && /^[\w.() -]+\.csv$/.test(wanted)) {
     const res = await fetch(`./examples/${encodeURIComponent(wanted)}`);

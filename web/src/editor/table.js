@@ -1,5 +1,12 @@
 // The spreadsheet-like view of the MMS rows: one input per cell, diagnostics marked on row and cell.
 import { diagText, el } from './dom.js';
+import { INFLECTION_GROUPS } from './inflections.js';
+
+/** The columns of the inflection group `column` belongs to ([] when none). */
+function groupColumns(column) {
+  const c = String(column || '').toLowerCase();
+  return INFLECTION_GROUPS.find((g) => g.params.some((p) => p.column === c))?.params.map((p) => p.column) || [];
+}
 
 export class TableView extends EventTarget {
   constructor(container, doc) {
@@ -17,7 +24,7 @@ export class TableView extends EventTarget {
   render() {
     const { header, rows } = this.doc;
     const headRow = el('tr', {}, el('th', { class: 'rownum', text: '#' }),
-      header.map((h) => el('th', { text: h, title: h })), el('th', { class: 'actions' }));
+      header.map((h) => el('th', { text: h, title: h, dataset: { col: h } })), el('th', { class: 'actions' }));
     const body = rows.map((cells, r) => el('tr', { dataset: { row: String(r + 1) }, class: r === this.selected ? 'selected' : '' },
       el('td', { class: 'rownum', text: String(r + 1), onclick: () => this.select(r) }),
       cells.map((value, c) => el('td', { dataset: { col: header[c] } }, el('input', {
@@ -50,19 +57,30 @@ export class TableView extends EventTarget {
     const note = (node, d) => { node.title = node.title ? `${node.title}\n${diagText(d)}` : diagText(d); };
     for (const d of this.diags || []) {
       const cls = d.severity === 'warning' ? 'has-warning' : 'has-error';
+      const group = d.code === 'partial-group' || d.code === 'incomplete-group' ? groupColumns(d.column) : [];
       const c = d.column ? this.doc.column(d.column) : -1;
       if (!d.row) {
-        // File-level problems about a column (e.g. a partly filled group) mark the column's header.
-        const th = c >= 0 ? this.table.querySelector(`thead th:nth-child(${c + 2})`) : null;
-        if (th) { th.classList.add(cls); note(th, d); }
+        // File-level problems about a column mark its header; a group the header lacks columns of
+        // marks the group's columns it has.
+        const cols = group.length ? group.map((g) => this.doc.column(g)).filter((i) => i >= 0) : [c];
+        for (const i of cols) {
+          const th = i >= 0 ? this.table.querySelector(`thead th:nth-child(${i + 2})`) : null;
+          if (th) { th.classList.add(cls); note(th, d); }
+        }
         continue;
       }
       const tr = this.table.querySelector(`tbody tr[data-row="${Number(d.row)}"]`);
       if (!tr) continue;
       if (!tr.classList.contains('has-error')) tr.classList.add(cls);
-      const td = c >= 0 ? tr.children[c + 1] : tr.children[0];
-      if (!td.classList.contains('has-error')) td.classList.add(cls);
-      note(td, d);
+      // A partly filled group marks every empty cell of the group, not only the first.
+      const cells = group.length
+        ? group.map((g) => this.doc.column(g)).filter((i) => i >= 0 && !String(this.doc.rows[d.row - 1]?.[i] ?? '').trim())
+        : [c];
+      for (const i of cells.length ? cells : [c]) {
+        const td = i >= 0 ? tr.children[i + 1] : tr.children[0];
+        if (!td.classList.contains('has-error')) td.classList.add(cls);
+        note(td, d);
+      }
     }
   }
 

@@ -1,8 +1,11 @@
 // Timeline under the view: one block per row (gloss; holds marked), transitions between, a ruler,
-// the playhead; click or drag to seek, click a block to select its row. Below, the non-manual lane:
-// one line per channel, a block per span with its onset and offset; click one to select its rows.
+// the playhead; click or drag to seek, click a block to select its row. When a row gives an arm its own
+// gloss (domarm / ndomarm), the lane splits into a lane per arm showing what each arm signs (INDEX
+// during a <HOLD> row, hold where an arm holds). Below, the non-manual lane: one line per channel, a
+// block per span with its onset and offset; click one to select its rows. The track is a slider
+// (aria-valuenow = the playhead; the editor's keys move it) and can be marked stale.
 import { isMainRow } from '../player/index.js';
-import { el } from './dom.js';
+import { el, formatTime } from './dom.js';
 import { CHANNEL_COLOURS } from './nonmanuals.js';
 
 const NM_LINE = 14; // px per non-manual channel
@@ -15,11 +18,22 @@ export class Timeline extends EventTarget {
     this.blocks = []; // [{row, el}] of the lane, kept so the per-frame setActive queries no DOM
     this.ruler = el('div', { class: 'tl-ruler' });
     this.lane = el('div', { class: 'tl-lane' });
+    this.lanes = { dom: el('div', { class: 'tl-lane arm dom', hidden: true }), ndom: el('div', { class: 'tl-lane arm ndom', hidden: true }) };
     this.head = el('div', { class: 'tl-playhead' });
     this.nmLane = el('div', { class: 'tl-nm', 'aria-label': 'non-manual spans' });
-    this.track = el('div', { class: 'tl-track', role: 'slider', 'aria-label': 'timeline', tabindex: '-1' },
-      this.ruler, this.lane, this.nmLane, this.head);
-    container.append(this.track);
+    this.track = el('div', { class: 'tl-track', role: 'slider', 'aria-label': 'playback position', tabindex: '0',
+      'aria-valuemin': '0', 'aria-valuemax': '0', 'aria-valuenow': '0', 'aria-valuetext': formatTime(0) },
+    this.ruler, this.lane, this.lanes.dom, this.lanes.ndom, this.nmLane, this.head);
+    this.staleNote = el('p', { class: 'tl-stale', text: 'Out of date: the MMS has errors; this is the last valid one.', hidden: true });
+    container.append(this.staleNote, this.track);
+    this.container = container;
+    // ←/→ (a frame), Home/End come from the editor's keys (keyboard.js); PageUp/PageDown: a second.
+    this.track.addEventListener('keydown', (e) => {
+      if (e.key !== 'PageUp' && e.key !== 'PageDown') return;
+      e.preventDefault();
+      const t = (this.time || 0) + (e.key === 'PageUp' ? 1 : -1);
+      this.dispatchEvent(new CustomEvent('seek', { detail: { time: Math.min(Math.max(t, 0), this.duration) } }));
+    });
     let dragging = false;
     const seekAt = (e) => {
       const r = this.track.getBoundingClientRect();
@@ -31,29 +45,32 @@ export class Timeline extends EventTarget {
     this.track.addEventListener('pointerup', () => { dragging = false; });
   }
 
-  setRows(rows, duration) {
+  /** rows: the animation's rows; arms: row -> [{side, gloss, hold}] (the GLB's extras.rows[].arms). */
+  setRows(rows, duration, arms = new Map()) {
     this.rows = rows;
     this.duration = duration;
-    const pct = (t) => `${(100 * t) / (duration || 1)}%`;
+    this.track.setAttribute('aria-valuemax', duration.toFixed(2));
     const main = rows.filter(isMainRow);
-    const blocks = [];
     this.blocks = [];
-    main.forEach((r, i) => {
-      const prevEnd = i === 0 ? 0 : main[i - 1].end;
-      if (r.start - prevEnd > 1e-3) {
-        blocks.push(el('div', { class: 'tl-transition', title: `transition ${(r.start - prevEnd).toFixed(2)} s`,
-          style: `left:${pct(prevEnd)};width:${pct(r.start - prevEnd)}` }));
+    const split = main.some((r) => arms.has(Number(r.row)));
+    this.lane.hidden = split;
+    this.lanes.dom.hidden = !split;
+    this.lanes.ndom.hidden = !split;
+    if (split) {
+      for (const side of ['dom', 'ndom']) {
+        const label = el('span', { class: 'tl-lane-label', text: side === 'dom' ? 'dominant hand' : 'non-dominant hand' });
+        this.lanes[side].replaceChildren(label, ...this._lane(main, duration, (r) => {
+          const own = (arms.get(Number(r.row)) || []).find((a) => a.side === side);
+          return own ? { gloss: own.gloss, hold: own.hold } : { gloss: r.gloss, hold: r.hold };
+        }, side));
       }
-      const narrow = (r.end - r.start) / (duration || 1) < 0.035; // too small for a label: tooltip only
-      const block = el('div', { class: `tl-block${r.hold ? ' hold' : ''}${narrow ? ' narrow' : ''}`, dataset: { row: String(r.row) },
-        title: `row ${r.row}: ${r.gloss}  ${r.start.toFixed(2)}–${r.end.toFixed(2)} s${r.hold ? ' (hold)' : ''}`,
-        style: `left:${pct(r.start)};width:${pct(Math.max(r.end - r.start, 0))}` },
-      el('span', { class: 'tl-gloss', text: r.gloss }));
-      block.addEventListener('pointerdown', () => this.dispatchEvent(new CustomEvent('select', { detail: { row: r.row } })));
-      blocks.push(block);
-      this.blocks.push({ row: Number(r.row), el: block });
-    });
-    this.lane.replaceChildren(...blocks);
+      this.lane.replaceChildren();
+    } else {
+      this.lane.replaceChildren(...this._lane(main, duration, (r) => ({ gloss: r.gloss, hold: r.hold }), null));
+      this.lanes.dom.replaceChildren();
+      this.lanes.ndom.replaceChildren();
+    }
+    const pct = (t) => `${(100 * t) / (duration || 1)}%`;
     const step = duration > 20 ? 5 : duration > 8 ? 1 : 0.5;
     const ticks = [];
     for (let t = 0; t <= duration + 1e-6; t += step) {
@@ -61,6 +78,38 @@ export class Timeline extends EventTarget {
     }
     this.ruler.replaceChildren(...ticks);
     this.setSelected(this.selectedRow);
+  }
+
+  /** The blocks of one lane: what(row) -> {gloss, hold} is what the lane shows for the row. */
+  _lane(main, duration, what, side) {
+    const pct = (t) => `${(100 * t) / (duration || 1)}%`;
+    const blocks = [];
+    main.forEach((r, i) => {
+      const prevEnd = i === 0 ? 0 : main[i - 1].end;
+      if (r.start - prevEnd > 1e-3) {
+        blocks.push(el('div', { class: 'tl-transition', title: `transition ${(r.start - prevEnd).toFixed(2)} s`,
+          style: `left:${pct(prevEnd)};width:${pct(r.start - prevEnd)}` }));
+      }
+      const { gloss, hold } = what(r);
+      const narrow = (r.end - r.start) / (duration || 1) < 0.035; // too small for a label: tooltip only
+      const block = el('div', { class: `tl-block${hold ? ' hold' : ''}${narrow ? ' narrow' : ''}`,
+        dataset: side ? { row: String(r.row), arm: side } : { row: String(r.row) },
+        title: `row ${r.row}${side ? ` (${side === 'dom' ? 'dominant' : 'non-dominant'} hand)` : ''}: ${gloss}  `
+          + `${r.start.toFixed(2)}–${r.end.toFixed(2)} s${hold ? ' (hold)' : ''}`,
+        style: `left:${pct(r.start)};width:${pct(Math.max(r.end - r.start, 0))}` },
+      el('span', { class: 'tl-gloss', text: gloss }));
+      block.addEventListener('pointerdown', () => this.dispatchEvent(new CustomEvent('select', { detail: { row: r.row } })));
+      blocks.push(block);
+      this.blocks.push({ row: Number(r.row), el: block });
+    });
+    return blocks;
+  }
+
+  /** Stale: the MMS has errors, so what is shown is the last valid realisation (greyed, said so). */
+  setStale(stale) {
+    this.container.classList.toggle('stale', stale);
+    this.container.dataset.stale = String(stale);
+    this.staleNote.hidden = !stale;
   }
 
   /** Spans of the GLB's extras.nonmanuals ({channel, value, start, end, ramp, rows}). */
@@ -85,10 +134,21 @@ export class Timeline extends EventTarget {
     });
     this.nmLane.replaceChildren(...blocks);
     this.nmLane.style.height = `${channels.length * NM_LINE}px`;
-    this.track.style.height = `${62 + (channels.length ? channels.length * NM_LINE + 4 : 0)}px`;
+    const base = this.lane.hidden ? 78 : 62;
+    this.nmLane.style.top = `${base}px`;
+    this.track.style.height = `${base + (channels.length ? channels.length * NM_LINE + 4 : 0)}px`;
   }
 
-  setTime(t) { this.head.style.left = `${(100 * t) / (this.duration || 1)}%`; }
+  setTime(t) {
+    this.time = t;
+    this.head.style.left = `${(100 * t) / (this.duration || 1)}%`;
+    const now = t.toFixed(2);
+    if (now !== this._now) { // the slider's value, for assistive technology
+      this._now = now;
+      this.track.setAttribute('aria-valuenow', now);
+      this.track.setAttribute('aria-valuetext', `${formatTime(t)} of ${formatTime(this.duration)}`);
+    }
+  }
 
   setSelected(row) {
     this.selectedRow = row;
