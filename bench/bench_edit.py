@@ -1,0 +1,165 @@
+"""Edit to pixel in the editor (headless Chromium, software WebGL here), against the real server.
+
+A 42-row MMS (web/public/examples/FingerAlphabet.mms.csv) is open, the playhead in row 2, paused; an
+inflection slider of row 2 (domhandrelocy) is moved (one `input` event) and the clock stops when the
+player has drawn the new frame and a read-back of the canvas differs from the frame before. Also:
+how many requests an edit makes, the /api/edit round trip alone (Resource Timing), and for comparison
+the three requests an edit made before (/api/check, /api/realize?format=glb, ?format=paths) timed
+from the page.
+
+Prints the figures; `--write` also rewrites its section of docs/web.md.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import sys
+import threading
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+SECTION = "## Edit to pixel (bench/bench_edit.py)"
+RUNS = 12
+
+SETUP_JS = """async () => {
+  const ed = window.mmsEditor;
+  const rows = ed.player.rows.filter((r) => r.part_of === null);
+  const t = (rows[1].start + rows[1].end) / 2;
+  ed.player.pause();
+  ed.player.seek(t);
+  return t;
+}"""
+
+# One slider move: resolves when the frame drawn after the edit differs from the one before.
+EDIT_JS = """async (value) => {
+  const ed = window.mmsEditor;
+  const p = ed.player;
+  const snap = () => {
+    const c = p.canvas, out = document.createElement('canvas');
+    out.width = c.width; out.height = c.height;
+    const ctx = out.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    return ctx.getImageData(0, 0, out.width, out.height).data;
+  };
+  p.render();
+  const before = snap();
+  const slider = document.querySelector('input[type=range][data-column="domhandrelocy"]');
+  performance.clearResourceTimings();
+  const requests = () => performance.getEntriesByType('resource').filter((e) => e.name.includes('/api/'));
+  return await new Promise((resolve) => {
+    const onLoad = () => {
+      const after = snap(); // the frame setAnimation has just drawn (same task: the buffer is intact)
+      let changed = 0;
+      for (let i = 0; i < after.length; i += 4) if (after[i] !== before[i] || after[i + 1] !== before[i + 1]) changed++;
+      const t1 = performance.now();
+      p.removeEventListener('load', onLoad);
+      const req = requests();
+      resolve({ total: t1 - t0, changed, requests: req.map((e) => e.name.replace(location.origin, '')),
+        roundTrip: req.length ? req[0].responseEnd - req[0].startTime : null });
+    };
+    p.addEventListener('load', onLoad);
+    const t0 = performance.now();
+    slider.value = String(value);
+    slider.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+}"""
+
+# The requests one edit cost before /api/edit: check, realise, hand paths (sequential, as the editor did).
+BEFORE_JS = """async () => {
+  const mms = window.mmsEditor.doc.text;
+  const post = (url) => fetch(url, { method: 'POST', body: mms, headers: { 'Content-Type': 'text/csv' } })
+    .then((r) => r.arrayBuffer());
+  const t0 = performance.now();
+  await post('/api/check');
+  const t1 = performance.now();
+  await post('/api/realize?format=glb');
+  const t2 = performance.now();
+  await post('/api/realize?format=paths');
+  const t3 = performance.now();
+  return { check: t1 - t0, realize: t2 - t1, paths: t3 - t2, total: t3 - t0 };
+}"""
+
+
+def stats(xs: list[float]) -> str:
+    xs = sorted(xs)
+    p95 = xs[min(len(xs) - 1, int(0.95 * len(xs)))]
+    return f"median {statistics.median(xs):.0f} ms, p95 {p95:.0f} ms, best {xs[0]:.0f} ms"
+
+
+def main() -> None:
+    from playwright.sync_api import sync_playwright
+    from test_web_support import EXAMPLES, build_web
+    from werkzeug.serving import make_server
+
+    from server import create_app
+    from server.browser import launch_chromium
+
+    build_web()
+    app = create_app({"web_dist": str(ROOT / "web" / "dist")})
+    httpd = make_server("127.0.0.1", 0, app, threaded=True)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{httpd.server_port}"
+    mms = (EXAMPLES / "FingerAlphabet.mms.csv").read_text(encoding="utf-8")
+
+    with sync_playwright() as pw:
+        browser = launch_chromium(pw)
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(f"{base}/")
+        page.wait_for_function("window.mmsEditor && window.mmsEditor.player.avatar", timeout=60_000)
+        page.evaluate("(t) => window.mmsEditor.setText(t)", mms)
+        page.wait_for_function("window.mmsEditor.state.realized >= 1", timeout=120_000)
+        rows = page.evaluate("window.mmsEditor.player.rows.filter((r) => r.part_of === null).length")
+        canvas = page.evaluate("((c) => [c.width, c.height])(window.mmsEditor.player.canvas)")
+        page.click("[data-tab=table]")
+        page.click('.mms-table tbody tr[data-row="2"] td.rownum')
+        page.click("[data-side=tuning]")
+        page.evaluate(SETUP_JS)
+        edits = []
+        for i in range(RUNS + 2):
+            edits.append(page.evaluate(EDIT_JS, 6 + (i % 2) * 6))  # 6 cm, 12 cm, 6 cm, ...
+            page.wait_for_timeout(150)  # let the editor settle (status, autosave) between edits
+        edits = edits[2:]  # the first two warm up the server's caches and the page's JIT
+        before = [page.evaluate(BEFORE_JS) for _ in range(5)]
+        browser.close()
+    httpd.shutdown()
+
+    assert all(e["changed"] > 0 for e in edits), "an edit did not change the frame"
+    requests = sorted({len(e["requests"]) for e in edits})
+    lines = [
+        f"- machine: {platform.machine()}, {os.cpu_count()} cores shared with other work, headless Chromium with"
+        f" SwiftShader (software WebGL); canvas {canvas[0]}x{canvas[1]}; {rows}-row MMS (FingerAlphabet)",
+        f"- slider change to changed pixel ({len(edits)} edits): {stats([e['total'] for e in edits])}",
+        f"  - of which the /api/edit round trip (plan + realise + GLB on the server, transfer):"
+        f" {stats([e['roundTrip'] for e in edits if e['roundTrip'] is not None])}",
+        f"  - requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
+        f"- before (the three requests of an edit: check, realize, paths): {stats([b['total'] for b in before])}"
+        f" (check {statistics.median(b['check'] for b in before):.0f} ms, realize"
+        f" {statistics.median(b['realize'] for b in before):.0f} ms, paths"
+        f" {statistics.median(b['paths'] for b in before):.0f} ms, medians)",
+    ]
+    print(SECTION)
+    print("\n".join(lines))
+    if "--write" in sys.argv:
+        write_section(lines)
+
+
+def write_section(lines: list[str]) -> None:
+    doc = ROOT / "docs" / "web.md"
+    text = doc.read_text(encoding="utf-8")
+    body = f"{SECTION}\n\n" + "\n".join(lines) + "\n"
+    if SECTION in text:
+        start = text.index(SECTION)
+        nxt = text.find("\n## ", start + len(SECTION))
+        text = text[:start] + body + ("\n" + text[nxt + 1:] if nxt >= 0 else "")
+    else:
+        text = text.rstrip("\n") + "\n\n" + body
+    doc.write_text(text, encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
