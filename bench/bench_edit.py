@@ -55,7 +55,9 @@ EDIT_JS = """async (value) => {
     const onLoad = () => {
       const after = snap(); // the frame setAnimation has just drawn (same task: the buffer is intact)
       let changed = 0;
-      for (let i = 0; i < after.length; i += 4) if (after[i] !== before[i] || after[i + 1] !== before[i + 1]) changed++;
+      for (let i = 0; i < after.length; i += 4) {
+        if (after[i] !== before[i] || after[i + 1] !== before[i + 1]) changed++;
+      }
       const t1 = performance.now();
       p.removeEventListener('load', onLoad);
       const req = requests();
@@ -131,13 +133,15 @@ def main() -> None:
     assert all(e["changed"] > 0 for e in edits), "an edit did not change the frame"
     requests = sorted({len(e["requests"]) for e in edits})
     lines = [
-        f"- machine: {platform.machine()}, {os.cpu_count()} cores shared with other work, headless Chromium with"
-        f" SwiftShader (software WebGL); canvas {canvas[0]}x{canvas[1]}; {rows}-row MMS (FingerAlphabet)",
+        f"- machine: {platform.machine()}, {os.cpu_count()} cores shared with other work,"
+        f" headless Chromium with SwiftShader (software WebGL); canvas {canvas[0]}x{canvas[1]};"
+        f" {rows}-row MMS (FingerAlphabet)",
         f"- slider change to changed pixel ({len(edits)} edits): {stats([e['total'] for e in edits])}",
         f"  - of which the /api/edit round trip (plan + realise + GLB on the server, transfer):"
         f" {stats([e['roundTrip'] for e in edits if e['roundTrip'] is not None])}",
         f"  - requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
-        f"- before (the three requests of an edit: check, realize, paths): {stats([b['total'] for b in before])}"
+        f"- before (the three requests of an edit: check, realize, paths):"
+        f" {stats([b['total'] for b in before])}"
         f" (check {statistics.median(b['check'] for b in before):.0f} ms, realize"
         f" {statistics.median(b['realize'] for b in before):.0f} ms, paths"
         f" {statistics.median(b['paths'] for b in before):.0f} ms, medians)",

@@ -4,7 +4,6 @@ sticky gloss column, and accessibility (axe-core, WCAG 2.1 A and AA) on the edit
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
@@ -52,7 +51,8 @@ HEAD_BOX_JS = """() => {
   const head = p.jointWorldPosition('head');
   p.camera.updateMatrixWorld();
   const V = p.camera.matrixWorldInverse.elements, P = p.camera.projectionMatrix.elements;
-  const mul = (m, v) => [0, 1, 2, 3].map((r) => m[r] * v[0] + m[4 + r] * v[1] + m[8 + r] * v[2] + m[12 + r] * v[3]);
+  const mul = (m, v) => [0, 1, 2, 3].map((r) =>
+    m[r] * v[0] + m[4 + r] * v[1] + m[8 + r] * v[2] + m[12 + r] * v[3]);
   const rect = p.canvas.getBoundingClientRect();
   const xs = [], ys = [];
   for (const dx of [-0.1, 0.1]) for (const dy of [-0.08, 0.16]) for (const dz of [-0.1, 0.1]) {
@@ -71,7 +71,8 @@ COVER_JS = """(box) => {
   for (let i = 0; i <= 8; i++) for (let j = 0; j <= 8; j++) {
     const x = box.left + ((box.right - box.left) * i) / 8, y = box.top + ((box.bottom - box.top) * j) / 8;
     const top = document.elementFromPoint(x, y);
-    if (top !== canvas) covering.push(`${top ? top.tagName + '.' + top.className : 'nothing'} at ${x | 0},${y | 0}`);
+    const what = top ? top.tagName + '.' + top.className : 'nothing';
+    if (top !== canvas) covering.push(`${what} at ${x | 0},${y | 0}`);
   }
   return covering;
 }"""
@@ -99,7 +100,8 @@ def test_layout_fits_the_width_player_first_and_nothing_covers_the_face(browser,
     # The head's box is on the canvas and nothing covers it (the face carries grammar).
     box = page.evaluate(HEAD_BOX_JS)
     c = box["canvas"]
-    assert c["left"] <= box["left"] and box["right"] <= c["right"] and c["top"] <= box["top"] <= box["bottom"] <= c["bottom"]
+    assert c["left"] <= box["left"] and box["right"] <= c["right"]
+    assert c["top"] <= box["top"] <= box["bottom"] <= c["bottom"]
     for name in ["front", "three-quarter", "side"]:
         page.click(f"[data-camera='{name}']")
         assert page.evaluate(COVER_JS, page.evaluate(HEAD_BOX_JS)) == [], name
@@ -111,8 +113,8 @@ def test_header_height_does_not_change_with_the_status(editor):
     heights = set()
     for kind, text in [("idle", "x"), ("busy", "Updating…"), ("error", "12 errors"),
                        ("ok", "42 rows · 52.33 s · 17 warnings and a very long text that goes on and on")]:
-        editor.evaluate("([k, t]) => { const s = document.getElementById('status'); s.dataset.kind = k; s.textContent = t; }",
-                        [kind, text])
+        editor.evaluate("([k, t]) => { const s = document.getElementById('status');"
+                        " s.dataset.kind = k; s.textContent = t; }", [kind, text])
         heights.add(editor.evaluate("document.querySelector('.topbar').getBoundingClientRect().height"))
     assert len(heights) == 1
 
@@ -204,18 +206,23 @@ def test_simultaneous_glosses_get_a_lane_per_arm(editor):
     dom = editor.locator(".tl-lane.dom .tl-block")
     ndom = editor.locator(".tl-lane.ndom .tl-block")
     assert dom.count() == 5 and ndom.count() == 5
-    lane = lambda loc: loc.evaluate_all("(bs) => bs.map((b) => [b.dataset.row, b.textContent, b.classList.contains('hold')])")  # noqa: E731
-    assert lane(dom) == [["1", "ZUG", False], ["2", "INDEX", False], ["3", "KOELN", False], ["4", "<HOLD>", True],
-                         ["5", "KOMMEN(-von-hinten)", False]]
+    def lane(loc):
+        return loc.evaluate_all("(bs) => bs.map((b) =>"
+                                " [b.dataset.row, b.textContent, b.classList.contains('hold')])")
+
+    assert lane(dom) == [["1", "ZUG", False], ["2", "INDEX", False], ["3", "KOELN", False],
+                         ["4", "<HOLD>", True], ["5", "KOMMEN(-von-hinten)", False]]
     assert lane(ndom)[1] == ["2", "<HOLD>", True] and lane(ndom)[3] == ["4", "ZUG", False]
     assert lane(ndom)[4] == ["5", "<HOLD>", True]
     # While row 2 plays, the dominant lane's INDEX block is the active one.
     rows = editor.evaluate("window.mmsEditor.player.rows")
-    editor.evaluate(f"window.mmsEditor.player.pause(); window.mmsEditor.player.seek({(rows[1]['start'] + rows[1]['end']) / 2})")
+    mid = (rows[1]["start"] + rows[1]["end"]) / 2
+    editor.evaluate(f"window.mmsEditor.player.pause(); window.mmsEditor.player.seek({mid})")
     assert editor.locator(".tl-lane.dom .tl-block.active").inner_text() == "INDEX"
     # An MMS without arm columns keeps the single lane.
     load(editor, TWO_ROWS, editor.evaluate("window.mmsEditor.state.realized") + 1)
-    assert editor.locator(".tl-lane.dom").is_hidden() and editor.locator(".tl-lane:not(.arm) .tl-block").count() == 2
+    assert editor.locator(".tl-lane.dom").is_hidden()
+    assert editor.locator(".tl-lane:not(.arm) .tl-block").count() == 2
 
 
 def test_one_request_per_edit_returns_animation_diagnostics_and_paths(editor):
@@ -256,7 +263,8 @@ def test_share_link_round_trip_and_embed_code(editor, browser, live_server, othe
     assert not errors
     # The embed code plays the same MMS on a page of another origin.
     base, folder = other_origin
-    (folder / "shared.html").write_text(f"<!doctype html><html lang=en><body>{embed}</body></html>", encoding="utf-8")
+    page_html = f"<!doctype html><html lang=en><body>{embed}</body></html>"
+    (folder / "shared.html").write_text(page_html, encoding="utf-8")
     other = browser.new_page()
     other.goto(f"{base}/shared.html")
     other.wait_for_function("document.querySelector('mms-player').duration > 1", timeout=60_000)
@@ -271,7 +279,8 @@ def test_dictionary_search_matches_descriptions(editor):
     glosses = editor.locator(".dict-item").evaluate_all("(items) => items.map((i) => i.dataset.gloss)")
     assert "BAHN" in glosses
     editor.fill(".dict-search", "NICHT")
-    assert editor.locator(".dict-item").first.get_attribute("data-gloss").startswith("NICHT")  # gloss hits first
+    first = editor.locator(".dict-item").first.get_attribute("data-gloss")
+    assert first.startswith("NICHT")  # gloss hits first
 
 
 def test_wide_table_keeps_the_gloss_column_in_view(editor):
@@ -317,11 +326,11 @@ def test_timeline_is_a_keyboard_slider_and_tabs_are_aria_tabs(editor):
 
 def run_axe(page, context: object = None) -> list[dict]:
     page.add_script_tag(path=str(AXE))
-    result = page.evaluate("""async (ctx) => {
-      const r = await axe.run(ctx || document, {runOnly: {type: 'tag', values: %s}});
-      return r.violations.map((v) => ({id: v.id, impact: v.impact, nodes: v.nodes.map((n) => n.target.join(' '))}));
-    }""" % json.dumps(WCAG_A_AA), context)
-    return result
+    return page.evaluate("""async ([ctx, tags]) => {
+      const r = await axe.run(ctx || document, {runOnly: {type: 'tag', values: tags}});
+      return r.violations.map((v) => ({id: v.id, impact: v.impact,
+        nodes: v.nodes.map((n) => n.target.join(' '))}));
+    }""", [context, WCAG_A_AA])
 
 
 def test_axe_finds_no_wcag_a_aa_violation_in_the_editor(editor):
@@ -347,7 +356,8 @@ def test_axe_finds_no_wcag_a_aa_violation_on_a_page_with_the_widget(browser, liv
     (folder / "a11y.html").write_text(
         "<!doctype html><html lang=en><head><title>A page with a signing avatar</title></head><body><main>"
         f"<h1>Signed</h1><mms-player controls mms=\"{mms}\" style=\"width:320px;height:400px\"></mms-player>"
-        f"</main><script type=module>import '{live_server}/mms-player.js';</script></body></html>", encoding="utf-8")
+        f"</main><script type=module>import '{live_server}/mms-player.js';</script></body></html>",
+        encoding="utf-8")
     page = browser.new_page()
     page.goto(f"{base}/a11y.html")
     page.wait_for_function("document.querySelector('mms-player').duration > 1", timeout=60_000)

@@ -64,7 +64,10 @@ function showRealization(shown, { keepTime }) {
   return { info, wasPlaying };
 }
 
+let docStatus = ['idle', 'Type or paste an MMS, or open an example.']; // the document's status, for after a preview
+
 function setStale(stale) {
+  stale = stale && !state.preview; // a preview is fresh; the document's staleness shows again after it
   state.stale = stale;
   $('stale-note').hidden = !stale;
   document.querySelector('.view-wrap').classList.toggle('stale', stale);
@@ -82,7 +85,7 @@ async function runEdit({ keepTime }) {
     setStatus('idle', 'Type or paste an MMS, or open an example.');
     return;
   }
-  setStatus('busy', 'Updating…');
+  if (!state.preview) setStatus('busy', 'Updating…');
   let result;
   try {
     state.requests++;
@@ -100,7 +103,8 @@ async function runEdit({ keepTime }) {
   state.valid = result.ok;
   if (!result.ok) {
     setStale(Boolean(docShown));
-    setStatus('error', plural(errors.length, 'error'));
+    docStatus = ['error', plural(errors.length, 'error')];
+    if (!state.preview) setStatus(...docStatus);
     return;
   }
   await player.ready;
@@ -112,7 +116,8 @@ async function runEdit({ keepTime }) {
   const { info, wasPlaying } = showRealization(docShown, { keepTime });
   state.realized++;
   const warn = diags.length - errors.length;
-  setStatus('ok', `${plural(info.rows.filter(isMainRow).length, 'row')} · ${info.duration.toFixed(2)} s${warn ? ` · ${plural(warn, 'warning')}` : ''}`);
+  docStatus = ['ok', `${plural(info.rows.filter(isMainRow).length, 'row')} · ${info.duration.toFixed(2)} s${warn ? ` · ${plural(warn, 'warning')}` : ''}`];
+  setStatus(...docStatus);
   if (!keepTime || wasPlaying) player.play();
   document.body.dataset.realized = String(state.realized);
 }
@@ -130,8 +135,9 @@ function leavePreview() {
   if (!state.preview) return false;
   state.preview = null;
   if (docShown) showRealization(docShown, { keepTime: false });
-  else { player.pause(); timeline.setRows([], 0); }
-  setStatus(state.valid ? 'ok' : 'idle', state.valid ? 'Your MMS' : 'Type or paste an MMS, or open an example.');
+  else { player.pause(); timeline.setRows([], 0); timeline.setNonmanuals([]); }
+  setStale(!state.valid && Boolean(docShown));
+  setStatus(...docStatus);
   return true;
 }
 
@@ -271,6 +277,7 @@ dictionary.addEventListener('preview', async (e) => {
     const glb = await api.signGlb(e.detail.gloss, player.avatarRig);
     await player.ready;
     state.preview = e.detail.gloss;
+    setStale(false);
     const info = player.setAnimation(readAnimationGlb(glb));
     timeline.setRows(info.rows, info.duration);
     timeline.setNonmanuals(info.nonmanuals);
