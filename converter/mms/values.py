@@ -139,8 +139,7 @@ def inflection_groups(col: dict[str, np.ndarray], n: int, ctx: RowContext,
             gone = [c for c, e in zip(names, empties[i], strict=True) if e]
             ctx.err(i, gone[0], "partial-group", f"group {group} is partly filled: {', '.join(gone)} "
                     f"{'is' if len(gone) == 1 else 'are'} empty", "",
-                    f"fill all {len(names)} {group} columns (identity: 0 for offsets and angles, "
-                    "1 for scales) or leave them all empty")
+                    "fill them (identity: 0 for offsets and angles, 1 for scales) or empty the group")
         ok = (count == len(names)) & np.isfinite(vals).all(axis=1)
         found[group] = (vals, ok)
     return found, used

@@ -278,6 +278,7 @@ dictionary.addEventListener('preview', async (e) => {
     await player.ready;
     state.preview = e.detail.gloss;
     setStale(false);
+    player.setHandPaths(null); // the document's paths are not the preview's
     const info = player.setAnimation(readAnimationGlb(glb));
     timeline.setRows(info.rows, info.duration);
     timeline.setNonmanuals(info.nonmanuals);
