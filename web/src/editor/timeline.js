@@ -20,7 +20,7 @@ export class Timeline extends EventTarget {
     this.lane = el('div', { class: 'tl-lane' });
     this.lanes = { dom: el('div', { class: 'tl-lane arm dom', hidden: true }), ndom: el('div', { class: 'tl-lane arm ndom', hidden: true }) };
     this.head = el('div', { class: 'tl-playhead' });
-    this.nmLane = el('div', { class: 'tl-nm', 'aria-label': 'non-manual spans' });
+    this.nmLane = el('div', { class: 'tl-nm' });
     this.track = el('div', { class: 'tl-track', role: 'slider', 'aria-label': 'playback position', tabindex: '0',
       'aria-valuemin': '0', 'aria-valuemax': '0', 'aria-valuenow': '0', 'aria-valuetext': formatTime(0) },
     this.ruler, this.lane, this.lanes.dom, this.lanes.ndom, this.nmLane, this.head);
