@@ -158,7 +158,7 @@ def test_an_invalid_mms_marks_the_old_animation_and_timeline_stale(editor):
     assert editor.get_attribute("#timeline", "data-stale") == "true"
     assert editor.locator("#stale-note").is_visible() and editor.locator(".tl-stale").is_visible()
     assert editor.locator(".tl-lane .tl-block").count() == 2  # the old timeline stays, marked
-    filt = editor.evaluate("getComputedStyle(document.querySelector('.view-wrap .view')).filter")
+    filt = editor.evaluate("getComputedStyle(window.mmsEditor.player.canvas).filter")
     assert "grayscale" in filt
     realized = editor.evaluate("window.mmsEditor.state.realized")
     load(editor, TWO_ROWS, realized + 1)
@@ -257,8 +257,9 @@ def test_share_link_round_trip_and_embed_code(editor, browser, live_server, othe
     page, errors = open_editor(browser, live_server, url=link[len(live_server):])
     page.wait_for_function("window.mmsEditor.state.realized >= 1", timeout=60_000)
     assert page.evaluate("window.mmsEditor.doc.text") == text
-    assert [r["gloss"] for r in page.evaluate("window.mmsEditor.player.rows") if r["part_of"] is None] == [
-        "INDEX", "NICHT", "fa:A-B"]
+    rows = page.evaluate("window.mmsEditor.player.rows")
+    assert sorted({r["row"] for r in rows}) == [1, 2, 3]  # fa:A-B plays as its parts (part_of 3)
+    assert [r["gloss"] for r in rows[:2]] == ["INDEX", "NICHT"]
     page.close()
     assert not errors
     # The embed code plays the same MMS on a page of another origin.
@@ -269,7 +270,7 @@ def test_share_link_round_trip_and_embed_code(editor, browser, live_server, othe
     other.goto(f"{base}/shared.html")
     other.wait_for_function("document.querySelector('mms-player').duration > 1", timeout=60_000)
     glosses = other.evaluate("document.querySelector('mms-player').glosses.map((g) => g.gloss)")
-    assert glosses[:3] == ["INDEX", "NICHT", "fa:A-B"] or "NICHT" in glosses
+    assert glosses[:2] == ["INDEX", "NICHT"] and len(glosses) >= 3
     other.close()
 
 
