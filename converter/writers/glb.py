@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..captions import caption_text
 from ..face import ARKIT_BLENDSHAPES
 from ..gltf import Document, GltfError, glb, gltf_text, read_glb
 from ..gltf.passes import prune_still_channels, quantise_rotations, quantise_weights
@@ -26,15 +27,18 @@ BODY_NODE = "Body"
 
 
 def annotation_dicts(motion: Motion) -> list[dict]:
-    """One dict per row; `arms` (what domarm / ndomarm play: the editor's arm lanes) only when set."""
-    out = []
+    """Which row plays when, with its caption (converter/captions.py; None: no caption) and, only when
+    set, `arms`: what domarm / ndomarm play (the editor's arm lanes, the caption of a hold row)."""
+    rows = []
     for a in motion.annotations:
-        d = {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6),
+        r = {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6),
              "hold": a.hold, "part_of": a.part_of, "inflections": list(a.inflections)}
         if a.arms:
-            d["arms"] = [{"side": side, "gloss": text, "hold": hold} for side, text, hold in a.arms]
-        out.append(d)
-    return out
+            r["arms"] = [{"side": side, "gloss": text, "hold": hold} for side, text, hold in a.arms]
+        rows.append(r)
+    for r in rows:
+        r["caption"] = caption_text(r)
+    return rows
 
 
 def animation_extras(motion: Motion) -> dict:
