@@ -12,12 +12,14 @@ from converter import pipeline
 from converter.avatar import avatar_path, load_avatar_skeleton
 from converter.dictionary import load_dictionary
 from converter.gloss import GlossRef
+from converter.gltf import glb
 from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
 from converter.realize import check_output_size
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
+from converter.writers.glb import build_document
 
 from .avatar_rig import AvatarRig
 from .config import ServerConfig
@@ -114,6 +116,13 @@ class Engine:
             return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=avatar.skeleton)
         return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=self.avatar_skeleton,
                               embed_avatar=self.avatar_path if embed_avatar else None)
+
+    def edit_glb(self, result: RealizeResult, extras: dict, avatar: AvatarRig | None = None) -> bytes:
+        """The animation GLB (as write(..., "glb")) with `extras` as the document's own extras: what
+        the editor needs besides the motion (diagnostics, hand paths) in the same file."""
+        doc = build_document(result.motion, avatar.skeleton if avatar is not None else self.avatar_skeleton)
+        doc.json["extras"] = extras
+        return glb(doc)
 
     def upstream_json(self, result: RealizeResult) -> dict:
         return write_upstream_json(result.motion, self.rig)

@@ -38,6 +38,18 @@ def realize(engine: Engine, data: bytes, psettings: PlanOptions, rsettings: Real
     return engine.write(result, fmt, embed_avatar=embed, avatar=avatar), warnings
 
 
+def edit(engine: Engine, data: bytes, psettings: PlanOptions, rsettings: RealizeOptions, with_paths: bool,
+         avatar: AvatarRig | None) -> tuple[bytes, list]:
+    """POST /api/edit: (the animation GLB with the warnings, and the hand paths when asked, in its root
+    extras; the warnings)."""
+    planned, result = engine.plan_and_realize(data, psettings, rsettings)
+    warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+    extras: dict = {"warnings": warnings}
+    if with_paths:
+        extras["hand_paths"] = jsonable(result.hand_paths)
+    return engine.edit_glb(result, extras, avatar=avatar), warnings
+
+
 def upstream_animation(engine: Engine, data: bytes, psettings: PlanOptions,
                        rsettings: RealizeOptions) -> bytes:
     """POST /api/mms/animation: upstream's animation JSON, serialised here (it can be megabytes)."""

@@ -27,12 +27,15 @@ BODY_NODE = "Body"
 
 
 def annotation_dicts(motion: Motion) -> list[dict]:
-    """Which row plays when, with its caption (converter/captions.py; None: no caption)."""
-    rows = [
-        {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6), "hold": a.hold,
-         "part_of": a.part_of, "inflections": list(a.inflections)}
-        for a in motion.annotations
-    ]
+    """Which row plays when, with its caption (converter/captions.py; None: no caption) and, only when
+    set, `arms`: what domarm / ndomarm play (the editor's arm lanes, the caption of a hold row)."""
+    rows = []
+    for a in motion.annotations:
+        r = {"row": a.row, "gloss": a.gloss, "start": round(a.start, 6), "end": round(a.end, 6),
+             "hold": a.hold, "part_of": a.part_of, "inflections": list(a.inflections)}
+        if a.arms:
+            r["arms"] = [{"side": side, "gloss": text, "hold": hold} for side, text, hold in a.arms]
+        rows.append(r)
     for r in rows:
         r["caption"] = caption_text(r)
     return rows
