@@ -22,9 +22,11 @@ from .config import ServerConfig
 from .cors import is_job_route, origins_of
 from .errors import ApiError
 
-# The editor page: its own scripts only (no inline script, no eval); styles may be inline (the player
-# builds <style> elements); three.js loads embedded textures from blob:/data: URLs.
-EDITOR_CSP = ("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+# The editor page: its own scripts only (no inline script, no eval); WebAssembly may be compiled
+# ('wasm-unsafe-eval' allows wasm only, not JS eval): three.js's meshopt decoder unpacks the web avatar's
+# mesh with it. Styles may be inline (the player builds <style> elements); three.js loads embedded
+# textures from blob:/data: URLs.
+EDITOR_CSP = ("default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self' 'unsafe-inline'; "
               "img-src 'self' data: blob:; media-src 'self' blob:; connect-src 'self' data: blob:; "
               "worker-src 'self' blob:; font-src 'self' data:; object-src 'none'; base-uri 'none'; "
               "form-action 'self'; frame-ancestors 'self'")

@@ -100,8 +100,10 @@ def test_security_headers(make):
     page = c.get("/")
     if page.status_code == 200:  # the web build exists
         csp = page.headers["Content-Security-Policy"]
-        assert "script-src 'self';" in csp and "frame-ancestors 'self'" in csp and "object-src 'none'" in csp
-        assert "unsafe-eval" not in csp and page.headers["X-Frame-Options"] == "SAMEORIGIN"
+        script_src = csp.split("script-src")[1].split(";")[0]
+        assert script_src.split() == ["'self'", "'wasm-unsafe-eval'"]  # wasm (meshopt); no JS eval or inline
+        assert "frame-ancestors 'self'" in csp and "object-src 'none'" in csp
+        assert page.headers["X-Frame-Options"] == "SAMEORIGIN"
 
 
 @pytest.mark.parametrize("query, field", [

@@ -13,6 +13,7 @@ import { decodeMms, fragmentMms, openShareDialog } from './share.js';
 import { TextView } from './textview.js';
 import { Timeline } from './timeline.js';
 import { TuningPanel } from './tuning.js';
+import SCHEMA from '../generated/schema.js';
 
 const $ = (id) => document.getElementById(id);
 const api = new MmsApi('');
@@ -35,6 +36,8 @@ const state = { checks: 0, realized: 0, requests: 0, lastDiagnostics: [], valid:
 window.mmsEditor = { player, doc, state, api, timeline, setText: (t) => doc.setText(t, 'load'), chooseAvatar };
 
 // ---- options ----
+// The timing modes are the format's (converter/mms, through the generated schema), not a copy here.
+$('opt-mode').replaceChildren(...SCHEMA.modes.map((m) => el('option', { value: m }, m)));
 // The planning options (what /api/check takes; the server refuses a parameter a route does not use).
 function planParams() {
   return {
