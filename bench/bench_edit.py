@@ -23,6 +23,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from bench.timings import summary  # noqa: E402
+
 SECTION = "## Edit to pixel (bench/bench_edit.py)"
 RUNS = 12
 
@@ -88,9 +90,7 @@ BEFORE_JS = """async () => {
 
 
 def stats(xs: list[float]) -> str:
-    xs = sorted(xs)
-    p95 = xs[min(len(xs) - 1, int(0.95 * len(xs)))]
-    return f"median {statistics.median(xs):.0f} ms, p95 {p95:.0f} ms, best {xs[0]:.0f} ms"
+    return summary(xs, digits=0, best=True)
 
 
 def main() -> None:

@@ -12,7 +12,6 @@ Prints the figures and rewrites its own section of docs/performance.md.
 from __future__ import annotations
 
 import platform
-import statistics
 import sys
 import threading
 from pathlib import Path
@@ -20,6 +19,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
+
+from bench.timings import summary  # noqa: E402
 
 SECTION = "## Web player (bench/bench_web.py)"
 
@@ -70,9 +71,7 @@ def ten_row_mms(glosses: list[str]) -> str:
 
 
 def stats(xs: list[float]) -> str:
-    xs = sorted(xs)
-    p95 = xs[min(len(xs) - 1, int(0.95 * len(xs)))]
-    return f"median {statistics.median(xs):.2f} ms, p95 {p95:.2f} ms"
+    return summary(xs, digits=2)
 
 
 def main() -> None:
