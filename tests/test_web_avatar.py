@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 import pytest
-from test_web_support import live_server, other_origin, web_build  # noqa: F401  (fixtures)
+from test_web_support import live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
 
 from tests.gltf_build import build_humanoid, glb_bytes, mixamo_name
 
@@ -44,15 +44,10 @@ def page(browser, live_server, other_origin):  # noqa: F811
     (folder / "not-an-avatar.txt").write_text("hello, I am text")
     html = PAGE.format(server=live_server, mms=json.dumps(MMS))
     (folder / "avatars.html").write_text(html, encoding="utf-8")
-    page = browser.new_page(viewport={"width": 760, "height": 340})
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.goto(f"{base}/avatars.html")
-    page.wait_for_function("window.events.filter((e) => e.type === 'ready').length === 2 && "
-                           "window.events.some((e) => e.id === 'bad' && e.type === 'error')", timeout=60_000)
-    yield page
-    page.close()
-    assert not errors, f"errors in the page: {errors}"
+    ready = ("window.events.filter((e) => e.type === 'ready').length === 2 && "
+             "window.events.some((e) => e.id === 'bad' && e.type === 'error')")
+    with page_on(browser, f"{base}/avatars.html", (760, 340), ready) as page:
+        yield page
 
 
 def _path(page, id_: str, joint: str, times: list[float]) -> np.ndarray:

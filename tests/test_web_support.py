@@ -9,6 +9,8 @@ from __future__ import annotations
 import shutil
 import subprocess
 import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -105,3 +107,29 @@ def grab(page, t: float, expr: str = "window.mmsEditor.player") -> np.ndarray:
     r = page.evaluate(GRAB_JS, {"t": t, "expr": expr})
     rgba = np.frombuffer(base64.b64decode(r["b64"]), np.uint8).reshape(r["height"], r["width"], 4)
     return rgba[:, :, :3].copy()
+
+
+# Both widgets of a test page are ready.
+TWO_READY = "window.events && window.events.filter((e) => e.type === 'ready').length === 2"
+
+
+@contextmanager
+def page_on(browser, url: str, viewport: tuple[int, int], ready: str, timeout: float = 60_000) -> Iterator:
+    """A page at `url`, once `ready` (a JS expression) holds; on leaving, closed and checked to have
+    raised no error."""
+    page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    try:
+        page.goto(url)
+        page.wait_for_function(ready, timeout=timeout)
+        yield page
+    finally:
+        page.close()
+    assert not errors, f"errors in the page: {errors}"
+
+
+def widget_events(page, id_: str, type_: str) -> list:
+    """The events a test page recorded in window.events for the widget `id_`."""
+    return page.evaluate("([id, type]) => window.events.filter((e) => e.id === id && e.type === type)",
+                         [id_, type_])

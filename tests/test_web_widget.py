@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_web_support import example, grab, live_server, other_origin, web_build  # noqa: F401  (fixtures)
+from test_web_support import TWO_READY, example, grab, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+from test_web_support import widget_events as events
 
 from converter.realize import LEAD_OUT
 
@@ -40,19 +41,8 @@ def embed(browser, live_server, other_origin):  # noqa: F811
     (folder / "a.mms.csv").write_text(MMS_A, encoding="utf-8")
     mms_b = json.dumps(example("HandRot-INDEX-X5.mms.csv"))
     (folder / "embed.html").write_text(PAGE.format(server=live_server, mms_b=mms_b), encoding="utf-8")
-    page = browser.new_page(viewport={"width": 700, "height": 420})
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.goto(f"{base}/embed.html")
-    page.wait_for_function("window.events && window.events.filter((e) => e.type === 'ready').length === 2",
-                           timeout=30_000)
-    yield page
-    page.close()
-    assert not errors, f"errors in the page: {errors}"
-
-
-def events(page, id_: str, type_: str) -> list:
-    return page.evaluate(f"window.events.filter((e) => e.id === '{id_}' && e.type === '{type_}')")
+    with page_on(browser, f"{base}/embed.html", (700, 420), TWO_READY, timeout=30_000) as page:
+        yield page
 
 
 def test_two_widgets_on_another_origin_play_and_report_glosses(embed, live_server):  # noqa: F811

@@ -8,7 +8,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from test_web_support import live_server, other_origin, web_build  # noqa: F401  (fixtures)
+from test_web_support import TWO_READY, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+from test_web_support import widget_events as events
 
 pytestmark = pytest.mark.e2e
 
@@ -56,20 +57,8 @@ def page(browser, live_server, other_origin):  # noqa: F811
     base, folder = other_origin
     text = PAGE.format(server=live_server, mms=json.dumps(MMS))
     (folder / "framework.html").write_text(text, encoding="utf-8")
-    p = browser.new_page(viewport={"width": 600, "height": 700})
-    errors: list[str] = []
-    p.on("pageerror", lambda e: errors.append(str(e)))
-    p.goto(f"{base}/framework.html")
-    p.wait_for_function("window.events && window.events.filter((e) => e.type === 'ready').length === 2",
-                        timeout=60_000)
-    yield p
-    p.close()
-    assert not errors, f"errors in the page: {errors}"
-
-
-def events(page, id_: str, type_: str) -> list:
-    return page.evaluate("([id, type]) => window.events.filter((e) => e.id === id && e.type === type)",
-                         [id_, type_])
+    with page_on(browser, f"{base}/framework.html", (600, 700), TWO_READY) as p:
+        yield p
 
 
 def test_created_elements_play_and_fire_events(page):
