@@ -2,7 +2,8 @@
 
 A 42-row MMS (web/public/examples/FingerAlphabet.mms.csv) is open, the playhead in row 2, paused; an
 inflection slider of row 2 (domhandrelocy) is moved (one `input` event) and the clock stops when the
-player has drawn the new frame and a read-back of the canvas differs from the frame before. Also:
+player has drawn the new frame and a read-back of the drawing buffer (gl.readPixels in the task that
+drew it) differs from the frame before. Then the same with the hand paths shown. Also:
 how many requests an edit makes, the /api/edit round trip alone (Resource Timing), and for comparison
 the three requests an edit made before (/api/check, /api/realize?format=glb, ?format=paths) timed
 from the page.
@@ -41,12 +42,13 @@ SETUP_JS = """async () => {
 EDIT_JS = """async (value) => {
   const ed = window.mmsEditor;
   const p = ed.player;
+  // The drawing buffer read straight from the WebGL context, in the task that drew it (a 2D canvas
+  // copy + getImageData costs ~300 ms in SwiftShader, more than the edit itself).
+  const gl = p.renderer.getContext();
   const snap = () => {
-    const c = p.canvas, out = document.createElement('canvas');
-    out.width = c.width; out.height = c.height;
-    const ctx = out.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    return ctx.getImageData(0, 0, out.width, out.height).data;
+    const out = new Uint8Array(gl.drawingBufferWidth * gl.drawingBufferHeight * 4);
+    gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, out);
+    return out;
   };
   p.render();
   const before = snap();
@@ -55,7 +57,9 @@ EDIT_JS = """async (value) => {
   const requests = () => performance.getEntriesByType('resource').filter((e) => e.name.includes('/api/'));
   return await new Promise((resolve) => {
     const onLoad = () => {
+      const r0 = performance.now();
       const after = snap(); // the frame setAnimation has just drawn (same task: the buffer is intact)
+      const readback = performance.now() - r0; // waits for the software rasteriser: the frame's GPU time
       let changed = 0;
       for (let i = 0; i < after.length; i += 4) {
         if (after[i] !== before[i] || after[i + 1] !== before[i + 1]) changed++;
@@ -63,8 +67,16 @@ EDIT_JS = """async (value) => {
       const t1 = performance.now();
       p.removeEventListener('load', onLoad);
       const req = requests();
+      const r = req[0];
       resolve({ total: t1 - t0, changed, requests: req.map((e) => e.name.replace(location.origin, '')),
-        roundTrip: req.length ? req[0].responseEnd - req[0].startTime : null });
+        roundTrip: r ? r.responseEnd - r.startTime : null,
+        // where the time goes: input -> request sent, server (request sent -> first byte), download,
+        // response -> new frame drawn (GLB read, clip bound, page redrawn), and of that the frame's
+        // drawing (its draw calls + the read-back, which waits for the rasteriser)
+        parts: r ? { input: r.startTime - t0, server: r.responseStart - r.startTime,
+          download: r.responseEnd - r.responseStart, client: t1 - r.responseEnd,
+          render: p.lastFrame.renderMs + readback } : null,
+        bytes: r ? r.encodedBodySize : null });
     };
     p.addEventListener('load', onLoad);
     const t0 = performance.now();
@@ -93,6 +105,28 @@ def stats(xs: list[float]) -> str:
     return summary(xs, digits=0, best=True)
 
 
+def slider_edits(page) -> list[dict]:
+    edits = []
+    for i in range(RUNS + 2):
+        edits.append(page.evaluate(EDIT_JS, 6 + (i % 2) * 6))  # 6 cm, 12 cm, 6 cm, ...
+        page.wait_for_timeout(150)  # let the editor settle (status, autosave) between edits
+    return edits[2:]  # the first two warm up the server's caches and the page's JIT
+
+
+def figures(title: str, edits: list[dict]) -> list[str]:
+    """The slider-to-pixel summary and where its median goes."""
+    med = {k: statistics.median(e["parts"][k] for e in edits) for k in edits[0]["parts"]}
+    kb = statistics.median(e["bytes"] for e in edits) / 1000
+    return [
+        f"- {title} ({len(edits)} edits): {stats([e['total'] for e in edits])}",
+        f"  - of which the /api/edit round trip (plan + realise + GLB on the server, transfer):"
+        f" {stats([e['roundTrip'] for e in edits])}",
+        f"  - medians: input to request {med['input']:.0f} ms, server (request to first byte)"
+        f" {med['server']:.0f} ms, download {med['download']:.0f} ms ({kb:.0f} kB), response to drawn"
+        f" frame {med['client']:.0f} ms (of which drawing the frame {med['render']:.0f} ms)",
+    ]
+
+
 def main() -> None:
     from playwright.sync_api import sync_playwright
     from test_web_support import EXAMPLES, build_web
@@ -110,7 +144,7 @@ def main() -> None:
 
     with sync_playwright() as pw:
         browser = launch_chromium(pw)
-        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page = browser.new_page(viewport={"width": 1280, "height": 800}, bypass_csp=True)
         page.goto(f"{base}/")
         page.wait_for_function("window.mmsEditor && window.mmsEditor.player.avatar", timeout=60_000)
         page.evaluate("(t) => window.mmsEditor.setText(t)", mms)
@@ -121,25 +155,23 @@ def main() -> None:
         page.click('.mms-table tbody tr[data-row="2"] td.rownum')
         page.click("[data-side=tuning]")
         page.evaluate(SETUP_JS)
-        edits = []
-        for i in range(RUNS + 2):
-            edits.append(page.evaluate(EDIT_JS, 6 + (i % 2) * 6))  # 6 cm, 12 cm, 6 cm, ...
-            page.wait_for_timeout(150)  # let the editor settle (status, autosave) between edits
-        edits = edits[2:]  # the first two warm up the server's caches and the page's JIT
+        edits = slider_edits(page)
+        page.click("label:has(#paths)")  # the hand paths shown: they come in the same answer
+        page.wait_for_function("window.mmsEditor.player.handPaths.paths.size > 0", timeout=60_000)
+        with_paths = slider_edits(page)
         before = [page.evaluate(BEFORE_JS) for _ in range(5)]
         browser.close()
     httpd.shutdown()
 
-    assert all(e["changed"] > 0 for e in edits), "an edit did not change the frame"
-    requests = sorted({len(e["requests"]) for e in edits})
+    assert all(e["changed"] > 0 for e in edits + with_paths), "an edit did not change the frame"
+    requests = sorted({len(e["requests"]) for e in edits + with_paths})
     lines = [
         f"- machine: {platform.machine()}, {os.cpu_count()} cores shared with other work,"
         f" headless Chromium with SwiftShader (software WebGL); canvas {canvas[0]}x{canvas[1]};"
         f" {rows}-row MMS (FingerAlphabet)",
-        f"- slider change to changed pixel ({len(edits)} edits): {stats([e['total'] for e in edits])}",
-        f"  - of which the /api/edit round trip (plan + realise + GLB on the server, transfer):"
-        f" {stats([e['roundTrip'] for e in edits if e['roundTrip'] is not None])}",
-        f"  - requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
+        *figures("slider change to changed pixel", edits),
+        *figures("the same with the hand paths shown", with_paths),
+        f"- requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
         f"- before (the three requests of an edit: check, realize, paths):"
         f" {stats([b['total'] for b in before])}"
         f" (check {statistics.median(b['check'] for b in before):.0f} ms, realize"
