@@ -20,6 +20,8 @@ from converter.realize import check_output_size
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
 from converter.writers.glb import build_document
+from converter.writers.handpaths import KEY as HAND_PATHS
+from converter.writers.handpaths import add_hand_paths
 
 from .avatar_rig import AvatarRig
 from .config import ServerConfig
@@ -117,10 +119,15 @@ class Engine:
         return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=self.avatar_skeleton,
                               embed_avatar=self.avatar_path if embed_avatar else None)
 
-    def edit_glb(self, result: RealizeResult, extras: dict, avatar: AvatarRig | None = None) -> bytes:
-        """The animation GLB (as write(..., "glb")) with `extras` as the document's own extras: what
-        the editor needs besides the motion (diagnostics, hand paths) in the same file."""
+    def edit_glb(self, result: RealizeResult, warnings: list, with_paths: bool,
+                 avatar: AvatarRig | None = None) -> bytes:
+        """The animation GLB (as write(..., "glb")) with what the editor needs besides the motion in
+        the document's own extras: the warnings, and with `with_paths` the hand paths (binary,
+        converter/writers/handpaths.py)."""
         doc = build_document(result.motion, avatar.skeleton if avatar is not None else self.avatar_skeleton)
+        extras: dict = {"warnings": warnings}
+        if with_paths:
+            extras[HAND_PATHS] = add_hand_paths(doc, result.hand_paths, result.motion.fps)
         doc.json["extras"] = extras
         return glb(doc)
 

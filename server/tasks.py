@@ -44,10 +44,7 @@ def edit(engine: Engine, data: bytes, psettings: PlanOptions, rsettings: Realize
     extras; the warnings)."""
     planned, result = engine.plan_and_realize(data, psettings, rsettings)
     warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
-    extras: dict = {"warnings": warnings}
-    if with_paths:
-        extras["hand_paths"] = jsonable(result.hand_paths)
-    return engine.edit_glb(result, extras, avatar=avatar), warnings
+    return engine.edit_glb(result, warnings, with_paths, avatar=avatar), warnings
 
 
 def upstream_animation(engine: Engine, data: bytes, psettings: PlanOptions,

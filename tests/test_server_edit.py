@@ -7,9 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from converter.gltf import read_glb
+from converter.writers.handpaths import read_hand_paths
 from server import close_app, create_app
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "web" / "public" / "examples"
@@ -32,7 +34,7 @@ def test_edit_answers_the_glb_with_its_warnings_and_on_request_the_paths(client)
     assert "hand_paths" not in doc.json["extras"]
     assert [r["gloss"] for r in doc.json["animations"][0]["extras"]["rows"]] == ["INDEX", "NICHT"]
     with_paths = read_glb(client.post("/api/edit?paths=1", data=mms, content_type="text/csv").data)
-    paths = with_paths.json["extras"]["hand_paths"]
+    paths = read_hand_paths(with_paths)  # binary in the GLB (converter/writers/handpaths.py)
     assert {p["row"] for p in paths} == {1, 2} and all(len(p["after"]) == len(p["times"]) for p in paths)
 
 
@@ -64,3 +66,20 @@ def test_rows_carry_the_arms_and_a_hold_is_captioned_with_what_an_arm_signs(clie
     assert by_row[4]["caption"] == "ZUG"
     assert "arms" not in by_row[1] and by_row[1]["caption"] == "ZUG"
     assert by_row[5]["caption"] == "KOMMEN(-von-hinten)"  # the other arm holds: the row's own gloss
+
+
+def test_the_edit_paths_are_the_realisation_s_paths_as_float32(client) -> None:
+    """The binary paths of /api/edit are those of /api/realize?format=paths (JSON, 5 digits): every row
+    and side, the same points, the same times, and `before` where an inflection moved the wrist."""
+    mms = (b"maingloss,duration,transition,domhandrelocx,domhandrelocy,domhandrelocz,domhandrelocax,"
+           b"domhandrelocay,domhandrelocaz,domhandrelocsx,domhandrelocsy,domhandrelocsz\n"
+           b"INDEX,100%,0.3,,,,,,,,,\nNICHT,100%,0.3,0,0.08,0,0,0,0,1,1,1\n")
+    post = lambda url: client.post(url, data=mms, content_type="text/csv")  # noqa: E731
+    binary = read_hand_paths(read_glb(post("/api/edit?paths=1").data))
+    text = post("/api/realize?format=paths").get_json()["hand_paths"]
+    assert [(p["row"], p["side"]) for p in binary] == [(p["row"], p["side"]) for p in text]
+    for b, t in zip(binary, text, strict=True):
+        for key in ("times", "before", "after"):
+            assert np.allclose(b[key], np.asarray(t[key], float), atol=2e-5), (b["row"], b["side"], key)
+    moved = [(p["row"], p["side"]) for p in binary if not np.array_equal(p["before"], p["after"])]
+    assert (2, "dom") in moved and all(row == 2 for row, _ in moved)

@@ -4,6 +4,7 @@
 // (the latest edit wins, the server never queues a drag's worth of stale work).
 import { ApiError } from '../player/index.js';
 import { parseGlb } from '../player/glb.js';
+import { readHandPaths } from '../player/handpaths.js';
 
 function query(params) {
   const entries = Object.entries(params).filter(([, v]) => v !== undefined && v !== null && v !== '' && v !== false);
@@ -11,7 +12,9 @@ function query(params) {
 }
 
 /**
- * -> {ok: true, glb, warnings, handPaths, avatarWarnings} or {ok: false, errors, warnings}.
+ * -> {ok: true, glb, gltf, warnings, handPaths, avatarWarnings, rowExtras} or {ok: false, errors,
+ * warnings}. gltf: the GLB split once (parseGlb), for readAnimationGlb; handPaths: a Map (readHandPaths)
+ * or null.
  * Network failures and server errors other than a bad MMS throw ApiError.
  */
 export async function requestEdit(api, mms, params, { rig = null, paths = false } = {}) {
@@ -39,11 +42,12 @@ export async function requestEdit(api, mms, params, { rig = null, paths = false 
     throw new ApiError(errors[0]?.message || res.statusText, errors, res.status);
   }
   const glb = await res.arrayBuffer();
-  const { json } = parseGlb(glb);
+  const gltf = parseGlb(glb);
+  const { json } = gltf;
   const extras = json.extras || {};
   let avatarWarnings = [];
   try { avatarWarnings = JSON.parse(res.headers.get('X-MMS-Avatar') || '{}').warnings || []; } catch { avatarWarnings = []; }
-  return { ok: true, glb, warnings: extras.warnings || [], handPaths: extras.hand_paths ? { hand_paths: extras.hand_paths } : null,
+  return { ok: true, glb, gltf, warnings: extras.warnings || [], handPaths: readHandPaths(gltf),
     avatarWarnings, rowExtras: json.animations?.[0]?.extras?.rows || [] };
 }
 

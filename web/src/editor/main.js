@@ -116,7 +116,7 @@ async function runEdit({ keepTime }) {
   }
   await player.ready;
   if (seq !== state.seq) return;
-  docShown = { animation: readAnimationGlb(result.glb), arms: armsOf(result.rowExtras), handPaths: result.handPaths,
+  docShown = { animation: readAnimationGlb(result.gltf), arms: armsOf(result.rowExtras), handPaths: result.handPaths,
     avatarWarnings: result.avatarWarnings };
   setStale(false);
   state.preview = null; // an edit of the document ends a preview

@@ -10,9 +10,10 @@ const FACE_NODE = 'Body';
 /**
  * Reads animations[0] of a GLB: channels as {node, path, times, values, interpolation} (node = glTF node
  * name), plus the extras (rows, duration, fps, nonmanuals). Cubic-spline samplers are reduced to their values.
+ * `glb`: the GLB's bytes (ArrayBuffer), or the GLB already split by parseGlb (read once by the caller).
  */
-export function readAnimationGlb(arrayBuffer) {
-  const gltf = parseGlb(arrayBuffer);
+export function readAnimationGlb(glb) {
+  const gltf = glb?.json ? glb : parseGlb(glb);
   const anim = (gltf.json.animations || [])[0];
   if (!anim) throw new Error('the GLB has no animation');
   const channels = [];

@@ -45,8 +45,15 @@ export function readAccessor(gltf, index) {
   const elem = Typed.BYTES_PER_ELEMENT;
   const stride = bv.byteStride || size * elem;
   const base = bin.byteOffset + (bv.byteOffset || 0) + (acc.byteOffset || 0);
-  if (acc.componentType === 5126 && stride === size * 4 && base % 4 === 0) {
-    return new Float32Array(bin.buffer, base, acc.count * size).slice();
+  if (stride === size * elem && base % elem === 0) { // tightly packed and aligned: one typed view
+    const src = new Typed(bin.buffer, base, acc.count * size);
+    if (acc.componentType === 5126) return src.slice();
+    if (acc.normalized && norm) {
+      for (let i = 0; i < src.length; i++) out[i] = Math.max(src[i] / norm, -1);
+    } else {
+      out.set(src);
+    }
+    return out;
   }
   const view = new DataView(bin.buffer);
   const getter = {

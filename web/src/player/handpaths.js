@@ -3,6 +3,7 @@ import { Group } from 'three';
 import { Line2 } from 'three/addons/lines/Line2.js';
 import { LineGeometry } from 'three/addons/lines/LineGeometry.js';
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
+import { readAccessor } from './glb.js';
 
 const COLOURS = { dom: '#e8590c', ndom: '#1c7ed6' };
 
@@ -20,6 +21,34 @@ export function normalisePaths(data) {
     if (!before && !after) continue;
     if (!out.has(p.row)) out.set(p.row, {});
     out.get(p.row)[p.side] = { before, after };
+  }
+  return out;
+}
+
+/**
+ * The hand paths of an edit's GLB (POST /api/edit?paths=1; parseGlb's {json, bin}), binary as
+ * converter/writers/handpaths.py writes them: root extras.hand_paths {after, before: accessors,
+ * paths: [{row, side, count, after, before?}]} (element offsets). The same Map as normalisePaths, of
+ * views into two arrays (read once, no copy per path); null when the GLB has no paths.
+ */
+export function readHandPaths(gltf) {
+  const data = gltf?.json?.extras?.hand_paths;
+  if (!data || !Array.isArray(data.paths)) return null;
+  const after = Number.isInteger(data.after) ? readAccessor(gltf, data.after) : new Float32Array(0);
+  const before = Number.isInteger(data.before) ? readAccessor(gltf, data.before) : new Float32Array(0);
+  const points = (arr, at, n) => {
+    if (!Number.isInteger(at) || !(n >= 2) || (at + n) * 3 > arr.length) return null;
+    const view = arr.subarray(at * 3, (at + n) * 3);
+    return view.every(Number.isFinite) ? view : null;
+  };
+  const out = new Map();
+  for (const p of data.paths) {
+    if (!p || !['dom', 'ndom'].includes(p.side)) continue;
+    const a = points(after, p.after, p.count);
+    const b = 'before' in p ? points(before, p.before, p.count) : a;
+    if (!a && !b) continue;
+    if (!out.has(p.row)) out.set(p.row, {});
+    out.get(p.row)[p.side] = { before: b, after: a };
   }
   return out;
 }
@@ -42,8 +71,9 @@ export class HandPaths {
     this._visible = false;
   }
 
+  /** data: the paths answer (normalisePaths), or a Map row -> sides already read (readHandPaths). */
   setData(data) {
-    this.paths = normalisePaths(data);
+    this.paths = data instanceof Map ? data : normalisePaths(data);
     this._row = null;
   }
 
@@ -59,7 +89,8 @@ export class HandPaths {
     this._clear();
     const sides = row === null ? {} : this.paths.get(row);
     for (const [side, { before, after }] of Object.entries(sides)) {
-      const moved = before && !(after && before.length === after.length && before.every((v, i) => Math.abs(v - after[i]) < 1e-4));
+      const moved = before && before !== after
+        && !(after && before.length === after.length && before.every((v, i) => Math.abs(v - after[i]) < 1e-4));
       if (moved) this._line(before, { color: '#5c6470', dashed: true, dashSize: 0.012, gapSize: 0.008, opacity: 0.85 });
       if (after) this._line(after, { color: COLOURS[side], dashed: false, opacity: 1 });
     }
