@@ -64,9 +64,10 @@ def continuous_quats(q: np.ndarray) -> np.ndarray:
     """Quaternions (T, J, 4) with signs chosen so consecutive frames are in the same hemisphere."""
     q = np.array(q, dtype=float, copy=True)
     if len(q) > 1:
-        flips = np.sum(q[1:] * q[:-1], axis=-1) < 0
-        sign = np.cumprod(np.where(flips, -1.0, 1.0), axis=0)
-        q[1:] *= sign[..., None]
+        flips = np.einsum("tjk,tjk->tj", q[1:], q[:-1]) < 0
+        if flips.any():  # the sign flips from the first flip on: only those joints are touched
+            sign = np.cumprod(np.where(flips, -1.0, 1.0), axis=0)
+            q[1:] *= sign[..., None]
     return q
 
 

@@ -16,6 +16,7 @@ from collections.abc import Collection, Mapping
 import numpy as np
 
 from ..document import Accessor, Document, make_accessor
+from ..spec import FLOAT
 from .channels import Channel, channels, rest_value
 
 # One step of a normalized short for rotations (what quantise_rotations then keeps), a micrometre for
@@ -24,9 +25,11 @@ STILL: Mapping[str, float] = {"rotation": 1.0 / 32767, "translation": 1e-6, "sca
 
 
 def _keys(ch: Channel) -> np.ndarray:
-    """The output as (keys, values per key)."""
+    """The output as (keys, values per key); float64 output is read in place (not copied)."""
     n = ch.input.count
-    return ch.output.values().reshape(n, -1)
+    out = ch.output
+    values = out.array if out.component_type == FLOAT and out.array.dtype == np.float64 else out.values()
+    return values.reshape(n, -1)
 
 
 def _still(ch: Channel, tol: float) -> bool:

@@ -8,6 +8,9 @@ function groupColumns(column) {
   return INFLECTION_GROUPS.find((g) => g.params.some((p) => p.column === c))?.params.map((p) => p.column) || [];
 }
 
+/** What decides the table's cells: the header and each row's cell count (a value change keeps it). */
+const shapeOf = (header, rows) => `${rows.map((r) => r.length).join(',')}\u0000${header.join('\u0000')}`;
+
 export class TableView extends EventTarget {
   constructor(container, doc) {
     super();
@@ -23,6 +26,7 @@ export class TableView extends EventTarget {
 
   render() {
     const { header, rows } = this.doc;
+    if (this._patch(header, rows)) return;
     const headRow = el('tr', {}, el('th', { class: 'rownum', text: '#' }),
       header.map((h) => el('th', { text: h, title: h, dataset: { col: h } })), el('th', { class: 'actions' }));
     const body = rows.map((cells, r) => el('tr', { dataset: { row: String(r + 1) }, class: r === this.selected ? 'selected' : '' },
@@ -35,9 +39,25 @@ export class TableView extends EventTarget {
       el('td', { class: 'actions' }, el('button', { class: 'icon-btn', title: 'Delete row', 'aria-label': `delete row ${r + 1}`,
         text: '×', onclick: () => this.doc.deleteRow(r) }))));
     this.table.replaceChildren(el('thead', {}, headRow), el('tbody', {}, body));
+    this._shape = shapeOf(header, rows);
     this.empty.hidden = rows.length > 0 || header.length > 0;
     this.table.hidden = header.length === 0;
     this._mark();
+  }
+
+  /** The same columns and row count as drawn (e.g. a slider moved a value): only the inputs whose
+   * value changed are set, instead of rebuilding every cell. False when the table must be rebuilt. */
+  _patch(header, rows) {
+    if (this._shape !== shapeOf(header, rows)) return false;
+    const trs = this.table.tBodies[0]?.rows || [];
+    rows.forEach((cells, r) => {
+      const tds = trs[r].cells;
+      cells.forEach((value, c) => {
+        const input = tds[c + 1].firstChild;
+        if (input.value !== value) input.value = value;
+      });
+    });
+    return true;
   }
 
   select(r, { silent = false } = {}) {

@@ -33,6 +33,10 @@ export class TextView {
       marks.set(line, { sev: prev?.sev === 'error' || d.severity !== 'warning' ? 'error' : 'warning',
         text: prev ? `${prev.text}\n${diagText(d)}` : diagText(d) });
     }
+    // Rebuilt only when the line count or the marks changed (a slider's edit changes neither).
+    const key = `${n}\u0000${JSON.stringify([...marks])}`;
+    if (key === this._gutterKey) return;
+    this._gutterKey = key;
     const items = [];
     for (let i = 1; i <= n; i++) {
       const m = marks.get(i);

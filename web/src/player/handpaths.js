@@ -69,6 +69,7 @@ export class HandPaths {
     this.paths = new Map();
     this._row = null;
     this._visible = false;
+    this._materials = new Map(); // one per look, kept: a new material is a new shader program to compile
   }
 
   /** data: the paths answer (normalisePaths), or a Map row -> sides already read (readHandPaths). */
@@ -102,9 +103,12 @@ export class HandPaths {
   _line(points, { color, dashed, dashSize = 1, gapSize = 0, opacity }) {
     const geometry = new LineGeometry();
     geometry.setPositions(points);
-    const material = new LineMaterial({ color, linewidth: 3, dashed, dashSize, gapSize, transparent: true, opacity,
-      depthTest: false, worldUnits: false });
-    const line = new Line2(geometry, material);
+    const key = `${color} ${dashed}`;
+    if (!this._materials.has(key)) {
+      this._materials.set(key, new LineMaterial({ color, linewidth: 3, dashed, dashSize, gapSize, transparent: true,
+        opacity, depthTest: false, worldUnits: false }));
+    }
+    const line = new Line2(geometry, this._materials.get(key));
     if (dashed) line.computeLineDistances();
     line.renderOrder = 10;
     line.frustumCulled = false;
@@ -114,10 +118,14 @@ export class HandPaths {
   _clear() {
     for (const line of [...this.group.children]) {
       line.geometry.dispose();
-      line.material.dispose();
       this.group.remove(line);
     }
   }
 
-  dispose() { this._clear(); this.group.removeFromParent(); }
+  dispose() {
+    this._clear();
+    for (const m of this._materials.values()) m.dispose();
+    this._materials.clear();
+    this.group.removeFromParent();
+  }
 }
