@@ -16,6 +16,7 @@ from .gloss import GlossRef, Lexicon
 from .limits import MAX_FPS, LimitExceeded
 from .mms.reader import read_mms
 from .realize import RealizeOptions, RealizeResult, realize
+from .realize.rowcache import RowCache
 from .skeleton import Skeleton
 from .timeline.plan import Plan, PlannedRow
 from .timeline.planner import PlanOptions, PlanResult, plan_mms
@@ -51,14 +52,15 @@ def check_frames(plan: Plan, fps: float, max_frames: float) -> None:
 
 
 def realise(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None,
-            max_frames: float | None = None) -> RealizeResult:
-    """The plan as motion on the dictionary's skeleton; `max_frames` is checked before any array."""
+            max_frames: float | None = None, cache: RowCache | None = None) -> RealizeResult:
+    """The plan as motion on the dictionary's skeleton; `max_frames` is checked before any array.
+    `cache`: per-row work kept between calls (converter/realize/rowcache.py; the caller owns it)."""
     options = options or RealizeOptions()
     if not (0 < options.fps <= MAX_FPS):
         raise ValueError(f"fps {options.fps:g}: give a frame rate between 1 and {MAX_FPS:g}")
     if max_frames is not None:
         check_frames(plan, options.fps, max_frames)
-    return realize(plan, dictionary, options)
+    return realize(plan, dictionary, options, cache)
 
 
 def write(result: RealizeResult, fmt: str, dictionary: Dictionary, *,

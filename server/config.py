@@ -27,6 +27,7 @@ class ServerConfig:
     # Output per request: frames x joints of the motion, checked from the plan before realising (a 60 s
     # MMS at 60 fps on the built-in 53-joint skeleton is 190,800; the default allows about 3 minutes).
     max_output_values: int = 600_000
+    row_cache_bytes: int = 32 * 2**20  # per compute worker: rows realised before (the next edit reuses them)
     compute_workers: int = 2  # realisations running at once (worker processes) per server process
     compute_queue: int = 32  # waiting beyond the running ones -> 503
     compute_timeout: float = 60.0  # seconds a realisation may take before the request gets a 503

@@ -17,6 +17,7 @@ from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
 from converter.realize import check_output_size
+from converter.realize.rowcache import RowCache
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
 from converter.writers.glb import build_document
@@ -50,6 +51,9 @@ class Engine:
         self.avatar_skeleton = load_avatar_skeleton()
         self.rig = pipeline.dictionary_rig(self.dictionary)
         self._dictionary_json = self._build_dictionary_json()  # the dictionary never changes
+        # Rows realised before, kept for the next edit (each compute worker has its own copy: the
+        # editor's edits reach the same worker while it is free, converter/realize/rowcache.py).
+        self.row_cache = RowCache(config.row_cache_bytes)
 
     # -- planning ---------------------------------------------------------------------------------
     def plan(self, data: bytes, options: PlanOptions) -> PlanResult:
@@ -99,7 +103,8 @@ class Engine:
         self.check_output(plan, options.fps)
         try:
             return pipeline.realise(plan, self.dictionary, options,
-                                    max_frames=self.config.max_duration * self.config.max_fps)
+                                    max_frames=self.config.max_duration * self.config.max_fps,
+                                    cache=self.row_cache)
         except LimitExceeded as exc:
             raise ApiError.one(413, exc.message, code="too-many-frames", value=f"{exc.actual:.0f}",
                                field="fps", hint=exc.hint) from None

@@ -25,6 +25,7 @@ from .report import capped
 from .resample import clip_times, sample_many
 from .rest import REST_GLOSS, rest_pose
 from .rig import Rig
+from .rowcache import RowCache
 from .transitions import blend_windows, fill_gaps
 
 if TYPE_CHECKING:
@@ -134,9 +135,12 @@ def _spans(rows: list[PlannedRow], fps: float) -> np.ndarray:
     return out
 
 
-def _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded: Recorded) -> None:
-    """Every row that plays a clip, retimed onto its frames in one batch (holds are filled later);
-    `recorded` learns which clip frame each output frame plays."""
+def _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded: Recorded,
+                 cache: RowCache | None = None) -> None:
+    """Every row that plays a clip, retimed onto its frames (holds are filled later); `recorded`
+    learns which clip frame each output frame plays. Each row is sampled on its own clip (the rows of
+    one gloss in one call), so a row's frames depend on that row alone and `cache` (rowcache.py) can
+    hand back what an earlier call made."""
     playing = [k for k, r in enumerate(rows) if not (r.hold or r.gloss is None)]
     if not playing:
         return
@@ -147,19 +151,46 @@ def _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded: Record
         if g not in index:
             index[g] = len(clips)
             clips.append(_clip(dictionary, g, rows[k].row))
-    sel = np.asarray(playing)
-    first, last = spans[sel, 0], spans[sel, 1]
-    n = last - first + 1
-    rk = np.repeat(np.arange(len(sel)), n)
-    frames = np.repeat(first, n) + (np.arange(len(rk)) - np.repeat(np.cumsum(n) - n, n))
-    start = np.array([rows[k].start for k in playing])[rk]
-    end = np.array([rows[k].end for k in playing])[rk]
-    which = np.array([index[rows[k].gloss] for k in playing])[rk]
-    F = np.array([c.frames for c in clips])[which]
-    positions = clip_times(frames / fps, start, end, F)
-    rot[frames], root[frames], face[frames] = sample_many(clips, which, positions)
+    if cache is not None:
+        cache.bind(dictionary)
+    todo: dict[GlossRef, list[int]] = {}
+    for k in playing:
+        row, (f0, f1) = rows[k], spans[k]
+        hit = cache.get(_row_key(row, f0, f1, fps)) if cache is not None else None
+        if hit is None:
+            todo.setdefault(row.gloss, []).append(k)
+        else:
+            _place(hit, f0, f1, index[row.gloss], rot, root, face, recorded)
+    for gloss, ks in todo.items():  # the rows of one gloss: one call on its clip
+        clip = clips[index[gloss]]
+        first, last = spans[ks, 0], spans[ks, 1]
+        n = last - first + 1
+        rk = np.repeat(np.arange(len(ks)), n)
+        frames = np.repeat(first, n) + (np.arange(len(rk)) - np.repeat(np.cumsum(n) - n, n))
+        start = np.array([rows[k].start for k in ks])[rk]
+        end = np.array([rows[k].end for k in ks])[rk]
+        positions = clip_times(frames / fps, start, end, clip.frames)
+        r, t, f = sample_many([clip], np.zeros(len(frames), dtype=np.int64), positions)
+        bounds = np.concatenate([[0], np.cumsum(n)])
+        for j, k in enumerate(ks):
+            sl = slice(bounds[j], bounds[j + 1])
+            value = (r[sl], t[sl], f[sl], positions[sl])
+            if cache is not None:
+                value = tuple(a.copy() for a in value)  # its own arrays, not views of the batch
+                cache.put(_row_key(rows[k], *spans[k], fps), value)
+            _place(value, *spans[k], index[gloss], rot, root, face, recorded)
     recorded.clips.extend(clips)
-    recorded.source[frames], recorded.position[frames] = which, positions
+
+
+def _row_key(row: PlannedRow, first: int, last: int, fps: float) -> tuple:
+    """What a row's sampled frames depend on (rowcache.py)."""
+    return ("row", row.gloss, float(row.start), float(row.end), int(first), int(last), float(fps))
+
+
+def _place(value, first: int, last: int, clip: int, rot, root, face, recorded: Recorded) -> None:
+    sl = slice(first, last + 1)
+    rot[sl], root[sl], face[sl], recorded.position[sl] = value
+    recorded.source[sl] = clip
 
 
 def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths,
@@ -305,8 +336,10 @@ def check_output_size(plan: Plan, fps: float, joints: int, max_frame_joints: int
     return frames
 
 
-def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None) -> RealizeResult:
-    """Realise a plan on the dictionary's skeleton (see docs/realization.md)."""
+def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None,
+            cache: RowCache | None = None) -> RealizeResult:
+    """Realise a plan on the dictionary's skeleton (see docs/realization.md). `cache`: per-row work
+    kept from earlier calls (rowcache.py); the result is the same with or without it."""
     options = options or RealizeOptions()
     fps = float(options.fps)
     if not fps > 0 or not math.isfinite(fps):
@@ -328,7 +361,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     root = np.empty((total, 3))
     face = np.empty((total, len(ARKIT_BLENDSHAPES)))
     recorded = Recorded.empty(total)
-    _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded)
+    _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded, cache)
     for k in range(len(rows)):
         _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded)
     joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded)
