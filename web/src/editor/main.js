@@ -63,11 +63,13 @@ function armsOf(rowExtras) {
 
 function showRealization(shown, { keepTime }) {
   const wasPlaying = !player.paused;
+  // the paths first: the frame setAnimation draws shows them (one draw per edit, not a second one);
+  // an answer without paths (hidden) leaves none of an older realisation behind
+  player.setHandPaths(shown.handPaths || null);
   const info = player.setAnimation(shown.animation, { keepTime, avatarWarnings: shown.avatarWarnings });
   timeline.setRows(info.rows, info.duration, shown.arms);
   timeline.setNonmanuals(info.nonmanuals);
   timeline.setTime(player.currentTime);
-  if (shown.handPaths) player.setHandPaths(shown.handPaths);
   return { info, wasPlaying };
 }
 
