@@ -18,6 +18,7 @@ import platform
 import statistics
 import sys
 import threading
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -127,6 +128,31 @@ def figures(title: str, edits: list[dict]) -> list[str]:
     ]
 
 
+def server_stages(mms: bytes, runs: int = 9) -> dict[str, float]:
+    """Median ms of the edit's server work in this process (what a compute worker does): plan,
+    realise, and the whole task with and without the hand paths (the GLB is the rest)."""
+    from converter.pipeline import PlanOptions, RealizeOptions
+    from server import tasks
+    from server.config import ServerConfig
+    from server.engine import Engine
+
+    engine = Engine(ServerConfig())
+    times: dict[str, list[float]] = {}
+
+    def timed(name, fn):
+        t0 = time.perf_counter()
+        out = fn()
+        times.setdefault(name, []).append((time.perf_counter() - t0) * 1000)
+        return out
+
+    for _ in range(runs + 2):  # the first two warm up (and fill the engine's caches, as a worker's)
+        planned = timed("plan", lambda: engine.plan(mms, PlanOptions()))
+        timed("realise", lambda p=planned.plan: engine.realize_plan(p, RealizeOptions()))
+        timed("edit", lambda: tasks.edit(engine, mms, PlanOptions(), RealizeOptions(), False, None))
+        timed("edit+paths", lambda: tasks.edit(engine, mms, PlanOptions(), RealizeOptions(), True, None))
+    return {k: statistics.median(v[2:]) for k, v in times.items()}
+
+
 def main() -> None:
     from playwright.sync_api import sync_playwright
     from test_web_support import EXAMPLES, build_web
@@ -160,8 +186,10 @@ def main() -> None:
         page.wait_for_function("window.mmsEditor.player.handPaths.paths.size > 0", timeout=60_000)
         with_paths = slider_edits(page)
         before = [page.evaluate(BEFORE_JS) for _ in range(5)]
+        edited = page.evaluate("window.mmsEditor.doc.text").encode("utf-8")  # what the server got
         browser.close()
     httpd.shutdown()
+    inproc = server_stages(edited)
 
     assert all(e["changed"] > 0 for e in edits + with_paths), "an edit did not change the frame"
     requests = sorted({len(e["requests"]) for e in edits + with_paths})
@@ -172,6 +200,9 @@ def main() -> None:
         *figures("slider change to changed pixel", edits),
         *figures("the same with the hand paths shown", with_paths),
         f"- requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
+        f"- the server's part in one process (medians): plan {inproc['plan']:.0f} ms, realise"
+        f" {inproc['realise']:.0f} ms, plan + realise + GLB {inproc['edit']:.0f} ms, with the hand paths"
+        f" {inproc['edit+paths']:.0f} ms",
         f"- before (the three requests of an edit: check, realize, paths):"
         f" {stats([b['total'] for b in before])}"
         f" (check {statistics.median(b['check'] for b in before):.0f} ms, realize"

@@ -74,7 +74,9 @@ def test_the_edit_paths_are_the_realisation_s_paths_as_float32(client) -> None:
     mms = (b"maingloss,duration,transition,domhandrelocx,domhandrelocy,domhandrelocz,domhandrelocax,"
            b"domhandrelocay,domhandrelocaz,domhandrelocsx,domhandrelocsy,domhandrelocsz\n"
            b"INDEX,100%,0.3,,,,,,,,,\nNICHT,100%,0.3,0,0.08,0,0,0,0,1,1,1\n")
-    post = lambda url: client.post(url, data=mms, content_type="text/csv")  # noqa: E731
+    def post(url: str):
+        return client.post(url, data=mms, content_type="text/csv")
+
     binary = read_hand_paths(read_glb(post("/api/edit?paths=1").data))
     text = post("/api/realize?format=paths").get_json()["hand_paths"]
     assert [(p["row"], p["side"]) for p in binary] == [(p["row"], p["side"]) for p in text]
