@@ -86,6 +86,30 @@ EDIT_JS = """async (value) => {
   });
 }"""
 
+# One paused frame drawn and read back (median of 7): the whole view, and with the avatar hidden (the
+# stage alone), to tell the software rasteriser's share of an edit from the rest.
+DRAW_JS = """() => {
+  const p = window.mmsEditor.player;
+  const gl = p.renderer.getContext();
+  const buf = new Uint8Array(gl.drawingBufferWidth * gl.drawingBufferHeight * 4);
+  const draw = () => {
+    const ts = [];
+    for (let i = 0; i < 7; i++) {
+      const t0 = performance.now();
+      p.render();
+      gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, buf);
+      ts.push(performance.now() - t0);
+    }
+    return ts.sort((a, b) => a - b)[3];
+  };
+  const whole = draw();
+  p.avatar.visible = false;
+  const stage = draw();
+  p.avatar.visible = true;
+  p.render();
+  return { whole, stage };
+}"""
+
 # The requests one edit cost before /api/edit: check, realise, hand paths (sequential, as the editor did).
 BEFORE_JS = """async () => {
   const mms = window.mmsEditor.doc.text;
@@ -186,6 +210,7 @@ def main() -> None:
         page.wait_for_function("window.mmsEditor.player.handPaths.paths.size > 0", timeout=60_000)
         with_paths = slider_edits(page)
         before = [page.evaluate(BEFORE_JS) for _ in range(5)]
+        drawing = page.evaluate(DRAW_JS)
         edited = page.evaluate("window.mmsEditor.doc.text").encode("utf-8")  # what the server got
         browser.close()
     httpd.shutdown()
@@ -200,6 +225,8 @@ def main() -> None:
         *figures("slider change to changed pixel", edits),
         *figures("the same with the hand paths shown", with_paths),
         f"- requests per edit: {', '.join(map(str, requests))} ({edits[0]['requests'][0].split('?')[0]})",
+        f"- one frame drawn and read back, paused (median of 7): {drawing['whole']:.0f} ms, of which"
+        f" {drawing['stage']:.0f} ms with the avatar hidden (background, floor, clear)",
         f"- the server's part in one process (medians): plan {inproc['plan']:.0f} ms, realise"
         f" {inproc['realise']:.0f} ms, plan + realise + GLB {inproc['edit']:.0f} ms, with the hand paths"
         f" {inproc['edit+paths']:.0f} ms",
