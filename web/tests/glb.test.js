@@ -107,6 +107,8 @@ test('hand paths of an edit: views into the after / before accessors, before onl
   assert.deepEqual(Array.from(paths.get(2).dom.before), [20, 21, 22, 23, 24, 25, 26, 27, 28]);
   assert.equal(paths.get(2).ndom, undefined);
   assert.equal(readHandPaths(parseGlb(makeGlb({ asset: { version: '2.0' } }))), null);
+  const dangling = { asset: { version: '2.0' }, extras: { hand_paths: { after: 7, paths: [{ row: 1, side: 'dom', frame: 0, count: 2, after: 0 }] } } };
+  assert.equal(readHandPaths(parseGlb(makeGlb(dangling))).size, 0); // an accessor that is not there: no paths
 });
 
 test('tightly packed normalised shorts and bytes read through one typed view, as the strided path reads them', () => {

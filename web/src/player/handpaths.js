@@ -34,8 +34,9 @@ export function normalisePaths(data) {
 export function readHandPaths(gltf) {
   const data = gltf?.json?.extras?.hand_paths;
   if (!data || !Array.isArray(data.paths)) return null;
-  const after = Number.isInteger(data.after) ? readAccessor(gltf, data.after) : new Float32Array(0);
-  const before = Number.isInteger(data.before) ? readAccessor(gltf, data.before) : new Float32Array(0);
+  const read = (k) => (Number.isInteger(k) && gltf.json.accessors?.[k] ? readAccessor(gltf, k) : new Float32Array(0));
+  const after = read(data.after);
+  const before = read(data.before);
   const points = (arr, at, n) => {
     if (!Number.isInteger(at) || !(n >= 2) || (at + n) * 3 > arr.length) return null;
     const view = arr.subarray(at * 3, (at + n) * 3);
