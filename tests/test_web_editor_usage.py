@@ -247,6 +247,41 @@ def test_one_request_per_edit_returns_animation_diagnostics_and_paths(editor):
     editor.wait_for_function("window.mmsEditor.player.handPaths.shownRow !== null")
 
 
+def test_a_slider_edit_patches_the_table_and_draws_its_new_paths_in_one_frame(editor):
+    load(editor, TWO_ROWS)
+    editor.click("[data-tab=table]")
+    editor.click('.mms-table tbody tr[data-row="2"] td.rownum')
+    editor.click("[data-side=tuning]")
+    editor.click("label:has(#paths)")
+    editor.wait_for_function("window.mmsEditor.player.handPaths.paths.size > 0")
+    rows = editor.evaluate("window.mmsEditor.player.rows")
+    editor.evaluate("(t) => { window.mmsEditor.player.pause(); window.mmsEditor.player.seek(t); }",
+                    (rows[1]["start"] + rows[1]["end"]) / 2)
+    top = "(a) => Math.max(...Array.from(a).filter((_, i) => i % 3 === 1))"  # a path's highest point
+    move = """(v) => new Promise((resolve) => {
+      const p = window.mmsEditor.player;
+      const top = TOP;
+      // the paths the player holds when the new animation loads: what the frame drawn then shows
+      const onLoad = () => {
+        p.removeEventListener('load', onLoad);
+        resolve(top(p.handPaths.paths.get(2).dom.after));
+      };
+      p.addEventListener('load', onLoad);
+      const s = document.querySelector('input[type=range][data-column="domhandrelocy"]');
+      s.value = String(v);
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+    })""".replace("TOP", top)
+    first = editor.evaluate(move, 10)  # the group's columns are new: the table is rebuilt
+    cell = '.mms-table tbody tr[data-row="2"] td[data-col="domhandrelocy"] input'
+    editor.evaluate("(sel) => { document.querySelector(sel).dataset.tag = 'kept'; }", cell)
+    drawn = editor.evaluate(move, 20)
+    held = editor.evaluate(f"({top})(window.mmsEditor.player.handPaths.paths.get(2).dom.after)")
+    assert drawn == held and drawn > first + 0.05  # the edit's own frame showed its paths (10 cm up)
+    # the same input, patched to the document's value (not a rebuilt table)
+    got = editor.evaluate("(sel) => ((el) => [el.dataset.tag, el.value])(document.querySelector(sel))", cell)
+    assert got == ["kept", editor.evaluate("window.mmsEditor.doc.get(1, 'domhandrelocy')")]
+
+
 def test_share_link_round_trip_and_embed_code(editor, browser, live_server, other_origin):  # noqa: F811
     text = "maingloss,duration,transition\nINDEX,100%,0.3\nNICHT,1.2,0.4\n\"fa:A-B\",100%,0.3\n"
     load(editor, text)
