@@ -27,22 +27,8 @@ def test_every_example_on_both_dictionaries(shared_dir, bench):
     examples = len(bench.example_files(shared_dir))
     assert sum(r["dictionary"] == "demo" for r in rows) == examples  # the demo has every gloss
     assert sum(r["dictionary"] == "reference" for r in rows) >= 20
-    failed = [f"{r['case']} ({r['dictionary']}): {r['fails']} {r['ours'].row()}" for r in rows
-              if r["fails"] and (r["case"], r["dictionary"]) not in KNOWN_TRANSITION_DEFECTS]
+    failed = [f"{r['case']} ({r['dictionary']}): {r['fails']} {r['ours'].row()}" for r in rows if r["fails"]]
     assert not failed, failed
-    fixed = sorted(k for k in KNOWN_TRANSITION_DEFECTS
-                   if not any(r["fails"] for r in rows if (r["case"], r["dictionary"]) == k))
-    assert not fixed, f"{fixed} pass now: remove them from KNOWN_TRANSITION_DEFECTS"
-    for r in rows:  # the known cases fail only on the transition counts, never on contact
-        if (r["case"], r["dictionary"]) in KNOWN_TRANSITION_DEFECTS:
-            assert set(r["fails"]) <= {"elbow_behind", "swivel_jumps"}, (r["case"], r["fails"])
-
-
-# A known defect, not yet fixed (issue 13): the recorded DGS letters (assets/dictionary/fingerspelling-gsg)
-# begin and end mid-movement (the wrist at a median 3.9 m/s), and the transitions carry that speed on,
-# so a few transition frames between letters put an elbow behind the back plane or flip its swivel.
-# The letter clips themselves pass every check; the authored demo letters pass everywhere.
-KNOWN_TRANSITION_DEFECTS = {("FingerAlphabet", "demo"), ("emotions", "demo"), ("relative-timing", "demo")}
 
 
 def test_numbers_the_hands_touch_at_most_and_an_inflection_into_each_other_is_parted():

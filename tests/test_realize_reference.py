@@ -32,7 +32,9 @@ MOVED = 0.001  # m: a guard that moved a wrist by more than this takes the frame
 # and the guard takes them back to the recording's own overlap; upstream lets them pass. Rows whose
 # inflection is zero (HandReloc row 5, HandRot row 3) are the recording and are never moved.
 GUARDED = {
-    "HandReloc-INDEX-X9": ({6, 8, 9}, {2}),
+    # eased: row 7 since the transitions bound the arm's carried swing (converter/realize/transitions.py,
+    # MAX_SWING): the hands now meet in the gap before row 7, no longer in the one before row 2
+    "HandReloc-INDEX-X9": ({6, 8, 9}, {7}),
     "HandRot-INDEX-X5": ({4, 5}, set()),
     "HandsRelocAndScaled-NICHT-X3": (set(), set()),
 }

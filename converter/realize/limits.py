@@ -13,7 +13,8 @@ allows. `limit_elbows` brings such frames back, per arm, vectorised over the fra
 - the forearm then turns by the minimal swing onto the corrected direction (its twist kept); the hand
   and fingers keep their local rotations.
 `keep_elbows_in_front` turns an elbow that a transition carries behind the back plane back in front
-of it (about the shoulder-wrist axis, by the arm solver of arm.py). `keep_wrists` keeps the wrist's
+of it (about the shoulder-wrist axis, by the arm solver of arm.py), over the whole run, faded in from
+the kept frames at its ends. `keep_wrists` keeps the wrist's
 roll and bend within range. Frames the recordings play are never touched; inflected rows are already
 hinged and kept in front by the IK (arm.py).
 """
@@ -23,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..ik import signed_angle, swing_q
-from ..quat import quat_exp, quat_inv, quat_mul, quat_rotate
+from ..quat import quat_exp, quat_inv, quat_mul, quat_rotate, slerp
 from .pose import Pose
 from .rig import SIDES, Rig
 
@@ -33,6 +34,7 @@ OFF_PLANE = np.radians(12.0)  # the carrying angle and some slack
 SOFT = np.radians(4.0)  # width of the soft edge
 HINGE_SAMPLES = 200  # played frames the hinge axis is measured on
 ELBOW_SOFT = 0.02  # m: elbows this near the back plane are looked at (the IK's soft limit begins here)
+ELBOW_EASE = 0.1  # s: next to a kept frame an elbow may be as deep as that frame's, fading over this
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -201,16 +203,23 @@ def _rotvec(q: np.ndarray) -> np.ndarray:
 
 
 def _ease(n: int) -> np.ndarray:
-    u = np.linspace(0.0, 1.0, n)
+    return _ease_at(np.linspace(0.0, 1.0, n))
+
+
+def _ease_at(u: np.ndarray) -> np.ndarray:
     return u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> int:
+def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                         fps: float = 60.0) -> int:
     """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
     about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
     behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
     slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
-    recordings' own depth). A frame whose turned elbow would end up deeper than before (the wrist
+    recordings' own depth). The solver is given every frame of a run that comes near the plane (it
+    eases the swivel along what it is given), its result is faded in from each kept frame over
+    ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
+    and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
     itself near the plane, where no swivel helps) keeps its own. Returns the frames changed."""
     from .arm import reach
 
@@ -229,6 +238,9 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         return 0
     changed = np.zeros(len(frames), bool)
     n = len(lo_run)
+    step = np.arange(len(frames)) - lo_run[run] + 1  # frames from the kept frame before the run
+    back = hi_run[run] - np.arange(len(frames)) + 1  # ... and to the kept frame after it
+    fade = _ease_at(np.minimum(np.minimum(step, back) / (ELBOW_EASE * fps), 1.0))
     for side in SIDES:
         if not rig.arm_ready(side):
             continue
@@ -237,18 +249,30 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         wrist = np.sum((pose.position(arm["Hand"]) - plane[0]) * plane[1], -1)
         end_depth = np.sum((kept.position(arm["LowerArm"]) - kept_plane[0]) * kept_plane[1], -1)
         allowed = np.maximum(0.0, np.maximum(end_depth[:n], end_depth[n:]))[run]
-        bad = np.flatnonzero((depth > allowed - ELBOW_SOFT) & (wrist < 0))
-        if not len(bad):
+        near = (depth > allowed - ELBOW_SOFT) & (wrist < 0)
+        if not near.any():
             continue
+        # the whole run of a frame that comes near: the solver eases the swivel along what it is
+        # given, and a correction cut off inside a run would step at the cut
+        bad = np.flatnonzero(np.isin(run, run[near]))
         sub = Pose(sk, rot[frames[bad]], root[frames[bad]])
         segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
         reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
               elbow_allowance=allowed[bad])
         # where the wrist itself is near the plane no swivel keeps the elbow in front; a turn that
-        # leaves it deeper than the transition had it is no correction
+        # leaves a run's elbow deeper beyond its allowance than the transition had it is no correction
+        # (decided per run: a run taken in part would step where it is cut)
         new_plane = body.back_plane(sub)
-        deeper = np.sum((sub.position(arm["LowerArm"]) - new_plane[0]) * new_plane[1], -1) > depth[bad] + 1e-9
-        take = ~deeper
-        rot[frames[bad[take]]] = sub.rotations[take]
+        new_depth = np.sum((sub.position(arm["LowerArm"]) - new_plane[0]) * new_plane[1], -1)
+        runs = run[bad]
+        worst_old = np.full(n, -np.inf)
+        worst_new = np.full(n, -np.inf)
+        np.maximum.at(worst_old, runs, depth[bad] - allowed[bad])
+        np.maximum.at(worst_new, runs, new_depth - allowed[bad])
+        take = (worst_new <= np.maximum(worst_old, 0.0) + 1e-9)[runs]
+        # faded in from each kept frame over ELBOW_EASE: the solver eases the swivel along the run
+        # up to its ends, and a turn right up to a kept frame would step at it
+        k = bad[take]
+        rot[frames[k]] = slerp(rot[frames[k]], sub.rotations[take], fade[k, None])
         changed[bad[take]] = True
     return int(changed.sum())

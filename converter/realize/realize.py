@@ -240,6 +240,15 @@ def _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded: Recorded)
     return np.concatenate(joined)
 
 
+def _arm_chain(rig: Rig) -> np.ndarray:
+    """(J,) bool: the clavicles, upper arms and forearms, whose carried swing transitions bound."""
+    out = np.zeros(rig.skeleton.joint_count, bool)
+    for side in ("dom", "ndom"):
+        arm = rig.arm(side)
+        out[[arm[k] for k in ("Shoulder", "UpperArm", "LowerArm") if arm[k] is not None]] = True
+    return out
+
+
 def _made_up(total: int, after: np.ndarray, before: np.ndarray) -> np.ndarray:
     """(total,) bool: the frames strictly between after[g] and before[g] for every g (the frames the
     transitions wrote)."""
@@ -335,7 +344,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     ends, starts = _gap_bounds(joined, fps)
     lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
     fill_gaps(rot, root, face, ends, starts, joined[:-1, 1] > joined[:-1, 0], starts < joined[1:, 1], fps,
-              lead, trail)
+              lead, trail, _arm_chain(rig))
     # Non-manuals on the joined body: a span runs on through the gaps between its rows (a shake keeps
     # shaking, the eyes keep following the hand), so it is layered once the gaps are filled.
     from ..nonmanual.layer import BODY_CHANNELS, layer_nonmanuals  # it builds on this package's Pose, Rig
@@ -347,7 +356,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     made = _made_up(len(rot), ends - lead, starts + trail)
     recorded.source[made], recorded.edited[made] = MADE, True
     limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
-    keep_elbows_in_front(rot, root, rig, np.flatnonzero(made))
+    keep_elbows_in_front(rot, root, rig, np.flatnonzero(made), fps)
     keep_wrists(rot, rig, np.flatnonzero(made))
     adjustments = keep_hands_apart(rot, root, rig, fps, recorded)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))

@@ -3,7 +3,11 @@
 Each side of the gap is carried on from its clip's end with that end's own angular velocity w,
 along `A(t) = qA exp(w f(t))` with `f(t) = t exp(-(t/tau)^2 / 2)`: f' = 1 and f'' = 0 at t = 0,
 and f dies out after a few tau, so a fast end decelerates smoothly instead of running away (and
-never swings further than 0.61 w tau). The next clip is carried back from its start the same way.
+never swings further than 0.61 w tau). An arm joint (clavicle, upper arm, forearm) swings at most
+MAX_SWING: where 0.61 |w| tau would be more, its tau is shortened (to no less than MIN_CARRY), as a
+person stops the arm rather than swinging it on; recorded letters that end at 3-4 m/s would otherwise
+swing the arm back through a straight elbow between two letters (docs/realization.md, "Transitions").
+The next clip is carried back from its start the same way.
 The gap is the slerp from A(t) to B(t) by the minimum-jerk weight `w(u) = 10u^3 - 15u^4 + 6u^5`
 (w' = w'' = 0 at both ends): at each end the motion is exactly the clip's pose and velocity, with no
 step in acceleration either. Upstream instead eases every Euler channel to zero velocity at both
@@ -27,6 +31,9 @@ TARGET_ACCEL = 50.0  # rad/s^2: ... else its window widens until the blend peaks
 EDGE_FRACTION = 0.3  # a widened window takes at most this fraction of each neighbouring clip ...
 MAX_EDGE = 0.15  # s: ... and at most this long
 MIN_JERK_PEAK_ACCEL = 10 / np.sqrt(3)  # peak of w'' for w(u) = 10u^3 - 15u^4 + 6u^5
+MAX_SWING = 0.12  # rad: the furthest an arm joint is carried on past its clip's end (peak of w f(t)) ...
+MIN_CARRY = 0.02  # s: ... by shortening its tau, never below this (the stop spread over a frame or two)
+CARRY_PEAK = np.exp(-0.5)  # max of f(t) / tau
 
 
 def end_velocity(values: np.ndarray, fps: float, at_start: bool) -> np.ndarray:
@@ -52,12 +59,22 @@ def carry(t: np.ndarray, tau: float) -> np.ndarray:
     return t * np.exp(-0.5 * (t / tau) ** 2)
 
 
+def carry_tau(w: np.ndarray, tau, bounded: np.ndarray | None = None) -> np.ndarray:
+    """Per joint, how long the angular velocities w (..., J, 3) are carried: tau, shortened where the
+    carried swing (CARRY_PEAK |w| tau) would go further than MAX_SWING (to no less than MIN_CARRY),
+    on the `bounded` joints (J,) bool (None: every joint)."""
+    speed = np.linalg.norm(w, axis=-1)
+    short = np.minimum(tau, np.maximum(MAX_SWING / np.maximum(CARRY_PEAK * speed, 1e-12), MIN_CARRY))
+    return short if bounded is None else np.where(bounded, short, np.broadcast_to(tau, short.shape))
+
+
 def _grid(frames: int, fps: float) -> tuple[np.ndarray, float, float]:
     h = (frames + 1) / fps
     return np.arange(1, frames + 1) / fps, h, min(TAU_FRACTION * h, MAX_TAU)
 
 
-def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> np.ndarray:
+def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float,
+             bounded: np.ndarray | None = None) -> np.ndarray:
     """Rotations (frames, J, 4) strictly between the clip `before` (n, J, 4), ending at frame e, and
     the clip `after`, starting at frame e + frames + 1. (One gap, readable; realisation uses the
     batched `fill_gaps`, which computes the same curves.)"""
@@ -70,8 +87,10 @@ def fill_gap(before: np.ndarray, after: np.ndarray, frames: int, fps: float) -> 
                           | np.any(before[-1] != after[0], axis=-1))
     if len(live):
         qa, qb, wa, wb = before[-1][live], after[0][live], wa[live], wb[live]
-        a = quat_mul(qa[None], quat_exp(wa[None] * carry(t, tau)[:, None, None]))
-        b = quat_mul(qb[None], quat_exp(-wb[None] * carry(h - t, tau)[:, None, None]))
+        cap = None if bounded is None else np.asarray(bounded)[live]
+        ta, tb = carry_tau(wa, tau, cap), carry_tau(wb, tau, cap)
+        a = quat_mul(qa[None], quat_exp(wa[None] * carry(t[:, None], ta[None])[..., None]))
+        b = quat_mul(qb[None], quat_exp(-wb[None] * carry((h - t)[:, None], tb[None])[..., None]))
         out[:, live] = slerp(a, b, np.broadcast_to(minimum_jerk(t / h)[:, None], a.shape[:2]))
     return out
 
@@ -114,7 +133,8 @@ def blend_windows(rot: np.ndarray, ends: np.ndarray, starts: np.ndarray, lo: np.
 
 def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndarray, starts: np.ndarray,
               moving_before: np.ndarray, moving_after: np.ndarray, fps: float,
-              lead: np.ndarray | None = None, trail: np.ndarray | None = None) -> None:
+              lead: np.ndarray | None = None, trail: np.ndarray | None = None,
+              bounded: np.ndarray | None = None) -> None:
     """Every gap of a timeline at once, in place: gap g lies strictly between frame ends[g] (the last
     frame of a row) and starts[g] (the first of the next). `moving_before[g]` says whether the row
     before has a frame ends[g] - 1 to take its end velocity from, `moving_after[g]` whether the row
@@ -137,7 +157,8 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
     frames = ends[gi] + step
     h = (n + 1) / fps  # the gap: how long each end's velocity is carried
     t = step / fps
-    tau = np.minimum(TAU_FRACTION * h, MAX_TAU)[gi]
+    tau_g = np.minimum(TAU_FRACTION * h, MAX_TAU)
+    tau = tau_g[gi]
     fa, fb = carry(np.maximum(t, 0.0), tau), carry(np.maximum(h[gi] - t, 0.0), tau)
     w = minimum_jerk((step + lead[gi]) / (m + 1)[gi])
     # A: the clip before up to its end, then carried on; B: carried back to the next clip's start.
@@ -158,11 +179,14 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
         rot[frames[:, None], still[None, :]] = qa[gi][:, still]
     block = max(1, CHUNK // max(len(live), 1))  # frames per block: the arrays stay in cache
     wa, wb = wa[:, live], wb[:, live]
+    cap = None if bounded is None else np.asarray(bounded)[live]
+    ta, tb = carry_tau(wa, tau_g[:, None], cap), carry_tau(wb, tau_g[:, None], cap)  # (gaps, live)
+    ra, rb = np.maximum(t, 0.0)[:, None], np.maximum(h[gi] - t, 0.0)[:, None]
     src_a, src_b = rot[ia][:, live], rot[ib][:, live]  # read before any frame is rewritten
     for s in range(0, len(frames) if len(live) else 0, block):
         g, sl = gi[s : s + block], slice(s, s + block)
-        a = quat_mul(src_a[sl], quat_exp(wa[g] * fa[sl, None, None]))
-        b = quat_mul(src_b[sl], quat_exp(-wb[g] * fb[sl, None, None]))
+        a = quat_mul(src_a[sl], quat_exp(wa[g] * carry(ra[sl], ta[g])[..., None]))
+        b = quat_mul(src_b[sl], quat_exp(-wb[g] * carry(rb[sl], tb[g])[..., None]))
         rot[frames[sl, None], live[None, :]] = slerp(a, b, np.broadcast_to(w[sl, None], a.shape[:2]))
 
     for values, clip01 in ((root, False), (face, True)):
