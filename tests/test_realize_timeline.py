@@ -207,3 +207,25 @@ def test_batched_gaps_equal_the_single_gap_reference():
     np.testing.assert_allclose(root[8:17], fill_gap_linear(root[:8], root[17:], gap, 60), atol=1e-12)
     np.testing.assert_allclose(face[8:17], np.clip(fill_gap_linear(face[:8], face[17:], gap, 60), 0, 1),
                                atol=1e-12)
+
+
+def test_a_fast_arm_end_is_carried_a_bounded_swing_and_velocity_continuous():
+    """A clip ending at 5 rad/s into a still next clip: carried on for tau = 0.15 s the joint would swing
+    0.46 rad past its end and come back; an arm joint (bounded) swings at most MAX_SWING, leaving with
+    the clip's own velocity; a joint not bounded keeps the full carry."""
+    from converter.realize.transitions import CARRY_PEAK, MAX_SWING, fill_gaps
+
+    fps, w, gap = 60.0, 5.0, 29
+    angles = w * (np.arange(8) - 7) / fps  # ends at the identity, turning at w about x
+    before = Rotation.from_rotvec(np.repeat(angles, 2)[:, None] * [1.0, 0, 0]).as_quat().reshape(8, 2, 4)
+    after = np.tile([0.0, 0, 0, 1], (6, 2, 1))
+    rot = np.concatenate([before, np.zeros((gap, 2, 4)), after])
+    root, face = np.zeros((len(rot), 3)), np.zeros((len(rot), 52))
+    yes = np.array([True])
+    fill_gaps(rot, root, face, np.array([7]), np.array([7 + gap + 1]), yes, yes, fps,
+              bounded=np.array([True, False]))
+    swing = Rotation.from_quat(rot[8 : 8 + gap].reshape(-1, 4)).as_rotvec().reshape(gap, 2, 3)[..., 0]
+    assert swing[:, 0].max() <= MAX_SWING + 1e-9
+    assert swing[:, 0].max() > 0.9 * MAX_SWING * (1 - 0.2)  # it does swing on, eased by the blend
+    assert swing[:, 1].max() > 0.6 * CARRY_PEAK * w * 0.15  # unbounded: most of the full carry
+    assert abs(swing[0, 0] * fps - w) < 0.15 * w  # the first made-up step leaves at the clip's speed

@@ -1,21 +1,21 @@
 """Transitions: filling the gap between two rows smoothly, velocity-continuous at both ends.
 
-Each side of the gap is carried on from its clip's end with that end's own angular velocity w,
-along `A(t) = qA exp(w f(t))` with `f(t) = t exp(-(t/tau)^2 / 2)`: f' = 1 and f'' = 0 at t = 0,
-and f dies out after a few tau, so a fast end decelerates smoothly instead of running away (and
-never swings further than 0.61 w tau). An arm joint (clavicle, upper arm, forearm) swings at most
-MAX_SWING: where 0.61 |w| tau would be more, its tau is shortened (to no less than MIN_CARRY), as a
-person stops the arm rather than swinging it on; recorded letters that end at 3-4 m/s would otherwise
-swing the arm back through a straight elbow between two letters (docs/realization.md, "Transitions").
-The next clip is carried back from its start the same way.
-The gap is the slerp from A(t) to B(t) by the minimum-jerk weight `w(u) = 10u^3 - 15u^4 + 6u^5`
-(w' = w'' = 0 at both ends): at each end the motion is exactly the clip's pose and velocity, with no
-step in acceleration either. Upstream instead eases every Euler channel to zero velocity at both
-ends: the "disruption of flow" of the paper's study. The clips' end accelerations are not carried:
-the recorded clips oscillate frame to frame, and extrapolating their accelerations overshoots.
-Root translation and face weights follow the same scheme, linearly. A gap too short for the pose
-change widens its window into the neighbouring clips (`blend_windows`), cross-fading from the
-recorded frames there (docs/realization.md, "Transitions").
+Each side of the gap is carried on from its clip's end with that end's own angular velocity w, along
+`A(t) = qA exp(w f(t))` with `f(t) = t exp(-(t/tau)^2 / 2)`: f' = 1 and f'' = 0 at t = 0, and f dies
+out after a few tau, so a fast end decelerates smoothly instead of running away (and never swings
+further than 0.61 w tau). An arm joint (clavicle, upper arm, forearm) swings at most MAX_SWING (or
+0.61 |w| MIN_CARRY, faster than 9.8 rad/s): where 0.61 |w| tau would be more, its tau is shortened
+(to no less than MIN_CARRY), as a person stops the arm rather than swinging it on; recorded letters
+that end at 3-4 m/s would otherwise swing the arm back through a straight elbow between two letters
+(docs/realization.md, "Transitions"). The next clip is carried back from its start the same way. The
+gap is the slerp from A(t) to B(t) by the minimum-jerk weight `w(u) = 10u^3 - 15u^4 + 6u^5` (w' =
+w'' = 0 at both ends): at each end the motion is exactly the clip's pose and velocity, with no step
+in acceleration either. Upstream instead eases every Euler channel to zero velocity at both ends:
+the "disruption of flow" of the paper's study. The clips' end accelerations are not carried: the
+recorded clips oscillate frame to frame, and extrapolating their accelerations overshoots. Root
+translation and face weights follow the same scheme, linearly. A gap too short for the pose change
+widens its window into the neighbouring clips (`blend_windows`), cross-fading from the recorded
+frames there (docs/realization.md, "Transitions").
 """
 
 from __future__ import annotations
