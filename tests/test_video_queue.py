@@ -205,8 +205,11 @@ def test_cancel_stops_every_chunk_and_leaves_no_file(queue, redis_url):
     runner = _runner(app)
     worker("w1")
     worker("w2")
-    export_id = runner.submit(page_request(8.0, route="ffmpeg", chunks=4, options={"testFrameDelay": 100}))
-    _wait(runner, export_id, lambda s: sum(c["frames_done"] > 0 for c in s["chunks"]) >= 2)
+    # 100 frames of 0.1 s per chunk: a chunk outlasts the other worker's browser start even on a loaded
+    # machine, so the cancel meets two chunks in progress and none finished.
+    export_id = runner.submit(page_request(40.0, route="ffmpeg", chunks=4, options={"testFrameDelay": 100}))
+    _wait(runner, export_id,
+          lambda s: sum(0 < c["frames_done"] < c["end"] - c["start"] for c in s["chunks"]) >= 2)
     assert app.test_client().delete(f"/api/video/{export_id}").status_code == 200
     status = runner.status(export_id)
     assert status["state"] == "cancelled"
