@@ -63,11 +63,13 @@ function armsOf(rowExtras) {
 
 function showRealization(shown, { keepTime }) {
   const wasPlaying = !player.paused;
+  // the paths first: the frame setAnimation draws shows them (one draw per edit, not a second one);
+  // an answer without paths (hidden) leaves none of an older realisation behind
+  player.setHandPaths(shown.handPaths || null);
   const info = player.setAnimation(shown.animation, { keepTime, avatarWarnings: shown.avatarWarnings });
   timeline.setRows(info.rows, info.duration, shown.arms);
   timeline.setNonmanuals(info.nonmanuals);
   timeline.setTime(player.currentTime);
-  if (shown.handPaths) player.setHandPaths(shown.handPaths);
   return { info, wasPlaying };
 }
 
@@ -116,7 +118,7 @@ async function runEdit({ keepTime }) {
   }
   await player.ready;
   if (seq !== state.seq) return;
-  docShown = { animation: readAnimationGlb(result.glb), arms: armsOf(result.rowExtras), handPaths: result.handPaths,
+  docShown = { animation: readAnimationGlb(result.gltf), arms: armsOf(result.rowExtras), handPaths: result.handPaths,
     avatarWarnings: result.avatarWarnings };
   setStale(false);
   state.preview = null; // an edit of the document ends a preview
