@@ -94,7 +94,8 @@ def main() -> None:
 
     with sync_playwright() as pw:
         browser = launch_chromium(pw)
-        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        # bypass_csp: the editor's policy forbids eval, which Playwright's string predicates use
+        page = browser.new_page(viewport={"width": 1280, "height": 800}, bypass_csp=True)
         page.goto(f"{base}/")
         page.wait_for_function("window.mmsEditor && window.mmsEditor.player.avatar", timeout=60_000)
         canvas = page.evaluate("((c) => [c.width, c.height])(window.mmsEditor.player.canvas)")
