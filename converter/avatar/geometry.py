@@ -1,4 +1,5 @@
-"""Mesh geometry helpers (pure numpy/scipy): normals, UV-seam vertex splitting, hidden-face culling."""
+"""Mesh geometry helpers (pure numpy/scipy): normals, UV-seam vertex splitting, hidden-face culling,
+closest points on a triangle surface."""
 
 from __future__ import annotations
 
@@ -66,3 +67,55 @@ def hidden_triangles(
     hidden_v = np.zeros(len(p), dtype=bool)
     hidden_v[inner_v] = (dist < max_gap) & behind & (edge_dist > margin)
     return hidden_v[inner].all(axis=1)
+
+
+def _closest_on_segments(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Parameter t in [0, 1] of the point of each segment a-b closest to q, and its squared distance."""
+    ab = b - a
+    length2 = np.maximum(np.einsum("...i,...i->...", ab, ab), 1e-30)
+    t = np.clip(np.einsum("...i,...i->...", q - a, ab) / length2, 0.0, 1.0)
+    d = q - (a + t[..., None] * ab)
+    return t, np.einsum("...i,...i->...", d, d)
+
+
+def closest_points(
+    positions: np.ndarray, triangles: np.ndarray, queries: np.ndarray, candidates: int = 32
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The point of a triangle surface closest to each query point.
+
+    Returns (triangle index (Q,), barycentric coordinates (Q, 3) in that triangle, distance (Q,)).
+    Each query tries the `candidates` triangles with the nearest centroids, enough on a mesh of
+    even triangles (a body) whose queries lie within a few triangle sizes of it (a suit on it).
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    q = np.asarray(queries, dtype=np.float64)
+    tris = np.asarray(triangles)
+    k = min(candidates, len(tris))
+    _, cand = cKDTree(p[tris].mean(axis=1)).query(q, k=k)
+    cand = cand.reshape(len(q), k)
+    a, b, c = (p[tris[cand, i]] for i in range(3))  # (Q, k, 3) each
+    qq = q[:, None, :]
+    # Inside the triangle: the projection onto its plane, if its barycentric coordinates are >= 0.
+    e0, e1, e2 = b - a, c - a, qq - a
+    d00, d01, d11 = (np.einsum("...i,...i->...", x, y) for x, y in ((e0, e0), (e0, e1), (e1, e1)))
+    d20, d21 = np.einsum("...i,...i->...", e2, e0), np.einsum("...i,...i->...", e2, e1)
+    den = np.where(np.abs(d00 * d11 - d01 * d01) > 1e-30, d00 * d11 - d01 * d01, 1e-30)
+    v = (d11 * d20 - d01 * d21) / den
+    w = (d00 * d21 - d01 * d20) / den
+    bary = np.stack([1.0 - v - w, v, w], axis=-1)
+    inside = np.all(bary >= 0.0, axis=-1)
+    proj = a + v[..., None] * e0 + w[..., None] * e1
+    best_d = np.where(inside, np.einsum("...i,...i->...", qq - proj, qq - proj), np.inf)
+    # Outside: the closest point of the nearest edge.
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        corners = (a, b, c)
+        t, d = _closest_on_segments(qq, corners[i], corners[j])
+        better = d < best_d
+        edge_bary = np.zeros_like(bary)
+        edge_bary[..., i] = 1.0 - t
+        edge_bary[..., j] = t
+        bary = np.where(better[..., None], edge_bary, bary)
+        best_d = np.where(better, d, best_d)
+    pick = np.argmin(best_d, axis=1)
+    rows = np.arange(len(q))
+    return cand[rows, pick], bary[rows, pick], np.sqrt(best_d[rows, pick])

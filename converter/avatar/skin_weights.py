@@ -39,3 +39,16 @@ def top_influences(dense: np.ndarray, k: int = 4) -> tuple[np.ndarray, np.ndarra
     # Put float32 rounding error on the largest weight so each row sums to 1 as closely as float32 can.
     w32[:, 0] += np.float32(1.0) - w32.sum(axis=1, dtype=np.float32)
     return joints, w32
+
+
+def surface_weights(
+    dense: np.ndarray, triangles: np.ndarray, picked: np.ndarray, bary: np.ndarray
+) -> np.ndarray:
+    """(Q, J) weights at surface points: the barycentric blend of their triangle's vertex weights.
+
+    `picked` (Q,) indexes `triangles`, `bary` (Q, 3) are the points' coordinates in them (as
+    converter/avatar/geometry.py `closest_points` gives). Used to bind clothing to the body under it:
+    a garment vertex that takes the weights of the skin point beneath it moves as that skin does.
+    """
+    corners = np.asarray(triangles)[picked]  # (Q, 3) vertex indices
+    return np.einsum("qc,qcj->qj", bary, dense[corners])
