@@ -18,7 +18,7 @@ from .png import encode_png
 BROW_SRGB = (46, 32, 24)  # the eyebrows painted on the skin (converter/avatar/brows.py)
 MATERIALS: dict[str, tuple[tuple[int, int, int], float, bool]] = {
     "skin": ((214, 163, 136), 0.62, False),
-    "suit": ((52, 60, 78), 0.85, False),
+    "suit": ((52, 60, 78), 0.85, True),  # an open shell: its inside shows through the cuffs and collar
     "eyes": ((255, 255, 255), 0.25, False),
     "teeth": ((226, 220, 204), 0.4, False),
     "tongue": ((176, 92, 96), 0.5, False),
