@@ -10,13 +10,20 @@ import numpy as np
 import pytest
 
 from converter.avatar import avatar_path, load_avatar_skeleton
+from converter.avatar.cuffs import CUFF_BEFORE_WRIST, CUFF_CLEARANCE, WRISTS
 from converter.avatar.default_body import DATA, default_body_positions
-from converter.avatar.geometry import hidden_triangles, split_vertices, vertex_normals
-from converter.avatar.model import OBJ_TO_METRES, check_skeleton
+from converter.avatar.geometry import (
+    boundary_vertices,
+    closest_points,
+    hidden_triangles,
+    split_vertices,
+    vertex_normals,
+)
+from converter.avatar.model import OBJ_TO_METRES, build_model, check_skeleton
 from converter.avatar.mpfb_rig import skeleton_from_mpfb_rig
 from converter.avatar.obj import read_obj
 from converter.avatar.png import encode_png
-from converter.avatar.skin_weights import dense_weights, top_influences
+from converter.avatar.skin_weights import dense_weights, surface_weights, top_influences
 from converter.avatar.source import anny_wheel
 from converter.avatar.targets import read_target
 from converter.gltf import read_glb
@@ -208,6 +215,74 @@ def test_hidden_triangles_hides_skin_under_a_suit_but_not_near_its_edge():
     assert hidden.any()
     assert np.all(centres[hidden, 0] < 0.5 - 0.1)  # never at the suit's edge or beyond
     assert np.all(centres[hidden, 1] > 0.1) and np.all(centres[hidden, 1] < 0.9)
+
+
+def test_closest_points_inside_on_an_edge_and_at_a_corner():
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)
+    tris = np.array([[0, 1, 2], [1, 3, 2]])
+    q = np.array([[0.2, 0.3, 0.5], [0.5, -0.4, 0.1], [-1.0, -1.0, 0.0], [0.9, 0.8, -0.2]])
+    tri, bary, dist = closest_points(p, tris, q)
+    on_surface = np.einsum("qc,qci->qi", bary, p[tris[tri]])
+    np.testing.assert_allclose(on_surface, [[0.2, 0.3, 0], [0.5, 0, 0], [0, 0, 0], [0.9, 0.8, 0]], atol=1e-12)
+    np.testing.assert_allclose(dist, [0.5, np.hypot(0.4, 0.1), np.sqrt(2), 0.2], atol=1e-12)
+    assert np.all(bary >= -1e-12) and np.allclose(bary.sum(axis=1), 1.0)
+
+
+def test_closest_points_agree_with_trying_every_triangle():
+    rng = np.random.default_rng(3)
+    g = np.stack(np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 1, 9)), -1).reshape(-1, 2)
+    p = np.c_[g, 0.1 * np.sin(6 * g[:, 0]) * np.cos(5 * g[:, 1])]
+    tris = np.array([[r * 9 + c, r * 9 + c + 1, r * 9 + c + 10] for r in range(8) for c in range(8)]
+                    + [[r * 9 + c, r * 9 + c + 10, r * 9 + c + 9] for r in range(8) for c in range(8)])
+    q = np.c_[rng.uniform(-0.2, 1.2, (200, 2)), rng.uniform(-0.1, 0.2, 200)]
+    _, _, fast = closest_points(p, tris, q, candidates=8)
+    _, _, every = closest_points(p, tris, q, candidates=len(tris))
+    np.testing.assert_allclose(fast, every, atol=1e-12)
+
+
+def test_surface_weights_blend_the_triangle_corners():
+    dense = np.array([[1.0, 0.0], [0.0, 1.0], [0.5, 0.5]])
+    bary = np.array([[1, 0, 0], [0.2, 0.3, 0.5]])
+    w = surface_weights(dense, np.array([[0, 1, 2]]), np.array([0, 0]), bary)
+    np.testing.assert_allclose(w, [[1.0, 0.0], [0.45, 0.55]])
+
+
+@pytest.fixture(scope="module")
+def model(wheel):
+    return build_model(wheel, load_avatar_skeleton())
+
+
+def _open_edge(part) -> np.ndarray:
+    """Vertices of a part on its open edges (UV-seam copies welded: a seam is not an edge)."""
+    _, first, welded = np.unique(part.positions, axis=0, return_index=True, return_inverse=True)
+    return first[boundary_vertices(welded.reshape(-1)[part.triangles])]
+
+
+def test_cuffs_end_on_the_forearm_above_the_skin(model):
+    suit = next(p for p in model.parts if p.name == "suit")
+    skin = next(p for p in model.parts if p.name == "skin")
+    edge = _open_edge(suit)
+    _, world = model.skeleton.rest_world()
+    for elbow, wrist in WRISTS:
+        w, e = world[model.skeleton.index(wrist)], world[model.skeleton.index(elbow)]
+        cuff = edge[np.linalg.norm(suit.positions[edge] - w, axis=1) < 0.12]
+        assert len(cuff) >= 8, wrist
+        along = (suit.positions[cuff] - w) @ ((w - e) / np.linalg.norm(w - e))
+        np.testing.assert_allclose(along, -CUFF_BEFORE_WRIST, atol=0.004)  # a plane before the joint
+        _, _, gap = closest_points(skin.positions, skin.triangles, suit.positions[cuff])
+        assert gap.min() >= CUFF_CLEARANCE - 1e-4
+
+
+def test_suit_moves_with_the_skin_under_it(model):
+    # The cuff's weights: mostly forearm (2.5 cm before the wrist), like the skin there; MPFB's own
+    # suit weights were half hand, varying from vertex to vertex.
+    suit = next(p for p in model.parts if p.name == "suit")
+    hand = model.skeleton.index("hand_r")
+    edge = _open_edge(suit)
+    _, world = model.skeleton.rest_world()
+    cuff = edge[np.linalg.norm(suit.positions[edge] - world[hand], axis=1) < 0.12]
+    hand_weight = np.where(suit.joints[cuff] == hand, suit.weights[cuff], 0.0).sum(axis=1)
+    assert hand_weight.max() < 0.3
 
 
 def test_encode_png_is_a_valid_rgb_png():
