@@ -32,6 +32,14 @@ test('edits write the text back, keeping the separator, and say where they came 
   assert.deepEqual(sources, ['table', 'tuning', 'insert', 'delete']);
 });
 
+test('an edit of several rows is one change, made whole before anyone hears of it', () => {
+  const doc = new MmsDocument('maingloss,brows\nINDEX,\nNICHT,\nINDEX,\n');
+  const seen = [];
+  doc.addEventListener('change', () => seen.push(doc.text));
+  doc.setRowsValues([[0, { brows: 'raise' }], [1, { brows: 'raise', head: 'nod' }]]);
+  assert.deepEqual(seen, ['maingloss,brows,head\nINDEX,raise,\nNICHT,raise,nod\nINDEX,,\n']);
+});
+
 test('setText replaces the table; an empty document has no header and inserts nothing', () => {
   const doc = new MmsDocument();
   assert.deepEqual(doc.header, []);

@@ -45,8 +45,16 @@ export class MmsDocument extends EventTarget {
 
   /** Sets several named cells of one row; missing columns are added (empty in the other rows). */
   setValues(row, values, source = 'tuning') {
-    this.ensureColumns(Object.keys(values));
-    for (const [name, v] of Object.entries(values)) this.model.rows[row][this.column(name)] = String(v);
+    this.setRowsValues([[row, values]], source);
+  }
+
+  /** [[row, values], ...] as one change: an edit of a range of rows is one edit (one request), never
+   * a change per row that the realiser would see half done. */
+  setRowsValues(changes, source = 'tuning') {
+    for (const [, values] of changes) this.ensureColumns(Object.keys(values));
+    for (const [row, values] of changes) {
+      for (const [name, v] of Object.entries(values)) this.model.rows[row][this.column(name)] = String(v);
+    }
     this._sync(source);
   }
 

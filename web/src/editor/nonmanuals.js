@@ -100,6 +100,7 @@ export class NonmanualControls {
   /** One column on every row of the range, with what keeps each row valid: a vector's other axes
    * filled (0), a cleared choice's qualifiers cleared, and the cells it conflicts with emptied. */
   _set(column, value) {
+    const changes = [];
     for (const r of this.rows) {
       const values = { [column]: value };
       const vector = COLUMNS.find((c) => c.kind === 'vector' && c.columns.includes(column));
@@ -112,8 +113,9 @@ export class NonmanualControls {
       }
       if (value === '') for (const q of QUALIFIERS) if (q.of === column) values[q.name] = '';
       if (value !== '') Object.assign(values, this._clearedByConflicts(r, column, value.toLowerCase()));
-      this.doc.setValues(r, values, 'tuning');
+      changes.push([r, values]);
     }
+    this.doc.setRowsValues(changes, 'tuning');
     this.render();
   }
 
@@ -132,7 +134,7 @@ export class NonmanualControls {
 
   _clear() {
     const present = NONMANUAL_COLUMNS.filter((c) => this.doc.column(c) >= 0);
-    for (const r of this.rows) this.doc.setValues(r, Object.fromEntries(present.map((c) => [c, ''])), 'tuning-reset');
+    this.doc.setRowsValues(this.rows.map((r) => [r, Object.fromEntries(present.map((c) => [c, '']))]), 'tuning-reset');
     this.render();
   }
 }
