@@ -5,22 +5,40 @@ import { Box3, Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 import * as SkeletonUtils from 'three/addons/utils/SkeletonUtils.js';
+import { shareAvatarPrograms } from './programs.js';
 
-const cache = new Map();
+const cache = new Map(); // url -> {document, gltf, loaded}
 const GLB_MAGIC = 0x46546c67; // 'glTF'
+const CHUNK_JSON = 0x4e4f534a;
+
+function entry(url) {
+  if (!cache.has(url)) {
+    let tell;
+    const document = new Promise((resolve) => { tell = resolve; });
+    const item = { document, loaded: false };
+    item.gltf = fetchGlb(url, tell).then((buffer) => gltfLoader().parseAsync(buffer, baseOf(url)))
+      .then((gltf) => { performance.mark('mms-player:avatar-parsed'); item.loaded = true; return gltf; })
+      .catch((err) => {
+        cache.delete(url);
+        throw new Error(err.avatarMessage || `could not load the avatar from ${url}: ${err.message || err}`);
+      })
+      .finally(() => tell(null));
+    cache.set(url, item);
+  }
+  return cache.get(url);
+}
 
 /** The parsed avatar glTF for a URL; one download and parse per URL for the whole page. A URL that
  * does not answer, or answers something that is not a GLB, is an error naming the URL. */
 export function loadAvatarGltf(url) {
-  if (!cache.has(url)) {
-    const promise = fetchGlb(url).then((buffer) => gltfLoader().parseAsync(buffer, baseOf(url)))
-      .catch((err) => {
-        cache.delete(url);
-        throw new Error(err.avatarMessage || `could not load the avatar from ${url}: ${err.message || err}`);
-      });
-    cache.set(url, promise);
-  }
-  return cache.get(url);
+  return entry(url).gltf;
+}
+
+/** The avatar GLB's JSON document (materials, meshes, accessors, skins) as soon as its first chunk
+ * has arrived, long before the mesh data: null when the GLB is already parsed, or never will be. */
+export function avatarDocument(url) {
+  const item = entry(url);
+  return item.loaded ? Promise.resolve(null) : item.document;
 }
 
 /** A GLTFLoader that also reads compressed meshes (EXT_meshopt_compression, as the built-in avatar
@@ -29,7 +47,7 @@ export function gltfLoader() {
   return new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
 }
 
-async function fetchGlb(url) {
+async function fetchGlb(url, onDocument) {
   let res;
   try {
     res = await fetch(url);
@@ -37,11 +55,54 @@ async function fetchGlb(url) {
     throw named(`could not load the avatar from ${url}: ${err.message || err}`);
   }
   if (!res.ok) throw named(`could not load the avatar from ${url}: ${res.status} ${res.statusText}`);
-  const buffer = await res.arrayBuffer();
+  const buffer = await readBody(res, onDocument);
   if (buffer.byteLength < 12 || new DataView(buffer).getUint32(0, true) !== GLB_MAGIC) {
     throw named(`the avatar at ${url} is not a GLB file (a binary glTF, such as a VRM 1.0 or a Mixamo GLB)`);
   }
   return buffer;
+}
+
+/** The body as one ArrayBuffer, read as it streams in: `onDocument(json)` as soon as the GLB's JSON
+ * chunk (the first one) is complete. */
+async function readBody(res, onDocument) {
+  if (!res.body) return res.arrayBuffer();
+  const reader = res.body.getReader();
+  const parts = [];
+  let size = 0;
+  let told = false;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    parts.push(value);
+    size += value.byteLength;
+    if (!told && size >= 20) told = tellDocument(join(parts, size), onDocument);
+  }
+  const all = join(parts, size);
+  return all.byteOffset === 0 && all.buffer.byteLength === size ? all.buffer : all.slice().buffer;
+}
+
+/** Whether the GLB's JSON chunk is complete in `bytes` (then it went to onDocument, or was no GLB). */
+function tellDocument(bytes, onDocument) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (view.getUint32(0, true) !== GLB_MAGIC || view.getUint32(16, true) !== CHUNK_JSON) return true;
+  const length = view.getUint32(12, true);
+  if (bytes.byteLength < 20 + length) return false;
+  performance.mark('mms-player:avatar-document');
+  try {
+    onDocument(JSON.parse(new TextDecoder().decode(bytes.subarray(20, 20 + length))));
+  } catch {
+    onDocument(null); // the loader reports what is wrong with it
+  }
+  return true;
+}
+
+function join(parts, size) {
+  if (parts.length === 1) return parts[0];
+  const out = new Uint8Array(size);
+  let at = 0;
+  for (const p of parts) { out.set(p, at); at += p.byteLength; }
+  parts.splice(0, parts.length, out);
+  return out;
 }
 
 function named(message) {
@@ -58,7 +119,11 @@ function baseOf(url) {
 /** A fresh, independently animatable copy of the avatar (bones cloned with their skinned meshes). */
 export async function instantiateAvatar(url) {
   const gltf = await loadAvatarGltf(url);
-  const root = SkeletonUtils.clone(gltf.scene);
+  return prepareInstance(SkeletonUtils.clone(gltf.scene));
+}
+
+/** The avatar's meshes as a player draws them (also the shader warm-up's stand-in, warmup.js). */
+export function prepareInstance(root) {
   root.traverse((o) => {
     if (o.isMesh) {
       o.frustumCulled = false; // skinned bounds do not follow the pose; never cull the signer
@@ -66,7 +131,7 @@ export async function instantiateAvatar(url) {
       if (o.morphTargetInfluences) o.morphTargetInfluences.fill(0);
     }
   });
-  return root;
+  return shareAvatarPrograms(root);
 }
 
 /**

@@ -5,12 +5,13 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { bindAnimation, nodesByName, readAnimationGlb } from './animation.js';
-import { avatarRig, instantiateAvatar, loadAvatarGltf, measureAvatar } from './avatar.js';
+import { avatarDocument, avatarRig, instantiateAvatar, loadAvatarGltf, measureAvatar } from './avatar.js';
 import { CAMERA_PRESETS, presetView, restJoints } from './cameras.js';
 import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
 import { installStyles } from './styles.js';
 import { buildStage } from './stage.js';
+import { warmUp } from './warmup.js';
 import { crossings, rowsAt } from './rows.js';
 
 export const MIN_RATE = 0.25;
@@ -28,6 +29,9 @@ export class MmsPlayer extends EventTarget {
     super();
     this.options = { avatarUrl: '/assets/avatar.glb', customAvatar: false, orbit: true, caption: true,
       pixelRatio: null, preserveDrawingBuffer: false, camera: 'front', fov: 30, ...options };
+    // The avatar's download starts before the WebGL context exists (creating it and drawing the empty
+    // stage take a while in software WebGL); errors are reported by _loadAvatar.
+    loadAvatarGltf(this.options.avatarUrl).catch(() => {});
     this.avatarRig = null; // the custom avatar's node tree for the server (avatar.js avatarRig)
     this.warnings = [];
     this.container = container;
@@ -81,11 +85,22 @@ export class MmsPlayer extends EventTarget {
 
   async _loadAvatar() {
     const { avatarUrl, customAvatar } = this.options;
-    const avatar = await instantiateAvatar(avatarUrl);
-    if (this._disposed) return this;
-    // The avatar's shaders are compiled now, while the animation may still be on its way (and in
-    // parallel where the browser can), not in the first frame; `ready` includes them.
-    await this.renderer.compileAsync(avatar, this.camera, this.scene);
+    // Its programs and pipelines are made from the GLB's first chunk while the rest downloads (warmup.js).
+    const warm = avatarDocument(avatarUrl)
+      .then((json) => (json && !this._disposed ? warmUp(this.renderer, this.scene, this.camera, json) : null))
+      .catch(() => null); // only time is lost: the avatar's first draw makes them
+    let avatar;
+    try {
+      avatar = await instantiateAvatar(avatarUrl);
+      if (this._disposed) return this;
+      await warm;
+      // Anything the stand-in did not make is compiled now, while the animation may still be on its
+      // way (and in parallel where the browser can), not in the first frame; `ready` includes it.
+      await this.renderer.compileAsync(avatar, this.camera, this.scene);
+      performance.mark('mms-player:avatar-compiled');
+    } finally {
+      warm.then((free) => free?.());
+    }
     if (this._disposed) return this;
     this.avatarRig = customAvatar ? avatarRig(await loadAvatarGltf(avatarUrl)) : null;
     if (this.avatar) { // a swap: the old instance goes (its geometry stays shared in the cache)

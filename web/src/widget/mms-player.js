@@ -78,8 +78,8 @@ export class MmsPlayerElement extends HTMLElement {
     this._visibility = new IntersectionObserver(([entry]) => this._onVisibility(entry.isIntersecting));
     this._visibility.observe(this);
     this._started = true;
+    if (!this._animation) this._load(); // the realize request goes out before the renderer is made
     this._ensurePlayer({ announce: true });
-    if (!this._animation) this._load();
     this._syncLoading();
   }
 
