@@ -3,7 +3,10 @@
 - bytes on the wire: every response of the page (the page, the widget bundle, the avatar, the
   animation GLB), as Chromium counts them (encoded: after brotli/gzip), and without compression;
 - time to first frame at 10 Mbit/s (Chromium's network throttling, 20 ms latency): from navigation
-  to `ready`, which the widget fires after it drew the first frame of the animation (server caches warm);
+  to `ready`, which the widget fires once it has issued the first frame's draws, and to the frame's
+  pixels (a 1-pixel readback in the `ready` handler waits for the GPU process; the pixel must be the
+  avatar's, not the background's); server caches warm; the same page without throttling, to separate
+  the network from the CPU and (software) GPU work; where the time goes (the player's marks);
 - real-time ratio: media time / wall time while playing, with every frame made slow (a 60 ms task in
   each animation frame, on top of software WebGL), at 1280x800.
 
@@ -27,12 +30,21 @@ sys.path.insert(0, str(ROOT / "tests"))
 SECTION = "## Figures (bench/bench_widget.py)"
 MMS = (ROOT / "web" / "public" / "examples" / "role-shift.mms.csv").read_text(encoding="utf-8")
 MBIT = 10
+RUNS = 5
 
 PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>one widget</title></head><body>
 <mms-player id="w" controls mms="{mms}" style="width:{w}px;height:{h}px"></mms-player>
 <script type="module">
   window.readyAt = null;
-  document.getElementById('w').addEventListener('ready', () => {{ window.readyAt = performance.now(); }});
+  const w = document.getElementById('w');
+  w.addEventListener('ready', () => {{
+    window.readyAt = performance.now();
+    const gl = w._player.renderer.getContext();  // the frame's pixels: a readback waits for them
+    const px = new Uint8Array(4);
+    gl.readPixels(gl.drawingBufferWidth >> 1, gl.drawingBufferHeight >> 1, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    window.drawnAt = performance.now();
+    window.centre = [...px];
+  }});
   import('{server}/mms-player.js');
 </script></body></html>"""
 
@@ -94,9 +106,13 @@ def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True)
            lambda e: sizes.__setitem__(e["requestId"], int(e["encodedDataLength"])))
     page.goto(url)
     page.wait_for_function("window.readyAt !== null", timeout=120_000)
-    ready_ms = page.evaluate("window.readyAt")
+    ready_ms, drawn_ms, centre = page.evaluate("[window.readyAt, window.drawnAt, window.centre]")
+    if sum(centre[:3]) > 300:  # the background is light grey, the avatar's suit dark blue
+        raise SystemExit(f"the first frame's centre pixel is {centre}: not the avatar")
     arrived = page.evaluate("""() => Object.fromEntries(performance.getEntriesByType('resource')
         .map((e) => [e.name.split('?')[0].split('/').pop(), Math.round(e.responseEnd)]))""")
+    marks = page.evaluate("""() => Object.fromEntries(performance.getEntriesByType('mark')
+        .filter((m) => m.name.startsWith('mms-player:')).map((m) => [m.name.slice(11), Math.round(m.startTime)]))""")
     page.wait_for_timeout(300)
     context.close()
     per = {}
@@ -104,7 +120,8 @@ def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True)
         name = urls.get(rid, "?").split("?")[0].rsplit("/", 1)[-1] or "page"
         per[name] = per.get(name, 0) + n
     per = {k: v for k, v in per.items() if v}
-    return {"ready_ms": ready_ms, "bytes": sum(per.values()), "per": per, "arrived": arrived}
+    return {"ready_ms": ready_ms, "drawn_ms": drawn_ms, "bytes": sum(per.values()), "per": per,
+            "arrived": arrived, "marks": marks}
 
 
 def main() -> None:
@@ -129,7 +146,8 @@ def main() -> None:
             browser = launch_chromium(pw)
             load_page(browser, f"{other}/one.html", mbit=None)  # warms the server's caches
             plain = load_page(browser, f"{other}/one.html", mbit=None, compressed=False)
-            runs = [load_page(browser, f"{other}/one.html", mbit=MBIT) for _ in range(3)]
+            runs = [load_page(browser, f"{other}/one.html", mbit=MBIT) for _ in range(RUNS)]
+            fast = [load_page(browser, f"{other}/one.html", mbit=None) for _ in range(RUNS)]
             page = browser.new_page(viewport={"width": 1300, "height": 820})
             page.goto(f"{other}/wide.html")
             page.wait_for_function("window.readyAt !== null", timeout=120_000)
@@ -139,7 +157,8 @@ def main() -> None:
     httpd.shutdown()
 
     wire = runs[0]
-    first_frame = statistics.median(r["ready_ms"] for r in runs)
+    med = statistics.median
+    typical = sorted(runs, key=lambda r: r["drawn_ms"])[len(runs) // 2]  # the median run's breakdown
     lines = [
         f"Machine: {os.cpu_count()} cores, {platform.machine()}, headless Chromium with software WebGL "
         "(SwiftShader), one page with one widget (`role-shift.mms.csv`, 360x480).",
@@ -152,9 +171,16 @@ def main() -> None:
         lines.append(f"| &nbsp;&nbsp;{name} | {n:,} B |")
     lines += [
         f"| bytes on the wire, no compression (`Accept-Encoding: identity`) | {plain['bytes']:,} B |",
-        f"| time to first frame at {MBIT} Mbit/s (median of 3, cold browser cache) | {first_frame:.0f} ms |",
-        "| &nbsp;&nbsp;downloads done at (ms after navigation) | "
-        + ", ".join(f"{k} {v}" for k, v in sorted(runs[0]["arrived"].items(), key=lambda kv: kv[1])) + " |",
+        f"| time to first frame at {MBIT} Mbit/s, pixels drawn (median of {RUNS}, cold browser cache) | "
+        f"{med(r['drawn_ms'] for r in runs):.0f} ms (best {min(r['drawn_ms'] for r in runs):.0f}) |",
+        f"| &nbsp;&nbsp;`ready` fired (first frame's draws issued) | {med(r['ready_ms'] for r in runs):.0f} ms |",
+        "| &nbsp;&nbsp;downloads done at (ms after navigation, median run) | "
+        + ", ".join(f"{k} {v}" for k, v in sorted(typical["arrived"].items(), key=lambda kv: kv[1])) + " |",
+        "| &nbsp;&nbsp;the player's steps (ms after navigation, median run) | "
+        + ", ".join(f"{k} {v}" for k, v in sorted(typical["marks"].items(), key=lambda kv: kv[1]))
+        + f", ready {typical['ready_ms']:.0f}, pixels {typical['drawn_ms']:.0f} |",
+        f"| the same page without throttling, pixels drawn (median of {RUNS}) | "
+        f"{med(r['drawn_ms'] for r in fast):.0f} ms (`ready` {med(r['ready_ms'] for r in fast):.0f} ms) |",
         f"| real-time ratio, media / wall time, 60 ms extra per frame, 1280x800 | {rt['ratio']:.3f} "
         f"({rt['fps']:.1f} frames/s drawn over {rt['wall']:.1f} s) |",
     ]

@@ -13,6 +13,7 @@ from converter.mms.schema import mms_schema
 from converter.pipeline import PlanOptions, RealizeOptions
 
 from . import tasks
+from .answers import kept
 from .avatar_rig import AvatarRig, avatar_of
 from .engine import FORMATS, MIME
 from .inputs import Options, check_row_limit, mms_bytes, options_of
@@ -66,7 +67,10 @@ def realize():
     opts.raise_if_bad()
     data = read_mms()
     avatar = avatar_of(request)  # a user's avatar: retarget onto it (server/avatar_rig.py)
-    body, warnings = state().compute.run(tasks.realize, data, psettings, rsettings, fmt, embed, avatar)
+    run = functools.partial(state().compute.run, tasks.realize, data, psettings, rsettings, fmt, embed,
+                            avatar)
+    # an identical request's answer is kept (server/answers.py); a user's avatar is not part of the key
+    body, warnings = kept(run, data, psettings, rsettings, fmt, embed, keep=avatar is None)
     return _with_avatar(_attachment(body, fmt, "animation", warnings), avatar)
 
 

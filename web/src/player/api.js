@@ -40,8 +40,10 @@ export class MmsApi {
     return res;
   }
 
+  // text/plain (the server reads it as the MMS, docs/api.md) is CORS-safelisted: a widget on another
+  // origin posts without a preflight round trip first.
   _post(path, mms, signal) {
-    return this._fetch(path, { method: 'POST', body: mms, headers: { 'Content-Type': 'text/csv; charset=utf-8' }, signal });
+    return this._fetch(path, { method: 'POST', body: mms, headers: { 'Content-Type': 'text/plain; charset=utf-8' }, signal });
   }
 
   /** POST /api/check: {rows, duration, errors, warnings} (errors are values here, not exceptions). */
