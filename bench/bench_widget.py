@@ -186,10 +186,21 @@ def main() -> None:
     ]
     lines += [
         "",
-        "The first frame waits for the downloads (the line above) and then for WebGL to compile the",
-        "avatar's shaders (skinned, 52 morph targets, six materials), which software WebGL does on the",
-        "CPU: on these 2 cores that is most of the time to first frame (a CPU profile of the load spends it",
-        "in shader compile and link).",
+        "The first frame needs the downloads and then the avatar's shader programs, and the pipelines",
+        "software WebGL (SwiftShader, on the CPU) builds at a program's first draw: about 150-250 ms each",
+        "on these cores, most of the time to first frame when done after the downloads. So: the avatar and",
+        "realize requests go out before the WebGL context is made; the avatar GLB's JSON chunk comes first,",
+        "and a stand-in made from it alone (the same materials and vertex formats, three zero vertices per",
+        "primitive; `web/src/player/warmup.js`) is drawn while the mesh data still downloads, so the avatar",
+        "finds its programs and pipelines made (step `warm-up-drawn` before `avatar-parsed`; the first",
+        "frame links no program, `tests/test_web_first_frame.py`); avatar parts drawn alike share programs",
+        "(`web/src/player/programs.js`: a white texture and white vertex colours, no pixel changes; 5",
+        "programs instead of 7); the loading spinner turns in 8 steps, since a 60 frames/s compositor",
+        "animation kept the software GPU thread busy (program links waited about a second longer).",
+        "Left after the downloads: decoding the avatar, the first frame's morph-target textures (built on",
+        "the CPU) and its draw in software. The unthrottled row is the same work without the network: on",
+        "this machine the CPU and software-GPU part, not the bytes, bounds the time to first frame.",
+        "Identical realize requests get the server's kept answer (`server/answers.py`).",
         "The real-time ratio is measured at the drawn frames (media time unwrapped across loops).",
     ]
     text = "\n".join(lines)
