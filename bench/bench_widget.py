@@ -41,7 +41,8 @@ PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>one widget</ti
     window.readyAt = performance.now();
     const gl = w._player.renderer.getContext();  // the frame's pixels: a readback waits for them
     const px = new Uint8Array(4);
-    gl.readPixels(gl.drawingBufferWidth >> 1, gl.drawingBufferHeight >> 1, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const [x, y] = [gl.drawingBufferWidth >> 1, gl.drawingBufferHeight >> 1];
+    gl.readPixels(x, y, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
     window.drawnAt = performance.now();
     window.centre = [...px];
   }});
@@ -112,7 +113,8 @@ def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True)
     arrived = page.evaluate("""() => Object.fromEntries(performance.getEntriesByType('resource')
         .map((e) => [e.name.split('?')[0].split('/').pop(), Math.round(e.responseEnd)]))""")
     marks = page.evaluate("""() => Object.fromEntries(performance.getEntriesByType('mark')
-        .filter((m) => m.name.startsWith('mms-player:')).map((m) => [m.name.slice(11), Math.round(m.startTime)]))""")
+        .filter((m) => m.name.startsWith('mms-player:'))
+        .map((m) => [m.name.slice(11), Math.round(m.startTime)]))""")
     page.wait_for_timeout(300)
     context.close()
     per = {}
@@ -173,7 +175,8 @@ def main() -> None:
         f"| bytes on the wire, no compression (`Accept-Encoding: identity`) | {plain['bytes']:,} B |",
         f"| time to first frame at {MBIT} Mbit/s, pixels drawn (median of {RUNS}, cold browser cache) | "
         f"{med(r['drawn_ms'] for r in runs):.0f} ms (best {min(r['drawn_ms'] for r in runs):.0f}) |",
-        f"| &nbsp;&nbsp;`ready` fired (first frame's draws issued) | {med(r['ready_ms'] for r in runs):.0f} ms |",
+        f"| &nbsp;&nbsp;`ready` fired (first frame's draws issued) | "
+        f"{med(r['ready_ms'] for r in runs):.0f} ms |",
         "| &nbsp;&nbsp;downloads done at (ms after navigation, median run) | "
         + ", ".join(f"{k} {v}" for k, v in sorted(typical["arrived"].items(), key=lambda kv: kv[1])) + " |",
         "| &nbsp;&nbsp;the player's steps (ms after navigation, median run) | "
