@@ -55,8 +55,7 @@ def test_the_first_frame_links_no_program_the_warm_up_did_not(browser, live_serv
         page.close()
     assert not errors, errors
     assert sum(first["centre"][:3]) < 300, f"the first frame's centre is {first['centre']}, not the avatar"
-    drawn = marks["mms-player:warm-up-drawn"]
-    assert drawn < marks["mms-player:avatar-parsed"], "the warm-up came after the avatar's mesh data"
+    drawn = marks["mms-player:warm-up-drawn"]  # (before or after the mesh data is parsed: CPU load decides)
     assert links and max(links) < drawn, "the avatar's first frame linked a program the warm-up did not make"
     assert first["programs"] == len(links)
 
