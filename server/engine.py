@@ -17,9 +17,12 @@ from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
 from converter.realize import check_output_size
+from converter.realize.rowcache import RowCache
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
 from converter.writers.glb import build_document
+from converter.writers.handpaths import KEY as HAND_PATHS
+from converter.writers.handpaths import add_hand_paths
 
 from .avatar_rig import AvatarRig
 from .config import ServerConfig
@@ -48,6 +51,9 @@ class Engine:
         self.avatar_skeleton = load_avatar_skeleton()
         self.rig = pipeline.dictionary_rig(self.dictionary)
         self._dictionary_json = self._build_dictionary_json()  # the dictionary never changes
+        # Rows realised before, kept for the next edit (each compute worker has its own copy: the
+        # editor's edits reach the same worker while it is free, converter/realize/rowcache.py).
+        self.row_cache = RowCache(config.row_cache_bytes)
 
     # -- planning ---------------------------------------------------------------------------------
     def plan(self, data: bytes, options: PlanOptions) -> PlanResult:
@@ -97,7 +103,8 @@ class Engine:
         self.check_output(plan, options.fps)
         try:
             return pipeline.realise(plan, self.dictionary, options,
-                                    max_frames=self.config.max_duration * self.config.max_fps)
+                                    max_frames=self.config.max_duration * self.config.max_fps,
+                                    cache=self.row_cache)
         except LimitExceeded as exc:
             raise ApiError.one(413, exc.message, code="too-many-frames", value=f"{exc.actual:.0f}",
                                field="fps", hint=exc.hint) from None
@@ -117,10 +124,15 @@ class Engine:
         return pipeline.write(result, fmt, self.dictionary, avatar_skeleton=self.avatar_skeleton,
                               embed_avatar=self.avatar_path if embed_avatar else None)
 
-    def edit_glb(self, result: RealizeResult, extras: dict, avatar: AvatarRig | None = None) -> bytes:
-        """The animation GLB (as write(..., "glb")) with `extras` as the document's own extras: what
-        the editor needs besides the motion (diagnostics, hand paths) in the same file."""
+    def edit_glb(self, result: RealizeResult, warnings: list, with_paths: bool,
+                 avatar: AvatarRig | None = None) -> bytes:
+        """The animation GLB (as write(..., "glb")) with what the editor needs besides the motion in
+        the document's own extras: the warnings, and with `with_paths` the hand paths (binary,
+        converter/writers/handpaths.py)."""
         doc = build_document(result.motion, avatar.skeleton if avatar is not None else self.avatar_skeleton)
+        extras: dict = {"warnings": warnings}
+        if with_paths:
+            extras[HAND_PATHS] = add_hand_paths(doc, result.hand_paths, result.motion.fps)
         doc.json["extras"] = extras
         return glb(doc)
 
