@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 
 from converter.pipeline import PlanOptions, RealizeOptions, RealizeResult
+from converter.realize.report import combined
 from converter.writers.glb import annotation_dicts
 
 from .avatar_rig import AvatarRig
@@ -31,7 +32,7 @@ def realize(engine: Engine, data: bytes, psettings: PlanOptions, rsettings: Real
             embed: bool, avatar: AvatarRig | None) -> tuple[bytes, list]:
     """POST /api/realize: (the file in `fmt`, the warnings)."""
     planned, result = engine.plan_and_realize(data, psettings, rsettings)
-    warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+    warnings = combined(jsonable(planned.warnings), jsonable(list(result.warnings)))
     if fmt == "paths":
         return paths_json(result, duration=planned.plan.duration, fps=result.motion.fps,
                           warnings=warnings), warnings
@@ -43,7 +44,7 @@ def edit(engine: Engine, data: bytes, psettings: PlanOptions, rsettings: Realize
     """POST /api/edit: (the animation GLB with the warnings, and the hand paths when asked, in its root
     extras; the warnings)."""
     planned, result = engine.plan_and_realize(data, psettings, rsettings)
-    warnings = [*jsonable(planned.warnings), *jsonable(list(result.warnings))]
+    warnings = combined(jsonable(planned.warnings), jsonable(list(result.warnings)))
     return engine.edit_glb(result, warnings, with_paths, avatar=avatar), warnings
 
 

@@ -19,7 +19,7 @@ from converter.mms.columns import MIN_ROW_SECONDS
 from converter.mms.size import MAX_CELLS, MAX_CELLS_PER_ROW, MAX_ROWS, check_size, line_count
 from converter.pipeline import check
 from converter.realize import RealizeOptions, check_output_size, output_frames, realize
-from converter.realize.report import capped
+from converter.realize.report import capped, combined
 from converter.realize.report import warning as realize_warning
 from mms_player.cli import main
 
@@ -126,6 +126,17 @@ def test_realisation_warnings_are_capped() -> None:
     assert len(out) == MAX_DIAGNOSTICS + 1
     assert out[-1]["code"] == "too-many-problems" and out[-1]["value"] == str(499 - MAX_DIAGNOSTICS)
     assert capped(warnings[:10]) == warnings[:10]
+
+
+def test_plan_and_realisation_warnings_share_one_cap_and_one_summary() -> None:
+    plan = capped([realize_warning("unknown-column", None, f"column c{i} unused") for i in range(450)])
+    realised = capped([realize_warning("clamped", r, f"row {r}", "domhandrot") for r in range(1, 300)])
+    out = combined(plan, realised)  # what a server answer carries
+    assert len(out) == MAX_DIAGNOSTICS + 1
+    assert [w["code"] for w in out].count("too-many-problems") == 1
+    assert out[-1]["value"] == str(450 + 299 - MAX_DIAGNOSTICS)
+    assert out[:MAX_DIAGNOSTICS] == plan[:MAX_DIAGNOSTICS]  # the first ones, in order
+    assert combined(plan[:3], realised[:4]) == plan[:3] + realised[:4]
 
 
 # -- 3. and 5. pathological shapes refused before the table is built ----------------------------------

@@ -22,3 +22,14 @@ def capped(warnings: list[dict]) -> list[dict]:
     for w in warnings:
         out.add(diagnostics.Diagnostic(**w))
     return [d.to_dict() for d in out.result()]
+
+
+def combined(*steps: list[dict]) -> list[dict]:
+    """The warnings of several steps (planning, realisation) as one answer under the one cap: a step's
+    own `too-many-problems` summary counts as that many left out, so one summary says it all."""
+    from ..mms.collect import Collector
+
+    out = Collector()
+    for warnings in steps:
+        out.absorb(diagnostics.Diagnostic(**w) for w in warnings)
+    return [d.to_dict() for d in out.result()]
