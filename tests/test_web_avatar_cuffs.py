@@ -15,7 +15,7 @@ import json
 
 import numpy as np
 import pytest
-from test_web_support import example, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+from test_web_support import CANVAS_PIXELS_JS, example, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
 
 pytestmark = pytest.mark.e2e
 
@@ -74,6 +74,7 @@ FLAT_JS = """() => {
 # The pose at t, the hands camera narrowed onto a joint (same position, aimed at it), read back in the
 # same task; the camera is restored afterwards.
 CLOSE_UP_JS = """({t, joint, span, push}) => {
+  /* canvasPixels */
   const p = document.getElementById('w')._player;
   window.depthPush.value = push;
   p.seek(t);
@@ -84,18 +85,10 @@ CLOSE_UP_JS = """({t, joint, span, push}) => {
   cam.updateProjectionMatrix();
   cam.lookAt(x, y, z);
   p.render();
-  const out = document.createElement('canvas');
-  out.width = p.canvas.width; out.height = p.canvas.height;
-  const ctx = out.getContext('2d');
-  ctx.drawImage(p.canvas, 0, 0);
+  const pixels = canvasPixels(p.canvas);
   cam.fov = fov; cam.updateProjectionMatrix(); p.setCamera('hands'); p.render();
-  const data = ctx.getImageData(0, 0, out.width, out.height).data;
-  let s = '';
-  for (let i = 0; i < data.length; i += 0x8000) {
-    s += String.fromCharCode.apply(null, data.subarray(i, i + 0x8000));
-  }
-  return {b64: btoa(s), width: out.width, height: out.height};
-}"""
+  return pixels;
+}""".replace("/* canvasPixels */", CANVAS_PIXELS_JS)
 
 
 def _close_up(page, t: float, joint: str, push: float) -> np.ndarray:

@@ -82,11 +82,9 @@ def example(name: str) -> str:
 
 # Renders the player's frame at time t and reads the canvas back in the same task (a screenshot of
 # the WebGL canvas, overlays excluded): base64 RGBA, width, height.
-GRAB_JS = """async ({t, expr}) => {
-  const player = eval(expr);
-  player.pause();
-  player.seek(t);
-  const c = player.canvas;
+# A JS function: a canvas's pixels as {b64 (RGBA rows, top first), width, height}, copied in the task
+# that drew them (the drawing buffer is not kept after it).
+CANVAS_PIXELS_JS = """function canvasPixels(c) {
   const out = document.createElement('canvas');
   out.width = c.width; out.height = c.height;
   const ctx = out.getContext('2d');
@@ -98,6 +96,14 @@ GRAB_JS = """async ({t, expr}) => {
   }
   return {b64: btoa(s), width: out.width, height: out.height};
 }"""
+
+GRAB_JS = """async ({t, expr}) => {
+  /* canvasPixels */
+  const player = eval(expr);
+  player.pause();
+  player.seek(t);
+  return canvasPixels(player.canvas);
+}""".replace("/* canvasPixels */", CANVAS_PIXELS_JS)
 
 
 def grab(page, t: float, expr: str = "window.mmsEditor.player") -> np.ndarray:
