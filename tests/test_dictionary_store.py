@@ -147,6 +147,19 @@ def test_duplicate_glosses_are_rejected(tmp_path: Path, skeleton: Skeleton) -> N
         load_dictionary(tmp_path)
 
 
+def test_a_gloss_is_known_by_its_trimmed_name(tmp_path: Path, skeleton: Skeleton) -> None:
+    # An MMS cell is read trimmed: an index id " A " (the HamNoSys corpus has " UNSICHER") must be "A".
+    _write(tmp_path, skeleton, [GlossRef("fa", "A")])
+    index = json.loads((tmp_path / "index.json").read_text())
+    index["entries"][0]["id"] = " A "
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    assert GlossRef("fa", "A") in load_dictionary(tmp_path)
+    index["entries"].append({**index["entries"][0], "id": "A"})
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    with pytest.raises(DictionaryError, match="listed twice"):
+        load_dictionary(tmp_path)
+
+
 def test_bvh_folder_goes_to_the_bvh_loader(tmp_path: Path, skeleton: Skeleton) -> None:
     from converter.bvh import write_bvh
 

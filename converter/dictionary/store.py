@@ -208,8 +208,10 @@ def _entry_from_json(item: object, k: int, root: Path, index_path: Path, synthet
     if not isinstance(item, dict):
         raise DictionaryError(f"{where}: expected an object")
     cls, name = item.get("class"), item.get("id")
-    if not isinstance(cls, str) or not isinstance(name, str) or not cls or not name:
+    if not isinstance(cls, str) or not isinstance(name, str) or not cls.strip() or not name.strip():
         raise DictionaryError(f"{where}: 'class' and 'id' must be non-empty strings")
+    # An MMS cell is read trimmed, so a gloss is known by its trimmed name (else no MMS could name it).
+    cls, name = cls.strip(), name.strip()
     clip = item.get("clip")
     if not isinstance(clip, str):
         raise DictionaryError(f"{where} ({cls}:{name}): 'clip' must be a file name")

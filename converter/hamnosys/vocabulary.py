@@ -111,7 +111,8 @@ def read_parallel(wheel: str | Path) -> list[NotationEntry]:
         raise ValueError(f"{wheel}: not a readable wheel: {exc}") from None
     out = []
     for k, item in enumerate(data):
-        glosses = tuple(item.get("hns_gloss") or ())
+        # trimmed, as an MMS cell is read (the corpus has " UNSICHER", which no MMS could name)
+        glosses = tuple(n for n in (str(g).strip() for g in item.get("hns_gloss") or ()) if n)
         if not glosses:
             continue
         out.append(
