@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from bench.docs_section import write_section  # noqa: E402
 from bench.timings import summary  # noqa: E402
 
 SECTION = "## Web player (bench/bench_web.py)"
@@ -120,20 +121,7 @@ def main() -> None:
     ]
     print(SECTION)
     print("\n".join(lines))
-    write_section(lines)
-
-
-def write_section(lines: list[str]) -> None:
-    doc = ROOT / "docs" / "performance.md"
-    text = doc.read_text(encoding="utf-8") if doc.exists() else "# Performance\n"
-    body = f"{SECTION}\n\n" + "\n".join(lines) + "\n"
-    if SECTION in text:
-        start = text.index(SECTION)
-        nxt = text.find("\n## ", start + len(SECTION))
-        text = text[:start] + body + ("\n" + text[nxt + 1:] if nxt >= 0 else "")
-    else:
-        text = text.rstrip("\n") + "\n\n" + body
-    doc.write_text(text, encoding="utf-8")
+    write_section(ROOT / "docs" / "performance.md", SECTION, "\n".join(lines))
 
 
 if __name__ == "__main__":

@@ -27,6 +27,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from bench.docs_section import write_section  # noqa: E402
+
 SECTION = "## Figures (bench/bench_widget.py)"
 MMS = (ROOT / "web" / "public" / "examples" / "role-shift.mms.csv").read_text(encoding="utf-8")
 MBIT = 10
@@ -209,17 +211,7 @@ def main() -> None:
     ]
     text = "\n".join(lines)
     print(text)
-    doc = ROOT / "docs" / "web.md"
-    body = doc.read_text(encoding="utf-8")
-    block = f"{SECTION}\n\n{text}\n"
-    if SECTION in body:
-        head, _, rest = body.partition(SECTION)
-        tail = rest.split("\n## ", 1)
-        body = head + block + ("\n## " + tail[1] if len(tail) > 1 else "")
-    else:
-        body = body.rstrip("\n") + "\n\n" + block
-    doc.write_text(body, encoding="utf-8")
-
+    write_section(ROOT / "docs" / "web.md", SECTION, text)
 
 if __name__ == "__main__":
     main()
