@@ -92,6 +92,40 @@ def test_widget_survives_reinsertion_and_space_toggles(embed):
     assert embed.evaluate("window.kept.paused") is True
 
 
+# Counts the page's requestAnimationFrame calls from now on (the player calls the global each frame).
+COUNT_FRAMES_JS = """() => {
+  window.rafCalls = 0;
+  const raf = window.requestAnimationFrame.bind(window);
+  window.requestAnimationFrame = (cb) => { window.rafCalls++; return raf(cb); };
+}"""
+
+
+def frames_asked(page, ms: int) -> int:
+    page.evaluate("window.rafCalls = 0")
+    page.wait_for_timeout(ms)
+    return page.evaluate("window.rafCalls")
+
+
+def test_paused_widgets_ask_for_no_frames(embed):
+    # A paused player draws only when something in view changes: a rAF loop kept running while paused
+    # cost ~13 % of a core per page in software WebGL, taken from the page and the server beside it.
+    a = "document.getElementById('a')"
+    embed.evaluate(COUNT_FRAMES_JS)
+    embed.wait_for_timeout(300)  # a frame already asked for may still come
+    assert frames_asked(embed, 1000) == 0
+    embed.evaluate(f"{a}.play()")
+    assert frames_asked(embed, 600) >= 3  # playing: a frame at every vsync the page gets
+    embed.evaluate(f"{a}.pause()")
+    embed.wait_for_timeout(300)
+    assert frames_asked(embed, 1000) == 0
+    # A change of view while paused is drawn (once), then the loop rests again.
+    embed.evaluate(f"window.drawn = 0; {a}._player.addEventListener('frame', () => window.drawn++);"
+                   f"{a}.setAttribute('camera', 'hands')")
+    embed.wait_for_function("window.drawn >= 1")
+    embed.wait_for_timeout(300)
+    assert frames_asked(embed, 1000) == 0
+
+
 def test_widget_reports_server_errors(embed):
     embed.evaluate("document.getElementById('a').setAttribute('mms', 'maingloss,duration\\nINDEX,-1\\n')")
     embed.wait_for_function("window.events.some((e) => e.id === 'a' && e.type === 'error')")

@@ -62,7 +62,7 @@ export class MmsPlayer extends EventTarget {
     // Browsers cap live WebGL contexts per page and drop the oldest; three.js restores the context
     // when the browser gives it back, and the next frame is drawn again.
     this.canvas.addEventListener('webglcontextlost', (e) => { e.preventDefault(); this.contextLost = true; });
-    this.canvas.addEventListener('webglcontextrestored', () => { this.contextLost = false; this._dirty = true; });
+    this.canvas.addEventListener('webglcontextrestored', () => { this.contextLost = false; this._invalidate(); });
     this.scene = new Scene();
     buildStage(this.scene, this.renderer);
     this.camera = new PerspectiveCamera(this.options.fov, 1, 0.05, 50);
@@ -70,7 +70,7 @@ export class MmsPlayer extends EventTarget {
     if (this.options.orbit) {
       this.controls = new OrbitControls(this.camera, this.canvas);
       this.controls.enableDamping = false;
-      this.controls.addEventListener('change', () => { this._dirty = true; });
+      this.controls.addEventListener('change', () => this._invalidate());
       this.controls.addEventListener('start', () => { this._autoFramed = false; });
     }
     this.caption = this.options.caption ? new Caption(container) : null;
@@ -80,7 +80,8 @@ export class MmsPlayer extends EventTarget {
     this._resizeObserver.observe(container);
     this.resize();
     this.ready = this._loadAvatar();
-    this._raf = requestAnimationFrame((now) => this._tick(now));
+    this._raf = 0;
+    this._schedule();
   }
 
   async _loadAvatar() {
@@ -120,7 +121,7 @@ export class MmsPlayer extends EventTarget {
     this.skeletonHelper.setColors(new Color('#ff2d75'), new Color('#ffb000'));
     this.scene.add(this.skeletonHelper);
     this.setCamera(this.cameraName);
-    this._dirty = true;
+    this._invalidate();
     this.dispatchEvent(new CustomEvent('ready'));
     return this;
   }
@@ -225,6 +226,7 @@ export class MmsPlayer extends EventTarget {
     this._playing = true;
     this._lastTick = performance.now(); // the clock starts now, not at the next frame
     this._seekedSinceTick = true;
+    this._schedule();
     this.dispatchEvent(new CustomEvent('play'));
   }
 
@@ -245,10 +247,23 @@ export class MmsPlayer extends EventTarget {
 
   activeRows(t = this._time) { return rowsAt(this.rows, t); }
 
+  /** A frame at the next vsync, once. The loop runs only while playing or something waits to be drawn: a
+   * paused player asks for no frames (an idle rAF loop cost ~13 % of a core in software WebGL). */
+  _schedule() {
+    if (!this._raf && !this._disposed) this._raf = requestAnimationFrame((n) => this._tick(n));
+  }
+
+  /** Something in view changed (camera, overlays, avatar): drawn at the next frame. */
+  _invalidate() {
+    this._dirty = true;
+    this._schedule();
+  }
+
   _tick(now) {
+    this._raf = 0;
     if (this._disposed) return;
-    this._raf = requestAnimationFrame((n) => this._tick(n));
     if (this._playing) {
+      this._schedule();
       // Real time, as video players keep it: the media time moves by the wall time since the last
       // frame, however long that frame took (slow frames are dropped, time is never stretched).
       const dt = Math.max(0, (now - this._lastTick) / 1000);
@@ -350,15 +365,15 @@ export class MmsPlayer extends EventTarget {
     this.camera.lookAt(view.target);
     if (this.controls) { this.controls.target.copy(view.target); this.controls.update(); }
     this._autoFramed = true; // until the user orbits, a resize re-frames the preset
-    this._dirty = true;
+    this._invalidate();
   }
 
-  set skeletonVisible(on) { if (this.skeletonHelper) this.skeletonHelper.visible = !!on; this._dirty = true; }
+  set skeletonVisible(on) { if (this.skeletonHelper) this.skeletonHelper.visible = !!on; this._invalidate(); }
   get skeletonVisible() { return !!this.skeletonHelper?.visible; }
 
   /** Hand paths per row (POST /api/realize?format=paths); drawn for the current row while shown. */
-  setHandPaths(data) { this.handPaths.setData(data); this._dirty = true; }
-  set handPathsVisible(on) { this.handPaths.visible = !!on; this._dirty = true; }
+  setHandPaths(data) { this.handPaths.setData(data); this._invalidate(); }
+  set handPathsVisible(on) { this.handPaths.visible = !!on; this._invalidate(); }
   get handPathsVisible() { return this.handPaths.visible; }
 
   /** World position of a joint of the avatar as currently posed (for tests and overlays). */
