@@ -106,6 +106,19 @@ def frames_asked(page, ms: int) -> int:
     return page.evaluate("window.rafCalls")
 
 
+RENDERER_JS = """() => { const gl = document.createElement('canvas').getContext('webgl2');
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  return gl.getParameter(info.UNMASKED_RENDERER_WEBGL); }"""
+
+
+def test_live_players_skip_multisampling_where_the_cpu_draws(embed):
+    # Here WebGL is SwiftShader (software): multisampling would cost ~28 % of every frame.
+    assert "SwiftShader" in embed.evaluate(RENDERER_JS)
+    attrs = embed.evaluate("[...document.querySelectorAll('mms-player')].map((e) => "
+                           "e._player.renderer.getContext().getContextAttributes().antialias)")
+    assert attrs == [False, False]
+
+
 def test_paused_widgets_ask_for_no_frames(embed):
     # A paused player draws only when something in view changes: a rAF loop kept running while paused
     # cost ~13 % of a core per page in software WebGL, taken from the page and the server beside it.
@@ -154,6 +167,9 @@ def test_render_page_contract(browser, live_server):  # noqa: F811
     page.evaluate(grab_js, 0.05)
     again = np.array(page.evaluate(grab_js, t))
     assert first.size == 240 * 320 and np.array_equal(first, again)
+    # A video is multisampled even where the CPU draws WebGL (the live players there are not).
+    assert page.evaluate("document.querySelector('#stage canvas').getContext('webgl2')"
+                         ".getContextAttributes().antialias") is True
     page.close()
 
 

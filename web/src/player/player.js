@@ -9,6 +9,7 @@ import { avatarDocument, avatarRig, instantiateAvatar, loadAvatarGltf, measureAv
 import { CAMERA_PRESETS, presetView, restJoints } from './cameras.js';
 import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
+import { softwareRendered } from './gpu.js';
 import { installStyles } from './styles.js';
 import { buildStage } from './stage.js';
 import { warmUp } from './warmup.js';
@@ -28,7 +29,7 @@ export class MmsPlayer extends EventTarget {
   constructor(container, options = {}) {
     super();
     this.options = { avatarUrl: '/assets/avatar.glb', customAvatar: false, orbit: true, caption: true,
-      pixelRatio: null, preserveDrawingBuffer: false, camera: 'front', fov: 30, ...options };
+      pixelRatio: null, preserveDrawingBuffer: false, camera: 'front', fov: 30, antialias: 'auto', ...options };
     // The avatar's download starts before the WebGL context exists (creating it and drawing the empty
     // stage take a while in software WebGL); errors are reported by _loadAvatar.
     loadAvatarGltf(this.options.avatarUrl).catch(() => {});
@@ -53,7 +54,11 @@ export class MmsPlayer extends EventTarget {
     container.classList.add('mmsp-host');
     if (getComputedStyle(container).position === 'static') container.style.position = 'relative'; // caption anchor
 
-    this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: this.options.preserveDrawingBuffer,
+    // Multisampling is nearly free on a GPU; drawn by the CPU it costs ~28 % of each frame (SwiftShader,
+    // the avatar in the editor), so 'auto' leaves it off there: frames on time before smooth edges.
+    const { antialias } = this.options;
+    this.antialias = antialias === 'auto' ? !softwareRendered() : Boolean(antialias);
+    this.renderer = new WebGLRenderer({ antialias: this.antialias, preserveDrawingBuffer: this.options.preserveDrawingBuffer,
       powerPreference: 'high-performance' });
     this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
     this.canvas = this.renderer.domElement;

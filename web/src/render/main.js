@@ -11,8 +11,9 @@ const out = document.getElementById('out');
 const ctx = out.getContext('2d');
 // preserveDrawingBuffer: without subtitles the encoder takes the WebGL canvas itself (no copy into
 // the 2D canvas), and its picture must still be there when the encoder reads it.
+// antialias: a video is made once and watched many times; its frames are not on a clock.
 const player = new MmsPlayer(stage, { api, avatarUrl: api.avatarUrl, orbit: false, caption: false, pixelRatio: 1,
-  preserveDrawingBuffer: true });
+  preserveDrawingBuffer: true, antialias: true });
 let subtitles = null;
 
 function setSize(width, height) {
