@@ -82,8 +82,10 @@ export function faceMeshes(root, anywhere = false) {
 }
 
 /** A weights track for one mesh: by target name when the channel names its targets (so an avatar with
- * other or fewer face targets gets only the ones it has), else by index. Null when nothing matches. */
-function weightsTrack(ch, mesh, mode) {
+ * other or fewer face targets gets only the ones it has), else by index. Null when nothing matches.
+ * `shared`: values already laid out for another mesh, by layout (the avatar's face meshes have the same
+ * targets in the same order: one array serves them all, and the channel's own when it is the layout). */
+function weightsTrack(ch, mesh, mode, shared = new Map()) {
   const n = mesh.morphTargetInfluences.length;
   const count = ch.times.length;
   const stride = ch.values.length / count;
@@ -95,8 +97,17 @@ function weightsTrack(ch, mesh, mode) {
     for (let k = 0; k < Math.min(n, stride); k++) pairs.push([k, k]);
   }
   if (!pairs.length) return null;
-  const values = new Float32Array(count * n);
-  for (let i = 0; i < count; i++) for (const [k, m] of pairs) values[i * n + m] = ch.values[i * stride + k];
+  const layout = `${n}:${pairs.join(';')}`;
+  let values = shared.get(layout);
+  if (!values) {
+    const identity = n === stride && pairs.length === n && pairs.every(([k, m]) => k === m);
+    if (identity) values = ch.values;
+    else {
+      values = new Float32Array(count * n);
+      for (const [k, m] of pairs) for (let i = 0; i < count; i++) values[i * n + m] = ch.values[i * stride + k];
+    }
+    shared.set(layout, values);
+  }
   return { track: new NumberKeyframeTrack(`${mesh.uuid}.morphTargetInfluences`, ch.times, values, mode), bound: pairs.length };
 }
 
@@ -114,8 +125,9 @@ export function bindAnimation(animation, root) {
     const mode = ch.interpolation === 'STEP' ? InterpolateDiscrete : InterpolateLinear;
     if (ch.path === 'weights') {
       faceChannel = true;
+      const shared = new Map();
       for (const mesh of faceMeshes(root, Boolean(ch.targetNames))) {
-        const bound = weightsTrack(ch, mesh, mode);
+        const bound = weightsTrack(ch, mesh, mode, shared);
         if (bound) { tracks.push(bound.track); faceTargets += bound.bound; }
       }
       continue;
