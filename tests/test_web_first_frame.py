@@ -1,6 +1,7 @@
 """The widget's first frame (issue 15) in real Chromium: the avatar's programs are all made by the
 shader warm-up (web/src/player/warmup.js) before its mesh data is in, so the first frame links none;
-and avatar parts drawn alike share programs (web/src/player/programs.js) without changing a pixel."""
+avatar parts drawn alike share programs (web/src/player/programs.js) without changing a pixel; and it
+skins no vertex in script and makes one WebGL context."""
 
 from __future__ import annotations
 
@@ -73,3 +74,47 @@ def test_shared_programs_change_no_pixel(browser, static_server, morphs, eye):
     assert r["avatar"] > 2000, r  # the avatar is in the picture
     assert r["after"] < r["before"], r
     assert r["differing"] == 0, r
+
+
+# Every WebGL context the page makes (a canvas answers its existing context again: counted once).
+COUNT_CONTEXTS_JS = """(() => {
+  window.contexts = new Set();
+  const get = HTMLCanvasElement.prototype.getContext;
+  HTMLCanvasElement.prototype.getContext = function (type, attrs) {
+    const ctx = get.call(this, type, attrs);
+    if (ctx && String(type).startsWith('webgl')) window.contexts.add(ctx);
+    return ctx;
+  };
+  window.contextCount = () => window.contexts.size;
+})();"""
+
+# three.js functions that skin vertices on the CPU (bounds of a skinned mesh).
+CPU_SKINNING = {"getVertexPosition", "applyBoneTransform"}
+
+
+def test_the_first_frame_skins_nothing_on_the_cpu_and_makes_one_context(browser, live_server, other_origin):  # noqa: F811
+    # three.js makes a skinned mesh's bounds by skinning every vertex in script (~100 ms of the first
+    # frame in software WebGL, ~150 ms more for the camera's framing), and each WebGL context costs
+    # ~130 ms to make in SwiftShader: the first frame needs neither.
+    base, folder = other_origin
+    mms = html.escape(example("role-shift.mms.csv"), quote=True)
+    (folder / "first.html").write_text(PAGE.format(mms=mms, server=live_server), encoding="utf-8")
+    page = browser.new_page(viewport={"width": 400, "height": 520})
+    page.add_init_script(COUNT_CONTEXTS_JS)
+    cdp = page.context.new_cdp_session(page)
+    cdp.send("Profiler.enable")
+    cdp.send("Profiler.setSamplingInterval", {"interval": 100})
+    cdp.send("Profiler.start")
+    try:
+        page.goto(f"{base}/first.html")
+        page.wait_for_function("window.first !== undefined", timeout=60_000)
+        profile = cdp.send("Profiler.stop")["profile"]
+        contexts = page.evaluate("window.contextCount()")
+    finally:
+        page.close()
+    names = {n["id"]: n["callFrame"]["functionName"] for n in profile["nodes"]}
+    sampled = [names[s] for s in profile["samples"]]
+    assert len(sampled) > 1000  # the profile covers the load
+    skinning = [n for n in sampled if n in CPU_SKINNING]
+    assert not skinning, f"{len(skinning)} samples skinning vertices on the CPU: {sorted(set(skinning))}"
+    assert contexts == 1

@@ -129,6 +129,13 @@ export function prepareInstance(root) {
       o.frustumCulled = false; // skinned bounds do not follow the pose; never cull the signer
       o.castShadow = true;
       if (o.morphTargetInfluences) o.morphTargetInfluences.fill(0);
+      if (o.isSkinnedMesh && !o.boundingSphere) {
+        // three.js sorts draws by a skinned mesh's bounding sphere and, when it has none, skins every
+        // vertex on the CPU to make one (~100 ms of the first frame in software WebGL): the bind pose's
+        // (the mesh data's own bounds) orders the avatar's parts as well.
+        if (!o.geometry.boundingSphere) o.geometry.computeBoundingSphere();
+        o.boundingSphere = o.geometry.boundingSphere.clone();
+      }
     }
   });
   return shareAvatarPrograms(root);
@@ -156,10 +163,19 @@ export function avatarRig(gltf) {
   });
 }
 
-/** Height and centre of the avatar in its rest pose, for camera framing. */
+/** Height and centre of the avatar in its bind pose, for camera framing: the meshes' own bounds (the
+ * GLB's accessors give them) placed in the world; no vertex is skinned on the CPU for it (that took
+ * ~150 ms of the first frame in software WebGL). */
 export function measureAvatar(root) {
-  const box = new Box3().setFromObject(root, true);
-  const size = box.getSize(new Vector3());
-  const centre = box.getCenter(new Vector3());
+  root.updateMatrixWorld(true);
+  const box = new Box3();
+  const part = new Box3();
+  root.traverse((o) => {
+    if (!o.isMesh || !o.geometry?.attributes?.position) return;
+    if (!o.geometry.boundingBox) o.geometry.computeBoundingBox();
+    box.union(part.copy(o.geometry.boundingBox).applyMatrix4(o.matrixWorld));
+  });
+  const size = box.isEmpty() ? new Vector3() : box.getSize(new Vector3());
+  const centre = box.isEmpty() ? new Vector3() : box.getCenter(new Vector3());
   return { box, size, centre, height: size.y || 1.7 };
 }

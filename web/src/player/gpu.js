@@ -1,25 +1,35 @@
 // What draws WebGL on this page: a GPU, or the CPU (SwiftShader, llvmpipe: a machine without a usable
-// GPU, a VM, a remote desktop). Asked once per page, on a throwaway context that is released at once.
+// GPU, a VM, a remote desktop). There, multisampling costs about a quarter of every frame.
 
 const SOFTWARE = /swiftshader|llvmpipe|softpipe|software|basic render driver/i;
-let cached;
+let software; // per page, once the first player's context has told
 
-/** The WebGL renderer's name as the browser reports it ('' when WebGL2 is not available). */
-export function rendererName() {
-  try {
-    const gl = document.createElement('canvas').getContext('webgl2');
-    if (!gl) return '';
-    const info = gl.getExtension('WEBGL_debug_renderer_info');
-    const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER) || '');
-    gl.getExtension('WEBGL_lose_context')?.loseContext();
-    return name;
-  } catch {
-    return '';
-  }
+/** The renderer's name as a WebGL context reports it. */
+export function rendererName(gl) {
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  return String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER) || '');
 }
 
-/** Whether the CPU draws WebGL here (then multisampling costs about a quarter of every frame). */
-export function softwareRendered() {
-  if (cached === undefined) cached = SOFTWARE.test(rendererName());
-  return cached;
+/** Whether the CPU draws WebGL on this page; undefined until a player has made its context. */
+export function softwareRendered() { return software; }
+
+/**
+ * A canvas for a WebGLRenderer and whether it multisamples. `attributes`: the context attributes the
+ * renderer asks for (without antialias); `antialias`: true, false, or 'auto' (multisampled unless the
+ * CPU draws WebGL here). The page's first 'auto' finds out on the context it makes on the canvas without
+ * multisampling: where the CPU draws, the renderer takes that very context (a canvas answers its existing
+ * context to every getContext), so no context is made twice there (each costs ~130 ms in SwiftShader);
+ * a GPU's is released and the renderer makes a multisampled one on a fresh canvas.
+ */
+export function rendererCanvas(attributes, antialias = 'auto') {
+  if (antialias !== 'auto') return { canvas: document.createElement('canvas'), antialias: Boolean(antialias) };
+  if (software === undefined) {
+    const canvas = document.createElement('canvas');
+    const gl = canvas.getContext('webgl2', { ...attributes, antialias: false });
+    if (!gl) return { canvas, antialias: false }; // the renderer fails on it and says why
+    software = SOFTWARE.test(rendererName(gl));
+    if (software) return { canvas, antialias: false };
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+  }
+  return { canvas: document.createElement('canvas'), antialias: !software };
 }

@@ -9,7 +9,7 @@ import { avatarDocument, avatarRig, instantiateAvatar, loadAvatarGltf, measureAv
 import { CAMERA_PRESETS, presetView, restJoints } from './cameras.js';
 import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
-import { softwareRendered } from './gpu.js';
+import { rendererCanvas } from './gpu.js';
 import { installStyles } from './styles.js';
 import { buildStage } from './stage.js';
 import { warmUp } from './warmup.js';
@@ -56,10 +56,15 @@ export class MmsPlayer extends EventTarget {
 
     // Multisampling is nearly free on a GPU; drawn by the CPU it costs ~28 % of each frame (SwiftShader,
     // the avatar in the editor), so 'auto' leaves it off there: frames on time before smooth edges.
-    const { antialias } = this.options;
-    this.antialias = antialias === 'auto' ? !softwareRendered() : Boolean(antialias);
-    this.renderer = new WebGLRenderer({ antialias: this.antialias, preserveDrawingBuffer: this.options.preserveDrawingBuffer,
-      powerPreference: 'high-performance' });
+    // The context attributes three.js asks for with these options (its renderer may take a context made
+    // here; it always asks alpha: true, its `alpha` option being the clear alpha).
+    const context = { preserveDrawingBuffer: Boolean(this.options.preserveDrawingBuffer),
+      powerPreference: 'high-performance' };
+    const attributes = { alpha: true, depth: true, stencil: false, premultipliedAlpha: true,
+      failIfMajorPerformanceCaveat: false, ...context };
+    const { canvas, antialias } = rendererCanvas(attributes, this.options.antialias);
+    this.antialias = antialias;
+    this.renderer = new WebGLRenderer({ ...context, canvas, antialias });
     this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
     this.canvas = this.renderer.domElement;
     this.canvas.classList.add('mmsp-canvas');
