@@ -16,6 +16,7 @@ from .gloss import GlossRef, Lexicon
 from .limits import MAX_FPS, LimitExceeded
 from .mms.reader import read_mms
 from .realize import RealizeOptions, RealizeResult, realize
+from .realize.pieces import PieceCache
 from .realize.rowcache import RowCache
 from .skeleton import Skeleton
 from .timeline.plan import Plan, PlannedRow
@@ -52,15 +53,17 @@ def check_frames(plan: Plan, fps: float, max_frames: float) -> None:
 
 
 def realise(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None,
-            max_frames: float | None = None, cache: RowCache | None = None) -> RealizeResult:
+            max_frames: float | None = None, cache: RowCache | None = None,
+            pieces: PieceCache | None = None) -> RealizeResult:
     """The plan as motion on the dictionary's skeleton; `max_frames` is checked before any array.
-    `cache`: per-row work kept between calls (converter/realize/rowcache.py; the caller owns it)."""
+    `cache`: per-row work kept between calls (converter/realize/rowcache.py), `pieces`: the
+    transitions' and guards' (converter/realize/pieces.py); the caller owns them."""
     options = options or RealizeOptions()
     if not (0 < options.fps <= MAX_FPS):
         raise ValueError(f"fps {options.fps:g}: give a frame rate between 1 and {MAX_FPS:g}")
     if max_frames is not None:
         check_frames(plan, options.fps, max_frames)
-    return realize(plan, dictionary, options, cache)
+    return realize(plan, dictionary, options, cache, pieces)
 
 
 def write(result: RealizeResult, fmt: str, dictionary: Dictionary, *,

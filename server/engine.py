@@ -17,6 +17,7 @@ from converter.hamnosys.fields import notation_fields
 from converter.limits import LimitExceeded
 from converter.pipeline import PlanOptions, PlanResult, RealizeOptions, RealizeResult
 from converter.realize import check_output_size
+from converter.realize.pieces import PieceCache
 from converter.realize.rowcache import RowCache
 from converter.timeline.plan import Plan
 from converter.writers import write_upstream_json
@@ -54,6 +55,8 @@ class Engine:
         # Rows realised before, kept for the next edit (each compute worker has its own copy: the
         # editor's edits reach the same worker while it is free, converter/realize/rowcache.py).
         self.row_cache = RowCache(config.row_cache_bytes)
+        # ... and the pieces of the transitions and guards (converter/realize/pieces.py)
+        self.pieces = PieceCache(config.row_cache_bytes)
 
     # -- planning ---------------------------------------------------------------------------------
     def plan(self, data: bytes, options: PlanOptions) -> PlanResult:
@@ -104,7 +107,7 @@ class Engine:
         try:
             return pipeline.realise(plan, self.dictionary, options,
                                     max_frames=self.config.max_duration * self.config.max_fps,
-                                    cache=self.row_cache)
+                                    cache=self.row_cache, pieces=self.pieces)
         except LimitExceeded as exc:
             raise ApiError.one(413, exc.message, code="too-many-frames", value=f"{exc.actual:.0f}",
                                field="fps", hint=exc.hint) from None

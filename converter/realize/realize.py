@@ -19,6 +19,7 @@ from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
 from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
 from .mirror import mirror_motion, mirror_points
+from .pieces import PieceCache
 from .pose import Pose
 from .recorded import MADE, OWN, Recorded
 from .report import capped
@@ -346,15 +347,16 @@ def check_output_size(plan: Plan, fps: float, joints: int, max_frame_joints: int
 
 
 def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None,
-            cache: RowCache | None = None) -> RealizeResult:
+            cache: RowCache | None = None, pieces: PieceCache | None = None) -> RealizeResult:
     """Realise a plan on the dictionary's skeleton (see docs/realization.md). `cache`: per-row work
-    kept from earlier calls (rowcache.py); the result is the same with or without it."""
+    kept from earlier calls (rowcache.py); `pieces`: the transitions' and guards' pieces kept from
+    earlier calls (pieces.py); the result is the same with or without them."""
     options = options or RealizeOptions()
     fps = float(options.fps)
     if not fps > 0 or not math.isfinite(fps):
         raise ValueError(f"fps must be a positive number, got {options.fps}")
     skeleton = dictionary.skeleton
-    rig = Rig(skeleton)
+    rig = Rig(skeleton) if pieces is None else pieces.rig(dictionary)
     warnings: list[dict] = []
     paths: list[HandPath] = []
     if not plan.rows:
@@ -377,7 +379,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     ends, starts = _gap_bounds(joined, fps)
     lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
     fill_gaps(rot, root, face, ends, starts, joined[:-1, 1] > joined[:-1, 0], starts < joined[1:, 1], fps,
-              lead, trail, _arm_chain(rig))
+              lead, trail, _arm_chain(rig), pieces)
     # Non-manuals on the joined body: a span runs on through the gaps between its rows (a shake keeps
     # shaking, the eyes keep following the hand), so it is layered once the gaps are filled.
     from ..nonmanual.layer import BODY_CHANNELS, layer_nonmanuals  # it builds on this package's Pose, Rig

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..quat import CHUNK, quat_exp, quat_mul, rotvec_between, slerp
+from .pieces import PieceCache, digest
 
 TAU_FRACTION = 0.4  # an end's velocity carries over this fraction of the gap ...
 MAX_TAU = 0.15  # s ... and at most this long
@@ -134,7 +135,7 @@ def blend_windows(rot: np.ndarray, ends: np.ndarray, starts: np.ndarray, lo: np.
 def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndarray, starts: np.ndarray,
               moving_before: np.ndarray, moving_after: np.ndarray, fps: float,
               lead: np.ndarray | None = None, trail: np.ndarray | None = None,
-              bounded: np.ndarray | None = None) -> None:
+              bounded: np.ndarray | None = None, pieces: PieceCache | None = None) -> None:
     """Every gap of a timeline at once, in place: gap g lies strictly between frame ends[g] (the last
     frame of a row) and starts[g] (the first of the next). `moving_before[g]` says whether the row
     before has a frame ends[g] - 1 to take its end velocity from, `moving_after[g]` whether the row
@@ -142,7 +143,10 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
     over all gaps. With them (see `blend_windows`), gap g's blend runs from frame ends[g] - lead[g]
     to starts[g] + trail[g]: inside the clips the curves A and B are the recorded frames themselves
     (only carried on beyond the clip's end), so the window's edges keep the clips' pose, velocity and
-    acceleration and the recorded motion fades out under the minimum-jerk weight."""
+    acceleration and the recorded motion fades out under the minimum-jerk weight. `pieces`
+    (pieces.py): each gap's rotations kept under the digest of the frames it reads, its size and the
+    joints animated; a gap found there is not computed again (the same numbers: every step below is
+    per frame and joint, so a gap computed alone equals the gap computed in the batch)."""
     n = starts - ends - 1
     lead = np.zeros_like(n) if lead is None else np.asarray(lead, dtype=np.int64)
     trail = np.zeros_like(n) if trail is None else np.asarray(trail, dtype=np.int64)
@@ -175,19 +179,30 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
                           | np.any(qa != qb, axis=(0, 2))
                           | np.any(rot[ia[widened]] != rot[ib[widened]], axis=(0, 2)))
     still = np.setdiff1d(np.arange(rot.shape[1]), live)
+    keys, cached = _gap_pieces(pieces, rot, ends, starts, n, lead, trail, ma, mb, fps, live, bounded)
+    known = np.array([c is not None for c in cached], bool) if keys else np.zeros(len(n), bool)
+    todo = np.repeat(~known, m)  # the frames of the gaps not found in `pieces`
     if len(still):
-        rot[frames[:, None], still[None, :]] = qa[gi][:, still]
+        rot[frames[todo, None], still[None, :]] = qa[gi[todo]][:, still]
     block = max(1, CHUNK // max(len(live), 1))  # frames per block: the arrays stay in cache
     wa, wb = wa[:, live], wb[:, live]
     cap = None if bounded is None else np.asarray(bounded)[live]
     ta, tb = carry_tau(wa, tau_g[:, None], cap), carry_tau(wb, tau_g[:, None], cap)  # (gaps, live)
     ra, rb = np.maximum(t, 0.0)[:, None], np.maximum(h[gi] - t, 0.0)[:, None]
-    src_a, src_b = rot[ia][:, live], rot[ib][:, live]  # read before any frame is rewritten
-    for s in range(0, len(frames) if len(live) else 0, block):
-        g, sl = gi[s : s + block], slice(s, s + block)
-        a = quat_mul(src_a[sl], quat_exp(wa[g] * carry(ra[sl], ta[g])[..., None]))
-        b = quat_mul(src_b[sl], quat_exp(-wb[g] * carry(rb[sl], tb[g])[..., None]))
-        rot[frames[sl, None], live[None, :]] = slerp(a, b, np.broadcast_to(w[sl, None], a.shape[:2]))
+    sel = np.flatnonzero(todo)
+    src_a, src_b = rot[ia[sel]][:, live], rot[ib[sel]][:, live]  # read before any frame is rewritten
+    for s in range(0, len(sel) if len(live) else 0, block):
+        e = sel[s : s + block]
+        g, sl = gi[e], slice(s, s + block)
+        a = quat_mul(src_a[sl], quat_exp(wa[g] * carry(ra[e], ta[g])[..., None]))
+        b = quat_mul(src_b[sl], quat_exp(-wb[g] * carry(rb[e], tb[g])[..., None]))
+        rot[frames[e, None], live[None, :]] = slerp(a, b, np.broadcast_to(w[e, None], a.shape[:2]))
+    for g, key in enumerate(keys):  # a gap's frames: from its blend's first to its last
+        window = slice(ends[g] - lead[g] + 1, starts[g] + trail[g])
+        if cached[g] is None:
+            pieces.put(key, (rot[window].copy(),))
+        else:
+            rot[window] = cached[g][0]
 
     for values, clip01 in ((root, False), (face, True)):
         va, vb = values[ends], values[starts]
@@ -197,3 +212,23 @@ def fill_gaps(rot: np.ndarray, root: np.ndarray, face: np.ndarray, ends: np.ndar
         b = values[ib] - db[gi] * fb[:, None]
         out = a * (1 - w[:, None]) + b * w[:, None]
         values[frames] = np.clip(out, 0.0, 1.0) if clip01 else out
+
+
+def _gap_pieces(pieces: PieceCache | None, rot: np.ndarray, ends, starts, n, lead, trail, ma, mb,
+                fps: float, live: np.ndarray, bounded) -> tuple[list[tuple], list]:
+    """Per gap, its key in `pieces` and what is kept there under it (None: not there); ([], [])
+    without `pieces`. A gap reads the frames from its blend's start (or the frame before the clip's
+    end, for its velocity) to the clip's end, and the same after it."""
+    if pieces is None:
+        return [], []
+    common = (fps, live.tobytes(), None if bounded is None else np.asarray(bounded)[live].tobytes())
+    keys, values = [], []
+    for g in range(len(n)):
+        e, s = int(ends[g]), int(starts[g])
+        a0 = min(e - int(lead[g]) + 1, e - int(ma[g]))
+        b1 = max(s + int(trail[g]) - 1, s + int(mb[g]))
+        key = ("gap", int(n[g]), int(lead[g]), int(trail[g]), bool(ma[g]), bool(mb[g]), common,
+               digest(rot[a0 : e + 1]), digest(rot[s : b1 + 1]))
+        keys.append(key)
+        values.append(pieces.get(key))
+    return keys, values
