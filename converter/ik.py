@@ -365,15 +365,17 @@ LIMIT_EASE = 3  # frames: half-width of the easing around limited swivels
 
 
 def _unwrap(angle: np.ndarray, seg: np.ndarray) -> np.ndarray:
-    """np.unwrap along each run of equal `seg` (every run starts from its own first angle)."""
+    """np.unwrap along each run of equal `seg` (every run starts from its own first angle). Each run
+    is summed on its own: a run's swivel does not depend, even in its rounding, on the runs before
+    it in the batch (converter/realize/pieces.py computes runs apart and compares)."""
     step = np.diff(angle)
     step = (step + np.pi) % (2 * np.pi) - np.pi
-    step[seg[1:] != seg[:-1]] = 0.0
-    start = np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]])
-    out = angle[0] + np.concatenate([[0.0], np.cumsum(step)])
-    # each run starts at its own angle, not where the previous run left off
-    run = np.cumsum(np.r_[True, seg[1:] != seg[:-1]]) - 1
-    return out - (out[start] - angle[start])[run]
+    cut = np.flatnonzero(seg[1:] != seg[:-1]) + 1
+    out = np.empty_like(angle, dtype=float)
+    for a, b in zip(np.r_[0, cut], np.r_[cut, len(angle)], strict=True):  # a loop over runs, not frames
+        out[a] = angle[a]
+        out[a + 1 : b] = angle[a] + np.cumsum(step[a : b - 1])
+    return out
 
 
 def _smooth(x: np.ndarray, seg: np.ndarray, half: int) -> np.ndarray:

@@ -39,10 +39,25 @@ def arm_lengths(rig: Rig, side: str) -> tuple[float, float]:
     return float(np.linalg.norm(sk.offsets[arm["LowerArm"]])), float(np.linalg.norm(sk.offsets[arm["Hand"]]))
 
 
+def stretch(pose: Pose, rig: Rig, side: str) -> np.ndarray:
+    """(n,) the shoulder-wrist distance of each frame as a fraction of the arm's length."""
+    arm = rig.arm(side)
+    l1, l2 = arm_lengths(rig, side)
+    return np.linalg.norm(pose.position(arm["Hand"]) - pose.position(arm["UpperArm"]), axis=1) / (l1 + l2)
+
+
+def soft_start(ratio: float) -> float:
+    """Where the reach's soft clamp starts for an arm stretched as far as `ratio`: as far as the
+    recording did (up to 99.8 %), else 97 %."""
+    return float(np.clip(ratio, 0.97, 0.998))
+
+
 def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.ndarray | None = None,
           segments: np.ndarray | None = None, keep_swivel: bool = False,
-          elbow_allowance: np.ndarray | None = None) -> SwivelSolution:
-    """See the module docstring. The arm must be an IK chain (`rig.arm_ready(side)`)."""
+          elbow_allowance: np.ndarray | None = None, soft: float | None = None) -> SwivelSolution:
+    """See the module docstring. The arm must be an IK chain (`rig.arm_ready(side)`). `soft`: where
+    the soft clamp of the reach starts (a fraction of the arm's length); default `soft_start` of
+    the largest `stretch` of the pose's frames."""
     arm = rig.arm(side)
     up, lo, hand = arm["UpperArm"], arm["LowerArm"], arm["Hand"]
     body = rig.body
@@ -50,8 +65,7 @@ def reach(pose: Pose, rig: Rig, side: str, target: np.ndarray, hand_world: np.nd
     l1, l2 = arm_lengths(rig, side)
     target = np.asarray(target, float)
     # the arm may stretch as far as the recording did (up to 99.8 %), else 97 % before the soft clamp
-    ratio = np.linalg.norm(wrist - root, axis=1) / (l1 + l2)
-    soft = float(np.clip(ratio.max(), 0.97, 0.998))
+    soft = soft_start(stretch(pose, rig, side).max()) if soft is None else soft
     axes = body.axes(pose)
     if axes is None:  # no torso frame: the world's down and back, the side from the rig's rest
         down, back = np.array([0.0, -1.0, 0.0]), np.array([0.0, 0.0, -1.0])

@@ -36,6 +36,7 @@ from scipy.spatial.transform import Rotation
 from ..collision import contacts, point_gaps, separation
 from .arm import arm_lengths, reach
 from .guard import clamp_wrist
+from .pieces import PieceCache, digest
 from .pose import Pose
 from .recorded import OWN, Recorded
 from .rig import SIDES, Rig
@@ -127,11 +128,43 @@ def _spread(push: np.ndarray, width: int, room: np.ndarray | None) -> np.ndarray
     return np.where(length > 1e-9, unit * env[:, None], push)
 
 
-def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
+def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                pieces: PieceCache | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The frames (a subset of `frames`) where a hand may touch the other or the body at all: a
     sphere around each hand (from the wrist alone) against the other's and the solids' capsules;
-    and for those frames, which of hand-hand, dom-body, ndom-body may touch ((n, 3) bool)."""
+    and for those frames, which of hand-hand, dom-body, ndom-body may touch ((n, 3) bool).
+    `pieces`: each run of consecutive frames looked up there under the digest of its poses (the
+    test is per frame)."""
+    near = _near(rot, root, rig, frames) if pieces is None else _near_kept(rot, root, rig, frames, pieces)
+    hit = near.any(axis=1)
+    return frames[hit], near[hit]
+
+
+def _near_kept(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+               pieces: PieceCache) -> np.ndarray:
+    cut = np.flatnonzero(np.diff(frames) != 1) + 1
+    bounds = np.concatenate([[0], cut, [len(frames)]])
+    keys, found, todo = [], [], []
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        run = slice(frames[a], frames[b - 1] + 1)
+        keys.append(("near", digest(rot[run], root[run])))
+        found.append(pieces.get(keys[-1]))
+        if found[-1] is None:
+            todo.append(np.arange(a, b))
+    near = np.zeros((len(frames), 3), bool)
+    if todo:
+        todo_at = np.concatenate(todo)
+        near[todo_at] = _near(rot, root, rig, frames[todo_at])
+    for k, (a, b) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
+        if found[k] is None:
+            pieces.put(keys[k], (near[a:b].copy(),))
+        else:
+            near[a:b] = found[k][0]
+    return near
+
+
+def _near(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> np.ndarray:
+    """(len(frames), 3) bool: which of hand-hand, dom-body, ndom-body may touch (see _candidates)."""
     body = rig.body
     every = len(frames) == len(rot)  # all frames: read the timeline itself, no copy
     pose = Pose(rig.skeleton, rot if every else rot[frames], root if every else root[frames], copy=False)
@@ -145,8 +178,7 @@ def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
         for k, s in enumerate(SIDES, start=1):
             centre, radius = ball[s]
             near[:, k] = np.any(point_gaps(centre, solids) < radius, axis=-1)
-    hit = near.any(axis=1)
-    return frames[hit], near[hit]
+    return near
 
 
 def _depths(pose: Pose, rig: Rig) -> np.ndarray:
@@ -169,8 +201,8 @@ class _Allowance:
     make up, those of the frames on either side, blended linearly across the gap. Measured on
     demand."""
 
-    def __init__(self, recorded: Recorded | None, rig: Rig, T: int) -> None:
-        self.recorded, self.rig = recorded, rig
+    def __init__(self, recorded: Recorded | None, rig: Rig, T: int, pieces: PieceCache | None = None) -> None:
+        self.recorded, self.rig, self.pieces = recorded, rig, pieces
         self.known = np.full((T, 3), np.nan)
         if recorded is None:
             self.known[:] = 0.0
@@ -188,7 +220,7 @@ class _Allowance:
             need = need[rec.source[need] >= 0]
             if len(need):
                 rot, root = rec.sample(need)
-                self.known[need] = _depths(Pose(self.rig.skeleton, rot, root, copy=False), self.rig)
+                self.known[need] = self._depths(rot, root)
             lo = np.where(before >= 0, before, after)
             hi = np.where(after >= 0, after, before)
             u = np.where(hi > lo, (todo - lo) / np.maximum(hi - lo, 1), 0.0)[:, None]
@@ -197,6 +229,24 @@ class _Allowance:
             b = np.where(none[:, None], 0.0, self.known[np.maximum(hi, 0)])
             self.known[todo] = (1 - u) * a + u * b
         return self.known[frames]
+
+    def _depths(self, rot: np.ndarray, root: np.ndarray) -> np.ndarray:
+        """`_depths` of recorded poses, each frame looked up in `pieces` under its digest (the
+        measure is per frame)."""
+        if self.pieces is None:
+            return _depths(Pose(self.rig.skeleton, rot, root, copy=False), self.rig)
+        keys = [("depth", digest(rot[k], root[k])) for k in range(len(rot))]
+        found = [self.pieces.get(key) for key in keys]
+        out = np.empty((len(rot), 3))
+        todo = np.array([f is None for f in found], bool)
+        if todo.any():
+            out[todo] = _depths(Pose(self.rig.skeleton, rot[todo], root[todo], copy=False), self.rig)
+        for k, key in enumerate(keys):
+            if found[k] is None:
+                self.pieces.put(key, (out[k].copy(),))
+            else:
+                out[k] = found[k][0]
+        return out
 
 
 def _pushes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, allowed: np.ndarray,
@@ -251,10 +301,12 @@ def _room(edited: np.ndarray) -> np.ndarray:
 
 
 def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float,
-                     recorded: Recorded | None = None) -> list[Adjustment]:
+                     recorded: Recorded | None = None, pieces: PieceCache | None = None) -> list[Adjustment]:
     """See the module docstring. Edits `rot` in place; returns what it moved. With `recorded`, only
     its edited frames move, and only as far as the overlaps exceed the recording's own there;
-    without, every frame may move and no overlap is allowed."""
+    without, every frame may move and no overlap is allowed. `pieces` (pieces.py): the per-frame
+    tests (which frames come near, the recordings' own overlaps) kept from earlier calls; the pushes
+    themselves are computed whole (a pass's pushes depend on every frame it looks at)."""
     if not all(rig.arm_ready(s) for s in SIDES):
         return []
     T = len(rot)
@@ -266,8 +318,8 @@ def keep_hands_apart(rot: np.ndarray, root: np.ndarray, rig: Rig, fps: float,
     before: dict[str, np.ndarray] = {}
     editable = np.ones(T, bool) if recorded is None else recorded.edited
     room = None if recorded is None else _room(editable)
-    allowance = _Allowance(recorded, rig, T)
-    frames, near = _candidates(rot, root, rig, np.flatnonzero(editable))
+    allowance = _Allowance(recorded, rig, T, pieces)
+    frames, near = _candidates(rot, root, rig, np.flatnonzero(editable), pieces)
     for _ in range(PASSES):
         if not len(frames):
             break

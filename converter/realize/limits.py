@@ -65,16 +65,24 @@ def hinge_axis(pose: Pose, rig: Rig, side: str) -> np.ndarray | None:
     return _unit(local.sum(axis=0))
 
 
-def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray) -> int:
+def hinges(rot: np.ndarray, root: np.ndarray, rig: Rig, played: np.ndarray) -> dict[str, np.ndarray | None]:
+    """Each arm's hinge axis (`hinge_axis`), measured on a sample of the `played` frames."""
+    played = played[:: max(1, len(played) // HINGE_SAMPLES)]  # the hinge is one axis: a sample does
+    reference = Pose(rig.skeleton, rot[played], root[played], copy=False)
+    return {side: hinge_axis(reference, rig, side) if rig.arm_ready(side) else None for side in SIDES}
+
+
+def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray,
+                 axes: dict[str, np.ndarray | None] | None = None) -> int:
     """Correct the elbows of `frames` (indices into the timeline rot (T, J, 4), root (T, 3)) in place,
-    with each arm's hinge measured on the `played` frames. Returns how many frames changed."""
+    with each arm's hinge measured on the `played` frames (or given: `axes`, from `hinges`). Returns
+    how many frames changed."""
     frames = np.asarray(frames, dtype=np.int64)
     frames = frames[(frames > 0) & (frames < len(rot) - 1)]  # every run lies between two kept frames
     if not len(frames) or not len(played):
         return 0
     sk = rig.skeleton
-    played = played[:: max(1, len(played) // HINGE_SAMPLES)]  # the hinge is one axis: a sample does
-    reference = Pose(sk, rot[played], root[played], copy=False)
+    axes = hinges(rot, root, rig, played) if axes is None else axes
     lo_run, hi_run = _runs(frames)
     run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
     ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
@@ -82,9 +90,7 @@ def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
     kept = Pose(sk, rot[ends], root[ends], copy=False)
     changed = np.zeros(len(frames), bool)
     for side in SIDES:
-        if not rig.arm_ready(side):
-            continue
-        hinge = hinge_axis(reference, rig, side)
+        hinge = axes[side]
         if hinge is None:
             continue
         u_p, h, low, lq, uq, flex, off = _elbow(pose, rig, side, hinge)
@@ -210,23 +216,15 @@ def _ease_at(u: np.ndarray) -> np.ndarray:
     return u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
-                         fps: float = 60.0) -> int:
-    """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
-    about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
-    behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
-    slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
-    recordings' own depth). The solver is given every frame of a run that comes near the plane (it
-    eases the swivel along what it is given), its result is faded in from each kept frame over
-    ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
-    and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
-    itself near the plane, where no swivel helps) keeps its own. Returns the frames changed."""
-    from .arm import reach
-
+def _elbow_scan(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray):
+    """What `keep_elbows_in_front` looks at, per frame of the runs of `frames` (filtered as there):
+    (frames, run starts, run ends, run of each frame, the pose of the frames, per ready side
+    (the elbow's depth behind the back plane, the depth allowed, whether it comes near)); None where
+    there is nothing to look at (no frames, no back plane)."""
     frames = np.asarray(frames, dtype=np.int64)
     frames = frames[(frames > 0) & (frames < len(rot) - 1)]
     if not len(frames):
-        return 0
+        return None
     sk, body = rig.skeleton, rig.body
     lo_run, hi_run = _runs(frames)
     run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
@@ -235,12 +233,9 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
     kept = Pose(sk, rot[ends], root[ends], copy=False)
     plane, kept_plane = body.back_plane(pose), body.back_plane(kept)
     if plane is None:
-        return 0
-    changed = np.zeros(len(frames), bool)
+        return None
     n = len(lo_run)
-    step = np.arange(len(frames)) - lo_run[run] + 1  # frames from the kept frame before the run
-    back = hi_run[run] - np.arange(len(frames)) + 1  # ... and to the kept frame after it
-    fade = _ease_at(np.minimum(np.minimum(step, back) / (ELBOW_EASE * fps), 1.0))
+    sides = {}
     for side in SIDES:
         if not rig.arm_ready(side):
             continue
@@ -249,7 +244,54 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         wrist = np.sum((pose.position(arm["Hand"]) - plane[0]) * plane[1], -1)
         end_depth = np.sum((kept.position(arm["LowerArm"]) - kept_plane[0]) * kept_plane[1], -1)
         allowed = np.maximum(0.0, np.maximum(end_depth[:n], end_depth[n:]))[run]
-        near = (depth > allowed - ELBOW_SOFT) & (wrist < 0)
+        sides[side] = depth, allowed, (depth > allowed - ELBOW_SOFT) & (wrist < 0)
+    return frames, lo_run, hi_run, run, pose, sides
+
+
+def elbow_stretch(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> dict[str, np.ndarray]:
+    """Per ready side, per run of `frames` (as `keep_elbows_in_front` takes them): the arm's largest
+    stretch (arm.stretch) in the run if an elbow there comes near the back plane, else NaN. The
+    solver's soft clamp for the runs it is given starts at `soft_start` of the largest of these."""
+    from .arm import stretch
+
+    scan = _elbow_scan(rot, root, rig, frames)
+    if scan is None:
+        return {}
+    _, lo_run, _, run, pose, sides = scan
+    out = {}
+    for side, (_, _, near) in sides.items():
+        worst = np.maximum.reduceat(stretch(pose, rig, side), lo_run)
+        out[side] = np.where(np.maximum.reduceat(near, lo_run), worst, np.nan)
+    return out
+
+
+def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                         fps: float = 60.0, softs: dict[str, float] | None = None) -> int:
+    """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
+    about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
+    behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
+    slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
+    recordings' own depth). The solver is given every frame of a run that comes near the plane (it
+    eases the swivel along what it is given), its result is faded in from each kept frame over
+    ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
+    and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
+    itself near the plane, where no swivel helps) keeps its own. `softs`: per side where the
+    solver's soft clamp starts (`elbow_stretch`), when only some runs are given. Returns the frames
+    changed."""
+    from .arm import reach
+
+    scan = _elbow_scan(rot, root, rig, frames)
+    if scan is None:
+        return 0
+    frames, lo_run, hi_run, run, pose, sides = scan
+    sk, body = rig.skeleton, rig.body
+    changed = np.zeros(len(frames), bool)
+    n = len(lo_run)
+    step = np.arange(len(frames)) - lo_run[run] + 1  # frames from the kept frame before the run
+    back = hi_run[run] - np.arange(len(frames)) + 1  # ... and to the kept frame after it
+    fade = _ease_at(np.minimum(np.minimum(step, back) / (ELBOW_EASE * fps), 1.0))
+    for side, (depth, allowed, near) in sides.items():
+        arm = rig.arm(side)
         if not near.any():
             continue
         # the whole run of a frame that comes near: the solver eases the swivel along what it is
@@ -258,7 +300,7 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         sub = Pose(sk, rot[frames[bad]], root[frames[bad]])
         segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
         reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
-              elbow_allowance=allowed[bad])
+              elbow_allowance=allowed[bad], soft=None if softs is None else softs[side])
         # where the wrist itself is near the plane no swivel keeps the elbow in front; a turn that
         # leaves a run's elbow deeper beyond its allowance than the transition had it is no correction
         # (decided per run: a run taken in part would step where it is cut)

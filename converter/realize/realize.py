@@ -17,7 +17,7 @@ from ..motion import Annotation, Motion
 from ..timeline.plan import Plan, PlannedRow
 from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
-from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
+from .madeup import guard_made_up
 from .mirror import mirror_motion, mirror_points
 from .pieces import PieceCache
 from .pose import Pose
@@ -390,10 +390,8 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
             recorded.edited[span.frames(fps, len(rot))] = True
     made = _made_up(len(rot), ends - lead, starts + trail)
     recorded.source[made], recorded.edited[made] = MADE, True
-    limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
-    keep_elbows_in_front(rot, root, rig, np.flatnonzero(made), fps)
-    keep_wrists(rot, rig, np.flatnonzero(made))
-    adjustments = keep_hands_apart(rot, root, rig, fps, recorded)
+    guard_made_up(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made), fps, pieces)
+    adjustments = keep_hands_apart(rot, root, rig, fps, recorded, pieces)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:

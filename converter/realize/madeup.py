@@ -1,0 +1,76 @@
+"""The guards of the made-up frames (limits.py: elbow range, elbows in front, wrists), run by run.
+
+Each guard works on the runs of frames the transitions made up, and a run's result depends on its
+own frames, the kept frame on either side of it and two things measured on the whole timeline: each
+arm's hinge axis (on the played frames, inflected rows among them: an edit of any row moves it a
+little) and where the arm solver's soft clamp starts (the largest stretch of the runs whose elbows
+come near the back plane). So the elbow range (`limit_elbows`, a few milliseconds) runs whole, and
+with `pieces` (pieces.py) the rest is looked up run by run under the digest of the run's frames
+after it (most runs it leaves alone, whatever the hinge):
+1. the run's stretch (`elbow_stretch`);
+2. the elbows in front and the wrists (`keep_elbows_in_front`, `keep_wrists`), keyed also by the
+   soft clamps of the sides whose elbows come near in the run.
+The runs not found are computed together, in one call per guard: the same numbers as one call over
+every run (each guard is per run given those values).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .arm import soft_start
+from .limits import _runs, elbow_stretch, keep_elbows_in_front, keep_wrists, limit_elbows
+from .pieces import PieceCache, digest
+from .rig import SIDES, Rig
+
+
+def guard_made_up(rot: np.ndarray, root: np.ndarray, rig: Rig, made: np.ndarray, played: np.ndarray,
+                  fps: float, pieces: PieceCache | None = None) -> None:
+    """The three guards on the `made` frames of rot (T, J, 4) in place (hinges from `played`)."""
+    if pieces is None:
+        limit_elbows(rot, root, rig, made, played)
+        keep_elbows_in_front(rot, root, rig, made, fps)
+        keep_wrists(rot, rig, made)
+        return
+    frames = made[(made > 0) & (made < len(rot) - 1)]  # as each guard takes them
+    if not len(frames):
+        return
+    limit_elbows(rot, root, rig, frames, played)
+    lo, hi = _runs(frames)
+    spans = [slice(int(frames[a]), int(frames[b]) + 1) for a, b in zip(lo, hi, strict=True)]
+    keys = [digest(rot[s.start - 1 : s.stop + 1], root[s.start - 1 : s.stop + 1]) for s in spans]
+
+    def step(name: str, extra, compute, writes: bool) -> list:
+        """Each run's value under (name, its digest, fps, extra(run)); the runs not found computed
+        by compute(their frames) -> arrays with a row per run; with `writes`, the value starts with
+        the run's rotations after compute, written back for the runs found."""
+        found = [pieces.get((name, k, float(fps), extra(r))) for r, k in enumerate(keys)]
+        todo = [r for r, f in enumerate(found) if f is None]
+        if todo:
+            info = compute(np.concatenate([np.arange(spans[r].start, spans[r].stop) for r in todo]))
+            for i, r in enumerate(todo):
+                kept = (rot[spans[r]].copy(),) if writes else ()
+                found[r] = kept + tuple(v[i : i + 1].copy() for v in info)
+                pieces.put((name, keys[r], float(fps), extra(r)), found[r])
+        if writes:
+            for r, f in enumerate(found):
+                if r not in todo:
+                    rot[spans[r]] = f[0]
+        return found
+
+    def stretch(sel: np.ndarray) -> list[np.ndarray]:
+        worst = elbow_stretch(rot, root, rig, sel)
+        return [worst.get(side, np.full(len(_runs(sel)[0]), np.nan)) for side in SIDES]
+
+    worst = step("stretch", lambda r: None, stretch, False)
+    per_side = {side: np.array([f[k][0] for f in worst]) for k, side in enumerate(SIDES)}
+    softs = {side: soft_start(np.nanmax(v)) if not np.all(np.isnan(v)) else None
+             for side, v in per_side.items()}
+
+    def front(sel: np.ndarray) -> list[np.ndarray]:
+        keep_elbows_in_front(rot, root, rig, sel, fps, softs)
+        keep_wrists(rot, rig, sel)
+        return []
+
+    step("front", lambda r: tuple(None if np.isnan(v[r]) else softs[s] for s, v in per_side.items()),
+         front, True)
