@@ -2,10 +2,14 @@
 CLI process (`mms-player realize`), with the ratio to upstream's times (reference README).
 
     .venv/bin/python bench/bench_realize.py [SHARED_DIR]
+    .venv/bin/python bench/bench_realize.py --edit
 
 In-process figures are the best of several runs after one warm-up (clips loaded and cached);
 "plan+realize" includes reading and planning the MMS. Whole-process figures are wall-clock of one
 `mms-player realize FILE -o OUT.glb` (Python start, imports, dictionary, writing the GLB).
+`--edit`: realising again after an edit of one row's hand relocation (a new value every time, as a
+slider does), from scratch, with the row cache (converter/realize/rowcache.py) and with the row cache
+and the pieces (converter/realize/pieces.py), as a server's compute worker keeps them; and the GLB.
 """
 
 from __future__ import annotations
@@ -126,5 +130,58 @@ def main() -> None:
     print(f"load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
+def edit_figures(edits: int = 15) -> None:
+    """Medians over `edits` edits (after two to warm up) of realise after an edit of row 2."""
+    import statistics
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_realize_pieces import edited
+
+    from converter.avatar import load_avatar_skeleton
+    from converter.gltf import glb
+    from converter.realize.pieces import PieceCache
+    from converter.realize.rowcache import RowCache
+    from converter.writers.glb import build_document
+
+    demo = load_dictionary(DEMO_DICTIONARY)
+    signs = [str(g) for g in demo.glosses() if g.cls == "signs"][:12]
+    examples = ROOT / "web" / "public" / "examples"
+    cases = [("FingerAlphabet", (examples / "FingerAlphabet.mms.csv").read_text(encoding="utf-8")),
+             ("HandReloc-INDEX-X9", (examples / "HandReloc-INDEX-X9.mms.csv").read_text(encoding="utf-8")),
+             ("rows-250 (synthetic)", synthetic_mms(250, signs))]
+    print(f"{'case (demo dictionary), row 2 edited':38} {'frames':>6} {'from scratch':>14} "
+          f"{'row cache':>14} {'+ pieces':>14}   ms wall (cpu), medians")
+    for name, text in cases:
+        plans = [check(edited(text, 2, 0.5 + 0.25 * k), demo).plan for k in range(edits + 2)]
+        rows, pieces, rows_only = RowCache(), PieceCache(), RowCache()
+        figures: dict[str, tuple[list[float], list[float]]] = {}
+        ways = (("full", {}), ("rows", {"cache": rows_only}), ("pieces", {"cache": rows, "pieces": pieces}))
+        for k, plan in enumerate(plans):
+            for label, kept in ways:
+                t, c = time.perf_counter(), time.process_time()
+                result = realize(plan, demo, **kept)
+                if k >= 2:
+                    wall, cpu = figures.setdefault(label, ([], []))
+                    wall.append((time.perf_counter() - t) * 1e3)
+                    cpu.append((time.process_time() - c) * 1e3)
+        cells = [f"{statistics.median(figures[k][0]):6.1f} ({statistics.median(figures[k][1]):5.1f})"
+                 for k in ("full", "rows", "pieces")]
+        print(f"{name:38} {result.motion.frames:6d} {cells[0]:>14} {cells[1]:>14} {cells[2]:>14}")
+        if name == "FingerAlphabet":
+            avatar = load_avatar_skeleton()
+            times = []
+            for _ in range(9):
+                t = time.perf_counter()
+                size = len(glb(build_document(result.motion, avatar)))
+                times.append((time.perf_counter() - t) * 1e3)
+            glb_line = (f"GLB of FingerAlphabet ({size} bytes): {statistics.median(times):.1f} ms wall,"
+                        " median of 9")
+    print(glb_line)
+    print(f"load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+
+
 if __name__ == "__main__":
-    main()
+    if "--edit" in sys.argv:
+        edit_figures()
+    else:
+        main()

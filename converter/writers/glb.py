@@ -110,14 +110,20 @@ def _skeleton_doc(avatar: Skeleton) -> tuple[Document, dict[str, int], int]:
     """A document holding the avatar's joint hierarchy and a stand-in "Body" carrying the 52 face
     morph targets (one point, no visible geometry), so that every channel has a valid target."""
     nodes = []
+    # per joint: offset, rest rotation and children tested in one call each (not one per joint)
+    moved = np.any(avatar.offsets != 0, axis=1)
+    turned = ~np.all(np.isclose(avatar.rest_rotations, [0, 0, 0, 1]), axis=1)  # = not np.allclose
+    children: list[list[int]] = [[] for _ in avatar.names]
+    for j, p in enumerate(avatar.parents):
+        if p >= 0:
+            children[int(p)].append(j)
     for j, name in enumerate(avatar.names):
         node: dict = {"name": name}
-        off = avatar.offsets[j]
-        if np.any(off):
-            node["translation"] = [float(v) for v in off]
-        if not np.allclose(avatar.rest_rotations[j], [0, 0, 0, 1]):
+        if moved[j]:
+            node["translation"] = [float(v) for v in avatar.offsets[j]]
+        if turned[j]:
             node["rotation"] = [float(v) for v in avatar.rest_rotations[j]]
-        kids = [int(k) for k in avatar.children(j)]
+        kids = children[j]
         if kids:
             node["children"] = kids
         nodes.append(node)
