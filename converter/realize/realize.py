@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -19,7 +20,7 @@ from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
 from .madeup import guard_made_up
 from .mirror import mirror_motion, mirror_points
-from .pieces import PieceCache
+from .pieces import PieceCache, digest
 from .pose import Pose
 from .recorded import MADE, OWN, Recorded
 from .report import capped
@@ -195,7 +196,7 @@ def _place(value, first: int, last: int, clip: int, rot, root, face, recorded: R
 
 
 def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths,
-              recorded: Recorded) -> None:
+              recorded: Recorded, pieces: PieceCache | None = None) -> None:
     """Holds, arm overrides and inflections of one row, on the timeline in place (rows in order);
     the frames they write are marked edited in `recorded` (a hold stands for the frame it holds)."""
     row = rows[k]
@@ -221,14 +222,38 @@ def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, p
             start, end = (arm.start, arm.end) if arm.end > arm.start else (row.start, row.end)
             arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, f0, f1, fps)
             rot[sl, joints] = arm_rot[:, joints]
-    if row.inflections:
-        baseline = Pose(dictionary.skeleton, rot[sl], root[sl])
-        pose = baseline.copy()
-        done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
-        if done:
-            rot[sl] = pose.rotations
-            recorded.edited[sl] = True
-            _record_paths(row, f0, fps, baseline, rig, done, paths)
+    if row.inflections and _inflect(row, f0, sl, dictionary, rig, fps, rot, root, warnings, paths, pieces):
+        recorded.edited[sl] = True
+
+
+def _inflect(row, first, sl, dictionary, rig, fps, rot, root, warnings, paths,
+             pieces: PieceCache | None) -> bool:
+    """A row's inflections on its frames `sl` of the timeline, in place; whether any was applied.
+    With `pieces`: looked up under the digest of the row's frames before them (its recording, or
+    what a hold or an arm override put there) and its inflections."""
+    baseline = Pose(dictionary.skeleton, rot[sl], root[sl])
+    key = None
+    if pieces is not None:
+        groups = tuple(sorted((g, tuple(float(v) for v in values)) for g, values in row.inflections.items()))
+        key = ("inflect", digest(rot[sl], root[sl]), row.row, groups)
+        hit = pieces.get(key)
+        if hit is not None:
+            said, done = pickle.loads(hit[1].tobytes())
+            warnings.extend(said)
+            if done:
+                rot[sl] = hit[0]
+                _record_paths(row, first, fps, baseline, rig, done, paths)
+            return bool(done)
+    pose = baseline.copy()
+    said: list[dict] = []
+    done = apply_inflections(pose, baseline, rig, row.inflections, row.row, said)
+    warnings.extend(said)
+    if key is not None:
+        pieces.put(key, (pose.rotations.copy(), np.frombuffer(pickle.dumps((said, done)), np.uint8)))
+    if done:
+        rot[sl] = pose.rotations
+        _record_paths(row, first, fps, baseline, rig, done, paths)
+    return bool(done)
 
 
 def _gap_bounds(spans: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -374,7 +399,7 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     recorded = Recorded.empty(total)
     _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded, cache)
     for k in range(len(rows)):
-        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded)
+        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded, pieces)
     joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded)
     ends, starts = _gap_bounds(joined, fps)
     lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
