@@ -73,28 +73,39 @@ def hinges(rot: np.ndarray, root: np.ndarray, rig: Rig, played: np.ndarray) -> d
 
 
 def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray,
-                 axes: dict[str, np.ndarray | None] | None = None) -> int:
+                 axes: dict[str, np.ndarray | None] | None = None, world: dict | None = None) -> int:
     """Correct the elbows of `frames` (indices into the timeline rot (T, J, 4), root (T, 3)) in place,
     with each arm's hinge measured on the `played` frames (or given: `axes`, from `hinges`). Returns
-    how many frames changed."""
+    how many frames changed. `world`: the arms' `arm_world` of the frames and of the kept frames
+    around their runs, if already at hand (`elbow_changes`)."""
+    return int(elbow_changes(rot, root, rig, frames, played, axes, world).sum())
+
+
+def elbow_changes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray,
+                  axes: dict[str, np.ndarray | None] | None = None, world: dict | None = None) -> np.ndarray:
+    """`limit_elbows`, returning which of the (filtered) frames changed. `world`: per ready side,
+    (`arm_world` of the frames, `arm_world` of the kept frames before each run then after each)."""
     frames = np.asarray(frames, dtype=np.int64)
     frames = frames[(frames > 0) & (frames < len(rot) - 1)]  # every run lies between two kept frames
+    changed = np.zeros(len(frames), bool)
     if not len(frames) or not len(played):
-        return 0
+        return changed
     sk = rig.skeleton
     axes = hinges(rot, root, rig, played) if axes is None else axes
     lo_run, hi_run = _runs(frames)
     run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
-    ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
-    pose = Pose(sk, rot[frames], root[frames], copy=False)
-    kept = Pose(sk, rot[ends], root[ends], copy=False)
-    changed = np.zeros(len(frames), bool)
+    if world is None:
+        ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
+        pose = Pose(sk, rot[frames], root[frames], copy=False)
+        kept = Pose(sk, rot[ends], root[ends], copy=False)
+        world = {side: (arm_world(pose, rig, side), arm_world(kept, rig, side))
+                 for side in SIDES if axes.get(side) is not None}
     for side in SIDES:
         hinge = axes[side]
         if hinge is None:
             continue
-        u_p, h, low, lq, uq, flex, off = _elbow(pose, rig, side, hinge)
-        *_, e_flex, e_off = _elbow(kept, rig, side, hinge)
+        u_p, h, low, lq, uq, flex, off = _elbow(world[side][0], hinge)
+        *_, e_flex, e_off = _elbow(world[side][1], hinge)
         # a run's bounds widen to what the frames around it do, so the run's ends stay as they are
         n = len(lo_run)
         flex_lo = np.minimum(FLEX_MIN, np.minimum(e_flex[:n], e_flex[n:]) - SOFT)[run]
@@ -112,18 +123,25 @@ def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
         new_world = quat_mul(swing_q(low[k], wanted), lq[k])
         rot[frames[k], rig.arm(side)["LowerArm"]] = quat_mul(quat_inv(uq[k]), new_world)
         changed[k] = True
-    return int(changed.sum())
+    return changed
 
 
-def _elbow(pose: Pose, rig: Rig, side: str, hinge: np.ndarray):
-    """Per frame: the upper arm across the hinge, the hinge, the forearm direction, the two world
-    rotations, the flexion about the hinge and the forearm's angle out of the hinge plane."""
+def arm_world(pose: Pose, rig: Rig, side: str) -> tuple[np.ndarray, ...]:
+    """Per frame: the upper arm's and the forearm's world rotations, the upper arm's direction and the
+    forearm's (what `limit_elbows` measures, before the hinge comes in)."""
     sk = rig.skeleton
     arm = rig.arm(side)
     up, lo = arm["UpperArm"], arm["LowerArm"]
     uq, lq = pose.world_quat(up), pose.world_quat(lo)
     u = _unit(quat_rotate(uq, np.broadcast_to(sk.offsets[lo], uq.shape[:-1] + (3,))))
     low = _unit(quat_rotate(lq, np.broadcast_to(sk.offsets[arm["Hand"]], lq.shape[:-1] + (3,))))
+    return uq, lq, u, low
+
+
+def _elbow(world: tuple[np.ndarray, ...], hinge: np.ndarray):
+    """Per frame of `arm_world`: the upper arm across the hinge, the hinge, the forearm direction, the
+    two world rotations, the flexion about the hinge and the forearm's angle out of the hinge plane."""
+    uq, lq, u, low = world
     h = _unit(quat_rotate(uq, np.broadcast_to(hinge, uq.shape[:-1] + (3,))))
     u_p = _unit(u - np.sum(u * h, -1, keepdims=True) * h)
     off = np.arcsin(np.clip(np.sum(low * h, -1), -1.0, 1.0))
@@ -216,7 +234,7 @@ def _ease_at(u: np.ndarray) -> np.ndarray:
     return u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def _elbow_scan(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray):
+def elbow_scan(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray):
     """What `keep_elbows_in_front` looks at, per frame of the runs of `frames` (filtered as there):
     (frames, run starts, run ends, run of each frame, the pose of the frames, per ready side
     (the elbow's depth behind the back plane, the depth allowed, whether it comes near)); None where
@@ -248,13 +266,15 @@ def _elbow_scan(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray)
     return frames, lo_run, hi_run, run, pose, sides
 
 
-def elbow_stretch(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray) -> dict[str, np.ndarray]:
+def elbow_stretch(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                  scan=None) -> dict[str, np.ndarray]:
     """Per ready side, per run of `frames` (as `keep_elbows_in_front` takes them): the arm's largest
     stretch (arm.stretch) in the run if an elbow there comes near the back plane, else NaN. The
-    solver's soft clamp for the runs it is given starts at `soft_start` of the largest of these."""
+    solver's soft clamp for the runs it is given starts at `soft_start` of the largest of these.
+    `scan`: `elbow_scan` of the frames, if at hand."""
     from .arm import stretch
 
-    scan = _elbow_scan(rot, root, rig, frames)
+    scan = elbow_scan(rot, root, rig, frames) if scan is None else scan
     if scan is None:
         return {}
     _, lo_run, _, run, pose, sides = scan
@@ -266,7 +286,7 @@ def elbow_stretch(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarra
 
 
 def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
-                         fps: float = 60.0, softs: dict[str, float] | None = None) -> int:
+                         fps: float = 60.0, softs: dict[str, float] | None = None, scan=None) -> int:
     """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
     about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
     behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
@@ -276,11 +296,11 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
     ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
     and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
     itself near the plane, where no swivel helps) keeps its own. `softs`: per side where the
-    solver's soft clamp starts (`elbow_stretch`), when only some runs are given. Returns the frames
-    changed."""
+    solver's soft clamp starts (`elbow_stretch`), when only some runs are given; `scan`: `elbow_scan`
+    of the frames, if at hand. Returns the frames changed."""
     from .arm import reach
 
-    scan = _elbow_scan(rot, root, rig, frames)
+    scan = elbow_scan(rot, root, rig, frames) if scan is None else scan
     if scan is None:
         return 0
     frames, lo_run, hi_run, run, pose, sides = scan

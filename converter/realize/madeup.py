@@ -19,8 +19,18 @@ from __future__ import annotations
 import numpy as np
 
 from .arm import soft_start
-from .limits import _runs, elbow_stretch, keep_elbows_in_front, keep_wrists, limit_elbows
+from .limits import (
+    _runs,
+    arm_world,
+    elbow_changes,
+    elbow_scan,
+    elbow_stretch,
+    keep_elbows_in_front,
+    keep_wrists,
+    limit_elbows,
+)
 from .pieces import PieceCache, digest
+from .pose import Pose
 from .rig import SIDES, Rig
 
 
@@ -35,10 +45,15 @@ def guard_made_up(rot: np.ndarray, root: np.ndarray, rig: Rig, made: np.ndarray,
     frames = made[(made > 0) & (made < len(rot) - 1)]  # as each guard takes them
     if not len(frames):
         return
-    limit_elbows(rot, root, rig, frames, played)
     lo, hi = _runs(frames)
     spans = [slice(int(frames[a]), int(frames[b]) + 1) for a, b in zip(lo, hi, strict=True)]
-    keys = [digest(rot[s.start - 1 : s.stop + 1], root[s.start - 1 : s.stop + 1]) for s in spans]
+    around = [slice(s.start - 1, s.stop + 1) for s in spans]  # with the kept frame on either side
+    keys = [digest(rot[w], root[w]) for w in around]
+    world = _arm_world(rot, root, rig, spans, keys, pieces)
+    changed = elbow_changes(rot, root, rig, frames, played, None, world)
+    # the key of a run after the elbow range: the digest of its frames then (unchanged: the same)
+    keys = [digest(rot[w], root[w]) if changed[a : b + 1].any() else k
+            for w, k, a, b in zip(around, keys, lo, hi, strict=True)]
 
     def step(name: str, extra, compute, writes: bool) -> list:
         """Each run's value under (name, its digest, fps, extra(run)); the runs not found computed
@@ -58,8 +73,11 @@ def guard_made_up(rot: np.ndarray, root: np.ndarray, rig: Rig, made: np.ndarray,
                     rot[spans[r]] = f[0]
         return found
 
+    scanned: list = [None, None]  # the frames the stretch looked at, and what it saw there
+
     def stretch(sel: np.ndarray) -> list[np.ndarray]:
-        worst = elbow_stretch(rot, root, rig, sel)
+        scanned[:] = sel, elbow_scan(rot, root, rig, sel)
+        worst = elbow_stretch(rot, root, rig, sel, scanned[1])
         return [worst.get(side, np.full(len(_runs(sel)[0]), np.nan)) for side in SIDES]
 
     worst = step("stretch", lambda r: None, stretch, False)
@@ -68,9 +86,43 @@ def guard_made_up(rot: np.ndarray, root: np.ndarray, rig: Rig, made: np.ndarray,
              for side, v in per_side.items()}
 
     def front(sel: np.ndarray) -> list[np.ndarray]:
-        keep_elbows_in_front(rot, root, rig, sel, fps, softs)
+        # the same frames as the stretch's, unchanged since: its scan holds (the FK is not done twice)
+        same = scanned[1] is not None and np.array_equal(scanned[0], sel)
+        keep_elbows_in_front(rot, root, rig, sel, fps, softs, scanned[1] if same else None)
         keep_wrists(rot, rig, sel)
         return []
 
     step("front", lambda r: tuple(None if np.isnan(v[r]) else softs[s] for s, v in per_side.items()),
          front, True)
+
+
+def _arm_world(rot: np.ndarray, root: np.ndarray, rig: Rig, spans: list[slice], keys: list[bytes],
+               pieces: PieceCache) -> dict:
+    """`elbow_changes`' `world` for the runs `spans` (their frames, then the kept frame before each
+    run, then the one after), each run's part looked up in `pieces` under its digest `keys`."""
+    sides = [s for s in SIDES if rig.arm_ready(s)]
+    found = [pieces.get(("arms", k)) for k in keys]
+    todo = [r for r, f in enumerate(found) if f is None]
+    if todo:
+        sk = rig.skeleton
+        frames = np.concatenate([np.arange(spans[r].start, spans[r].stop) for r in todo])
+        ends = np.array([spans[r].start - 1 for r in todo] + [spans[r].stop for r in todo])
+        pose = Pose(sk, rot[frames], root[frames], copy=False)
+        kept = Pose(sk, rot[ends], root[ends], copy=False)
+        inner = {s: arm_world(pose, rig, s) for s in sides}
+        outer = {s: arm_world(kept, rig, s) for s in sides}
+        at = np.concatenate([[0], np.cumsum([spans[r].stop - spans[r].start for r in todo])])
+        for i, r in enumerate(todo):
+            part = []
+            for s in sides:  # per side: the run's four arrays, then the two kept frames' four
+                part += [a[at[i] : at[i + 1]].copy() for a in inner[s]]
+                part += [a[[i, len(todo) + i]].copy() for a in outer[s]]
+            found[r] = tuple(part)
+            pieces.put(("arms", keys[r]), found[r])
+    world = {}
+    for k, s in enumerate(sides):
+        inner = [np.concatenate([f[8 * k + m] for f in found]) for m in range(4)]
+        outer = [np.concatenate([f[8 * k + 4 + m][:1] for f in found] + [f[8 * k + 4 + m][1:] for f in found])
+                 for m in range(4)]
+        world[s] = (tuple(inner), tuple(outer))
+    return world
