@@ -96,3 +96,15 @@ def test_a_gap_computed_alone_is_the_gap_computed_with_the_others(dictionary) ->
     assert pieces.hits > 0.8 * misses and pieces.misses - misses < 0.2 * misses
     same(second, pipeline.realise(plans[1], dictionary), "warm")
     same(first, pipeline.realise(plans[0], dictionary, pieces=PieceCache()), "cold")
+
+
+def test_the_pieces_are_bounded_counting_each_entry(dictionary) -> None:
+    """Many small pieces (a frame's three overlap depths) are bounded by what they cost, key included."""
+    pieces = PieceCache(max_bytes=10_000)
+    pieces.bind(dictionary)
+    for k in range(1000):
+        pieces.put(("depth", k), (np.zeros(3),))
+    assert pieces.bytes <= 10_000 and len(pieces) == 10_000 // (24 + PieceCache.ENTRY_BYTES)
+    assert pieces.rig(dictionary) is pieces.rig(dictionary)  # built once per dictionary
+    pieces.bind(load_dictionary())  # another dictionary: emptied, and its own rig
+    assert len(pieces) == 0

@@ -37,6 +37,10 @@ def digest(*arrays: np.ndarray) -> bytes:
 
 
 class PieceCache(RowCache):
+    # a key (a digest, a few numbers) and the dict and tuple holding it: what a small piece (a frame's
+    # three overlap depths) costs besides its array, so that `max_bytes` bounds the memory really used
+    ENTRY_BYTES = 512
+
     def __init__(self, max_bytes: int = 32 * 2**20) -> None:
         super().__init__(max_bytes)
         self._rig: Rig | None = None

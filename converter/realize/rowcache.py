@@ -20,6 +20,8 @@ from ..dictionary.base import Dictionary
 
 
 class RowCache:
+    ENTRY_BYTES = 0  # counted per entry besides its arrays (a subclass with many small ones: its keys)
+
     def __init__(self, max_bytes: int = 32 * 2**20) -> None:
         self.max_bytes = max_bytes
         self.bytes = 0
@@ -49,16 +51,19 @@ class RowCache:
 
     def put(self, key: Hashable, value: tuple[np.ndarray, ...]) -> None:
         """Keep `value` (its arrays become read-only: a hit hands out the same ones)."""
-        size = sum(a.nbytes for a in value)
+        size = self._size(value)
         if size > self.max_bytes:
             return
         for a in value:
             a.setflags(write=False)
         old = self._items.pop(key, None)
         if old is not None:
-            self.bytes -= sum(a.nbytes for a in old)
+            self.bytes -= self._size(old)
         self._items[key] = value
         self.bytes += size
         while self.bytes > self.max_bytes:
             _, dropped = self._items.popitem(last=False)
-            self.bytes -= sum(a.nbytes for a in dropped)
+            self.bytes -= self._size(dropped)
+
+    def _size(self, value: tuple[np.ndarray, ...]) -> int:
+        return sum(a.nbytes for a in value) + self.ENTRY_BYTES
