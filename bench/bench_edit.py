@@ -155,7 +155,12 @@ def figures(title: str, edits: list[dict]) -> list[str]:
 
 def server_stages(mms: bytes, runs: int = 9) -> dict[str, float]:
     """Median ms of the edit's server work in this process (what a compute worker does): plan,
-    realise, and the whole task with and without the hand paths (the GLB is the rest)."""
+    realise, and the whole task with and without the hand paths (the GLB is the rest). Every call
+    gets row 2's hand relocation moved a little further (a slider's next value): the engine keeps
+    the pieces of earlier realisations (converter/realize/pieces.py), and the same MMS again would
+    find every one of them."""
+    from test_realize_pieces import edited
+
     from converter.pipeline import PlanOptions, RealizeOptions
     from server import tasks
     from server.config import ServerConfig
@@ -163,6 +168,8 @@ def server_stages(mms: bytes, runs: int = 9) -> dict[str, float]:
 
     engine = Engine(ServerConfig())
     times: dict[str, list[float]] = {}
+    text = mms.decode("utf-8")
+    values = iter(range(1, 10**6))
 
     def timed(name, fn):
         t0 = time.perf_counter()
@@ -170,11 +177,16 @@ def server_stages(mms: bytes, runs: int = 9) -> dict[str, float]:
         times.setdefault(name, []).append((time.perf_counter() - t0) * 1000)
         return out
 
+    def nxt() -> bytes:
+        return edited(text, 2, 0.01 * next(values)).encode("utf-8")
+
     for _ in range(runs + 2):  # the first two warm up (and fill the engine's caches, as a worker's)
-        planned = timed("plan", lambda: engine.plan(mms, PlanOptions()))
+        mmss = [nxt() for _ in range(3)]  # (made before the clock starts)
+        planned = timed("plan", lambda m=mmss[0]: engine.plan(m, PlanOptions()))
         timed("realise", lambda p=planned.plan: engine.realize_plan(p, RealizeOptions()))
-        timed("edit", lambda: tasks.edit(engine, mms, PlanOptions(), RealizeOptions(), False, None))
-        timed("edit+paths", lambda: tasks.edit(engine, mms, PlanOptions(), RealizeOptions(), True, None))
+        timed("edit", lambda m=mmss[1]: tasks.edit(engine, m, PlanOptions(), RealizeOptions(), False, None))
+        timed("edit+paths",
+              lambda m=mmss[2]: tasks.edit(engine, m, PlanOptions(), RealizeOptions(), True, None))
     return {k: statistics.median(v[2:]) for k, v in times.items()}
 
 
