@@ -108,3 +108,21 @@ def test_the_pieces_are_bounded_counting_each_entry(dictionary) -> None:
     assert pieces.rig(dictionary) is pieces.rig(dictionary)  # built once per dictionary
     pieces.bind(load_dictionary())  # another dictionary: emptied, and its own rig
     assert len(pieces) == 0
+
+
+@pytest.mark.parametrize("name", ["FingerAlphabet", "HandReloc-INDEX-X9", "TorsoRot-HandReloc-INDEX-X6"])
+def test_the_same_on_the_reference_dictionary_mirrored_and_at_another_rate(shared_dir, name) -> None:
+    """Another skeleton (upstream's BVH rig, its own rest pose and hand overlaps), a left-handed signer and
+    50 fps: the pieces give the full realisation there too."""
+    from converter.realize import RealizeOptions
+
+    reference = load_dictionary(shared_dir / "reference" / "upstream" / "dictionary")
+    text = (shared_dir / "mms-examples" / f"{name}.mms.csv").read_text(encoding="utf-8")
+    options = RealizeOptions(mirror=True, fps=50.0)
+    rows, pieces = RowCache(), PieceCache()
+    pipeline.realise(pipeline.check(text, reference).plan, reference, options, cache=rows, pieces=pieces)
+    for row in rows_to_edit(len([line for line in text.splitlines() if line.strip()]) - 1)[:4]:
+        plan = pipeline.check(edited(text, row, 3.0), reference).plan
+        same(pipeline.realise(plan, reference, options, cache=rows, pieces=pieces),
+             pipeline.realise(plan, reference, options), f"{name} row {row}")
+    assert pieces.hits > 0
