@@ -65,30 +65,47 @@ def hinge_axis(pose: Pose, rig: Rig, side: str) -> np.ndarray | None:
     return _unit(local.sum(axis=0))
 
 
-def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray) -> int:
+def hinges(rot: np.ndarray, root: np.ndarray, rig: Rig, played: np.ndarray) -> dict[str, np.ndarray | None]:
+    """Each arm's hinge axis (`hinge_axis`), measured on a sample of the `played` frames."""
+    played = played[:: max(1, len(played) // HINGE_SAMPLES)]  # the hinge is one axis: a sample does
+    reference = Pose(rig.skeleton, rot[played], root[played], copy=False)
+    return {side: hinge_axis(reference, rig, side) if rig.arm_ready(side) else None for side in SIDES}
+
+
+def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray,
+                 axes: dict[str, np.ndarray | None] | None = None, world: dict | None = None) -> int:
     """Correct the elbows of `frames` (indices into the timeline rot (T, J, 4), root (T, 3)) in place,
-    with each arm's hinge measured on the `played` frames. Returns how many frames changed."""
+    with each arm's hinge measured on the `played` frames (or given: `axes`, from `hinges`). Returns
+    how many frames changed. `world`: the arms' `arm_world` of the frames and of the kept frames
+    around their runs, if already at hand (`elbow_changes`)."""
+    return int(elbow_changes(rot, root, rig, frames, played, axes, world).sum())
+
+
+def elbow_changes(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray, played: np.ndarray,
+                  axes: dict[str, np.ndarray | None] | None = None, world: dict | None = None) -> np.ndarray:
+    """`limit_elbows`, returning which of the (filtered) frames changed. `world`: per ready side,
+    (`arm_world` of the frames, `arm_world` of the kept frames before each run then after each)."""
     frames = np.asarray(frames, dtype=np.int64)
     frames = frames[(frames > 0) & (frames < len(rot) - 1)]  # every run lies between two kept frames
+    changed = np.zeros(len(frames), bool)
     if not len(frames) or not len(played):
-        return 0
+        return changed
     sk = rig.skeleton
-    played = played[:: max(1, len(played) // HINGE_SAMPLES)]  # the hinge is one axis: a sample does
-    reference = Pose(sk, rot[played], root[played], copy=False)
+    axes = hinges(rot, root, rig, played) if axes is None else axes
     lo_run, hi_run = _runs(frames)
     run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
-    ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
-    pose = Pose(sk, rot[frames], root[frames], copy=False)
-    kept = Pose(sk, rot[ends], root[ends], copy=False)
-    changed = np.zeros(len(frames), bool)
+    if world is None:
+        ends = np.concatenate([frames[lo_run] - 1, frames[hi_run] + 1])  # the kept frames around each run
+        pose = Pose(sk, rot[frames], root[frames], copy=False)
+        kept = Pose(sk, rot[ends], root[ends], copy=False)
+        world = {side: (arm_world(pose, rig, side), arm_world(kept, rig, side))
+                 for side in SIDES if axes.get(side) is not None}
     for side in SIDES:
-        if not rig.arm_ready(side):
-            continue
-        hinge = hinge_axis(reference, rig, side)
+        hinge = axes[side]
         if hinge is None:
             continue
-        u_p, h, low, lq, uq, flex, off = _elbow(pose, rig, side, hinge)
-        *_, e_flex, e_off = _elbow(kept, rig, side, hinge)
+        u_p, h, low, lq, uq, flex, off = _elbow(world[side][0], hinge)
+        *_, e_flex, e_off = _elbow(world[side][1], hinge)
         # a run's bounds widen to what the frames around it do, so the run's ends stay as they are
         n = len(lo_run)
         flex_lo = np.minimum(FLEX_MIN, np.minimum(e_flex[:n], e_flex[n:]) - SOFT)[run]
@@ -106,18 +123,25 @@ def limit_elbows(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray
         new_world = quat_mul(swing_q(low[k], wanted), lq[k])
         rot[frames[k], rig.arm(side)["LowerArm"]] = quat_mul(quat_inv(uq[k]), new_world)
         changed[k] = True
-    return int(changed.sum())
+    return changed
 
 
-def _elbow(pose: Pose, rig: Rig, side: str, hinge: np.ndarray):
-    """Per frame: the upper arm across the hinge, the hinge, the forearm direction, the two world
-    rotations, the flexion about the hinge and the forearm's angle out of the hinge plane."""
+def arm_world(pose: Pose, rig: Rig, side: str) -> tuple[np.ndarray, ...]:
+    """Per frame: the upper arm's and the forearm's world rotations, the upper arm's direction and the
+    forearm's (what `limit_elbows` measures, before the hinge comes in)."""
     sk = rig.skeleton
     arm = rig.arm(side)
     up, lo = arm["UpperArm"], arm["LowerArm"]
     uq, lq = pose.world_quat(up), pose.world_quat(lo)
     u = _unit(quat_rotate(uq, np.broadcast_to(sk.offsets[lo], uq.shape[:-1] + (3,))))
     low = _unit(quat_rotate(lq, np.broadcast_to(sk.offsets[arm["Hand"]], lq.shape[:-1] + (3,))))
+    return uq, lq, u, low
+
+
+def _elbow(world: tuple[np.ndarray, ...], hinge: np.ndarray):
+    """Per frame of `arm_world`: the upper arm across the hinge, the hinge, the forearm direction, the
+    two world rotations, the flexion about the hinge and the forearm's angle out of the hinge plane."""
+    uq, lq, u, low = world
     h = _unit(quat_rotate(uq, np.broadcast_to(hinge, uq.shape[:-1] + (3,))))
     u_p = _unit(u - np.sum(u * h, -1, keepdims=True) * h)
     off = np.arcsin(np.clip(np.sum(low * h, -1), -1.0, 1.0))
@@ -210,23 +234,15 @@ def _ease_at(u: np.ndarray) -> np.ndarray:
     return u**3 * (10 - 15 * u + 6 * u * u)
 
 
-def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
-                         fps: float = 60.0) -> int:
-    """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
-    about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
-    behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
-    slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
-    recordings' own depth). The solver is given every frame of a run that comes near the plane (it
-    eases the swivel along what it is given), its result is faded in from each kept frame over
-    ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
-    and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
-    itself near the plane, where no swivel helps) keeps its own. Returns the frames changed."""
-    from .arm import reach
-
+def elbow_scan(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray):
+    """What `keep_elbows_in_front` looks at, per frame of the runs of `frames` (filtered as there):
+    (frames, run starts, run ends, run of each frame, the pose of the frames, per ready side
+    (the elbow's depth behind the back plane, the depth allowed, whether it comes near)); None where
+    there is nothing to look at (no frames, no back plane)."""
     frames = np.asarray(frames, dtype=np.int64)
     frames = frames[(frames > 0) & (frames < len(rot) - 1)]
     if not len(frames):
-        return 0
+        return None
     sk, body = rig.skeleton, rig.body
     lo_run, hi_run = _runs(frames)
     run = np.repeat(np.arange(len(lo_run)), hi_run - lo_run + 1)
@@ -235,12 +251,9 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
     kept = Pose(sk, rot[ends], root[ends], copy=False)
     plane, kept_plane = body.back_plane(pose), body.back_plane(kept)
     if plane is None:
-        return 0
-    changed = np.zeros(len(frames), bool)
+        return None
     n = len(lo_run)
-    step = np.arange(len(frames)) - lo_run[run] + 1  # frames from the kept frame before the run
-    back = hi_run[run] - np.arange(len(frames)) + 1  # ... and to the kept frame after it
-    fade = _ease_at(np.minimum(np.minimum(step, back) / (ELBOW_EASE * fps), 1.0))
+    sides = {}
     for side in SIDES:
         if not rig.arm_ready(side):
             continue
@@ -249,7 +262,56 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         wrist = np.sum((pose.position(arm["Hand"]) - plane[0]) * plane[1], -1)
         end_depth = np.sum((kept.position(arm["LowerArm"]) - kept_plane[0]) * kept_plane[1], -1)
         allowed = np.maximum(0.0, np.maximum(end_depth[:n], end_depth[n:]))[run]
-        near = (depth > allowed - ELBOW_SOFT) & (wrist < 0)
+        sides[side] = depth, allowed, (depth > allowed - ELBOW_SOFT) & (wrist < 0)
+    return frames, lo_run, hi_run, run, pose, sides
+
+
+def elbow_stretch(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                  scan=None) -> dict[str, np.ndarray]:
+    """Per ready side, per run of `frames` (as `keep_elbows_in_front` takes them): the arm's largest
+    stretch (arm.stretch) in the run if an elbow there comes near the back plane, else NaN. The
+    solver's soft clamp for the runs it is given starts at `soft_start` of the largest of these.
+    `scan`: `elbow_scan` of the frames, if at hand."""
+    from .arm import stretch
+
+    scan = elbow_scan(rot, root, rig, frames) if scan is None else scan
+    if scan is None:
+        return {}
+    _, lo_run, _, run, pose, sides = scan
+    out = {}
+    for side, (_, _, near) in sides.items():
+        worst = np.maximum.reduceat(stretch(pose, rig, side), lo_run)
+        out[side] = np.where(np.maximum.reduceat(near, lo_run), worst, np.nan)
+    return out
+
+
+def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
+                         fps: float = 60.0, softs: dict[str, float] | None = None, scan=None) -> int:
+    """Elbows of the made-up `frames` (runs between kept frames; rot (T, J, 4) edited in place) turned
+    about the shoulder-wrist axis, the wrist and hand staying where they are, where they would pass
+    behind the back plane (body.py) while the wrist is in front of it: a transition between two rows
+    slerps the joints, not the elbow's place. Each run may go as deep as its two end frames do (the
+    recordings' own depth). The solver is given every frame of a run that comes near the plane (it
+    eases the swivel along what it is given), its result is faded in from each kept frame over
+    ELBOW_EASE (so the run's ends keep their pose: a turn right up to a recorded frame steps at it),
+    and a run whose turned elbow would end up deeper beyond its allowance than before (the wrist
+    itself near the plane, where no swivel helps) keeps its own. `softs`: per side where the
+    solver's soft clamp starts (`elbow_stretch`), when only some runs are given; `scan`: `elbow_scan`
+    of the frames, if at hand. Returns the frames changed."""
+    from .arm import reach
+
+    scan = elbow_scan(rot, root, rig, frames) if scan is None else scan
+    if scan is None:
+        return 0
+    frames, lo_run, hi_run, run, pose, sides = scan
+    sk, body = rig.skeleton, rig.body
+    changed = np.zeros(len(frames), bool)
+    n = len(lo_run)
+    step = np.arange(len(frames)) - lo_run[run] + 1  # frames from the kept frame before the run
+    back = hi_run[run] - np.arange(len(frames)) + 1  # ... and to the kept frame after it
+    fade = _ease_at(np.minimum(np.minimum(step, back) / (ELBOW_EASE * fps), 1.0))
+    for side, (depth, allowed, near) in sides.items():
+        arm = rig.arm(side)
         if not near.any():
             continue
         # the whole run of a frame that comes near: the solver eases the swivel along what it is
@@ -258,7 +320,7 @@ def keep_elbows_in_front(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np
         sub = Pose(sk, rot[frames[bad]], root[frames[bad]])
         segments = np.cumsum(np.r_[True, np.diff(frames[bad]) != 1])
         reach(sub, rig, side, sub.position(arm["Hand"]), segments=segments, keep_swivel=True,
-              elbow_allowance=allowed[bad])
+              elbow_allowance=allowed[bad], soft=None if softs is None else softs[side])
         # where the wrist itself is near the plane no swivel keeps the elbow in front; a turn that
         # leaves a run's elbow deeper beyond its allowance than the transition had it is no correction
         # (decided per run: a run taken in part would step where it is cut)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -17,8 +18,9 @@ from ..motion import Annotation, Motion
 from ..timeline.plan import Plan, PlannedRow
 from .contact import Adjustment, keep_hands_apart
 from .inflect import apply_inflections
-from .limits import keep_elbows_in_front, keep_wrists, limit_elbows
+from .madeup import guard_made_up
 from .mirror import mirror_motion, mirror_points
+from .pieces import PieceCache, digest
 from .pose import Pose
 from .recorded import MADE, OWN, Recorded
 from .report import capped
@@ -194,7 +196,7 @@ def _place(value, first: int, last: int, clip: int, rot, root, face, recorded: R
 
 
 def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths,
-              recorded: Recorded) -> None:
+              recorded: Recorded, pieces: PieceCache | None = None) -> None:
     """Holds, arm overrides and inflections of one row, on the timeline in place (rows in order);
     the frames they write are marked edited in `recorded` (a hold stands for the frame it holds)."""
     row = rows[k]
@@ -220,14 +222,38 @@ def _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, p
             start, end = (arm.start, arm.end) if arm.end > arm.start else (row.start, row.end)
             arm_rot, _, _ = _retimed(_clip(dictionary, arm.gloss, row.row), start, end, f0, f1, fps)
             rot[sl, joints] = arm_rot[:, joints]
-    if row.inflections:
-        baseline = Pose(dictionary.skeleton, rot[sl], root[sl])
-        pose = baseline.copy()
-        done = apply_inflections(pose, baseline, rig, row.inflections, row.row, warnings)
-        if done:
-            rot[sl] = pose.rotations
-            recorded.edited[sl] = True
-            _record_paths(row, f0, fps, baseline, rig, done, paths)
+    if row.inflections and _inflect(row, f0, sl, dictionary, rig, fps, rot, root, warnings, paths, pieces):
+        recorded.edited[sl] = True
+
+
+def _inflect(row, first, sl, dictionary, rig, fps, rot, root, warnings, paths,
+             pieces: PieceCache | None) -> bool:
+    """A row's inflections on its frames `sl` of the timeline, in place; whether any was applied.
+    With `pieces`: looked up under the digest of the row's frames before them (its recording, or
+    what a hold or an arm override put there) and its inflections."""
+    baseline = Pose(dictionary.skeleton, rot[sl], root[sl])
+    key = None
+    if pieces is not None:
+        groups = tuple(sorted((g, tuple(float(v) for v in values)) for g, values in row.inflections.items()))
+        key = ("inflect", digest(rot[sl], root[sl]), row.row, groups)
+        hit = pieces.get(key)
+        if hit is not None:
+            said, done = pickle.loads(hit[1].tobytes())
+            warnings.extend(said)
+            if done:
+                rot[sl] = hit[0]
+                _record_paths(row, first, fps, baseline, rig, done, paths)
+            return bool(done)
+    pose = baseline.copy()
+    said: list[dict] = []
+    done = apply_inflections(pose, baseline, rig, row.inflections, row.row, said)
+    warnings.extend(said)
+    if key is not None:
+        pieces.put(key, (pose.rotations.copy(), np.frombuffer(pickle.dumps((said, done)), np.uint8)))
+    if done:
+        rot[sl] = pose.rotations
+        _record_paths(row, first, fps, baseline, rig, done, paths)
+    return bool(done)
 
 
 def _gap_bounds(spans: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -346,15 +372,16 @@ def check_output_size(plan: Plan, fps: float, joints: int, max_frame_joints: int
 
 
 def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None = None,
-            cache: RowCache | None = None) -> RealizeResult:
+            cache: RowCache | None = None, pieces: PieceCache | None = None) -> RealizeResult:
     """Realise a plan on the dictionary's skeleton (see docs/realization.md). `cache`: per-row work
-    kept from earlier calls (rowcache.py); the result is the same with or without it."""
+    kept from earlier calls (rowcache.py); `pieces`: the transitions' and guards' pieces kept from
+    earlier calls (pieces.py); the result is the same with or without them."""
     options = options or RealizeOptions()
     fps = float(options.fps)
     if not fps > 0 or not math.isfinite(fps):
         raise ValueError(f"fps must be a positive number, got {options.fps}")
     skeleton = dictionary.skeleton
-    rig = Rig(skeleton)
+    rig = Rig(skeleton) if pieces is None else pieces.rig(dictionary)
     warnings: list[dict] = []
     paths: list[HandPath] = []
     if not plan.rows:
@@ -372,12 +399,12 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
     recorded = Recorded.empty(total)
     _sample_rows(rows, spans, dictionary, fps, rot, root, face, recorded, cache)
     for k in range(len(rows)):
-        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded)
+        _edit_row(k, rows, spans, dictionary, rig, fps, rot, root, face, warnings, paths, recorded, pieces)
     joined = _rest_ends(spans, dictionary, rig, fps, rot, root, face, recorded)
     ends, starts = _gap_bounds(joined, fps)
     lead, trail = blend_windows(rot, ends, starts, joined[:-1, 0], joined[1:, 1], fps)
     fill_gaps(rot, root, face, ends, starts, joined[:-1, 1] > joined[:-1, 0], starts < joined[1:, 1], fps,
-              lead, trail, _arm_chain(rig))
+              lead, trail, _arm_chain(rig), pieces)
     # Non-manuals on the joined body: a span runs on through the gaps between its rows (a shake keeps
     # shaking, the eyes keep following the hand), so it is layered once the gaps are filled.
     from ..nonmanual.layer import BODY_CHANNELS, layer_nonmanuals  # it builds on this package's Pose, Rig
@@ -388,10 +415,8 @@ def realize(plan: Plan, dictionary: Dictionary, options: RealizeOptions | None =
             recorded.edited[span.frames(fps, len(rot))] = True
     made = _made_up(len(rot), ends - lead, starts + trail)
     recorded.source[made], recorded.edited[made] = MADE, True
-    limit_elbows(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made))
-    keep_elbows_in_front(rot, root, rig, np.flatnonzero(made), fps)
-    keep_wrists(rot, rig, np.flatnonzero(made))
-    adjustments = keep_hands_apart(rot, root, rig, fps, recorded)
+    guard_made_up(rot, root, rig, np.flatnonzero(made), np.flatnonzero(~made), fps, pieces)
+    adjustments = keep_hands_apart(rot, root, rig, fps, recorded, pieces)
     motion = Motion(skeleton, fps, rot, root, face, annotations=tuple(_annotation(r) for r in rows))
     lines = {r.row: r.line for r in plan.rows if r.line}
     for w in warnings:
