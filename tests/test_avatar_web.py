@@ -39,39 +39,66 @@ def test_smaller_on_the_wire():
     assert len(gzip.compress(web, 9)) < 0.5 * len(gzip.compress(src, 9))
 
 
-def _prims(doc):
-    return [(m["name"], p) for m in doc.json["meshes"] for p in m["primitives"]]
+def _corners(doc, mesh_names: set[str]) -> dict[str, dict[str, np.ndarray]]:
+    """Per material: every triangle's corners, (T, 3, width) per attribute and per morph target
+    (POSITION/NORMAL deltas, zeros for a primitive without targets), in a canonical triangle order."""
+    out: dict[str, dict[str, list]] = {}
+    for mesh in doc.json["meshes"]:
+        if mesh["name"] not in mesh_names:
+            continue
+        for p in mesh["primitives"]:
+            tris = accessor_values(doc, p["indices"]).astype(int).reshape(-1, 3)
+            per = out.setdefault(doc.json["materials"][p["material"]]["name"], {})
+            for key, acc in p["attributes"].items():
+                per.setdefault(key, []).append(accessor_values(doc, acc)[tris])
+            n = len(mesh.get("extras", {}).get("targetNames", [])) or 52
+            for k in range(n):
+                for key in ("POSITION", "NORMAL"):
+                    t = p.get("targets")
+                    values = accessor_values(doc, t[k][key])[tris] if t else np.zeros(tris.shape + (3,))
+                    per.setdefault(f"{key}@{k}", []).append(values)
+    canon = {}
+    for name, per in out.items():
+        per = {k: np.concatenate(v) for k, v in per.items()}
+        # Sorted by corner positions on the quantisation grid (exact in both files) and UVs.
+        key = np.concatenate([np.round(per["POSITION"] / POSITION_GRID).reshape(len(per["POSITION"]), -1),
+                              np.round(per["TEXCOORD_0"] * 65535).reshape(len(per["POSITION"]), -1)], axis=1)
+        order = np.lexsort(key.T[::-1])
+        canon[name] = {k: v[order] for k, v in per.items()}
+    return canon
 
 
 def test_same_model_within_the_quantisation_steps(pair):
     src, web = pair
-    for key in ("nodes", "skins", "materials", "scenes"):
-        strip = [{k: v for k, v in x.items() if k != "inverseBindMatrices"} for x in src.json[key]]
-        assert strip == [{k: v for k, v in x.items() if k != "inverseBindMatrices"} for x in web.json[key]]
-    assert [m.get("extras") for m in src.json["meshes"]] == [m.get("extras") for m in web.json["meshes"]]
+    assert web.json["materials"] == src.json["materials"]
+    strip = [{k: v for k, v in d.json["skins"][0].items() if k != "inverseBindMatrices"} for d in (src, web)]
+    assert strip[0] == strip[1]
+    names = [n["name"] for n in web.json["nodes"]]
+    assert names == [n["name"] for n in src.json["nodes"]] + ["Body_still"]
+    assert web.json["nodes"][:-1] == src.json["nodes"]
+    assert web.json["scenes"][0]["nodes"] == src.json["scenes"][0]["nodes"] + [len(names) - 1]
+    assert web.json["nodes"][-1]["skin"] == 0
+    assert [m.get("extras") for m in src.json["meshes"]] == [m.get("extras") for m in web.json["meshes"][:2]]
+    assert "targets" not in web.json["meshes"][2]["primitives"][0]
     ibm = [doc.json["skins"][0]["inverseBindMatrices"] for doc in (src, web)]
     np.testing.assert_array_equal(accessor_values(src, ibm[0]), accessor_values(web, ibm[1]))
-    for (name, a), (_, b) in zip(_prims(src), _prims(web), strict=True):
-        def both(key, pa=a, pb=b):
-            return accessor_values(src, pa["attributes"][key]), accessor_values(web, pb["attributes"][key])
-
-        p0, p1 = both("POSITION")
-        assert np.abs(p0 - p1).max() <= POSITION_GRID / 2 + 1e-9, name
-        n0, n1 = both("NORMAL")
-        assert np.abs(n0 - n1).max() <= 0.5 / 127 + 1e-6, name
-        u0, u1 = both("TEXCOORD_0")
-        assert np.abs(u0 - u1).max() <= 0.5 / 65535 + 1e-6, name
-        w0, w1 = both("WEIGHTS_0")
-        np.testing.assert_allclose(w1.sum(axis=1), 1.0, atol=1e-12)  # exactly 65535 / 65535
-        assert np.abs(w0 - w1).max() <= 1 / 65535 + 1e-6, name
-        j0, j1 = both("JOINTS_0")
-        np.testing.assert_array_equal(j0, j1)
-        np.testing.assert_array_equal(accessor_values(src, a["indices"]), accessor_values(web, b["indices"]))
-        for t0, t1 in zip(a.get("targets", []), b.get("targets", []), strict=True):
-            d0, d1 = accessor_values(src, t0["POSITION"]), accessor_values(web, t1["POSITION"])
-            assert np.abs(d0 - d1).max() <= 0.5 / 32767 + 1e-7, name
-            m0, m1 = accessor_values(src, t0["NORMAL"]), accessor_values(web, t1["NORMAL"])
-            assert np.abs(m0 - m1).max() <= 0.5 / 127 + 1e-6, name
+    # The same triangles (as corner values) of each material, split over Body and Body_still.
+    a_all, b_all = _corners(src, {"Body", "Suit"}), _corners(web, {"Body", "Body_still", "Suit"})
+    assert a_all.keys() == b_all.keys()
+    for name, a in a_all.items():
+        b = b_all[name]
+        assert len(a["POSITION"]) == len(b["POSITION"]), name
+        assert np.abs(a["POSITION"] - b["POSITION"]).max() <= POSITION_GRID / 2 + 1e-9, name
+        assert np.abs(a["NORMAL"] - b["NORMAL"]).max() <= 0.5 / 127 + 1e-6, name
+        assert np.abs(a["TEXCOORD_0"] - b["TEXCOORD_0"]).max() <= 0.5 / 65535 + 1e-6, name
+        np.testing.assert_allclose(b["WEIGHTS_0"].sum(axis=2), 1.0, atol=1e-12)  # exactly 65535 / 65535
+        assert np.abs(a["WEIGHTS_0"] - b["WEIGHTS_0"]).max() <= 1 / 65535 + 1e-6, name
+        np.testing.assert_array_equal(a["JOINTS_0"], b["JOINTS_0"])
+        if "COLOR_0" in a:
+            np.testing.assert_array_equal(a["COLOR_0"], b["COLOR_0"])
+        for k in range(52):
+            assert np.abs(a[f"POSITION@{k}"] - b[f"POSITION@{k}"]).max() <= 0.5 / 32767 + 1e-7, name
+            assert np.abs(a[f"NORMAL@{k}"] - b[f"NORMAL@{k}"]).max() <= 0.5 / 127 + 1e-6, name
 
 
 def test_exact_weights_keep_sums_and_order():
