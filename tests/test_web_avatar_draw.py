@@ -1,0 +1,191 @@
+"""The web avatar's draw passes change no pixel (converter/avatar/web.py, issue 15).
+
+Real Chromium (software WebGL) plays the same MMS in `<mms-player>` twice: once with the committed
+web avatar (assets/avatar/avatar.web.glb: the still part of the body split off, triangles reordered)
+and once with the web avatar as it was before those passes (`web_avatar_glb(avatar.glb,
+draw_passes=False)`, served in its place by routing the page's `/assets/avatar.glb` request). At poses
+of fingerspelling, facial expressions and a two-handed sign, from the front, three-quarter and hands
+cameras and in a close-up of the face, the two frames are compared pixel by pixel.
+
+Tolerance. The passes draw the same triangles with the same vertex values, and a morph adds exactly
+zero to a vertex no target moves, so depth-tested opaque surfaces make the same pixels, but for
+rounding: the still part runs another shader program (no morph code), whose compiled arithmetic may
+round a position 1 ulp differently, so a multisample lying exactly on an edge between two triangles
+of the same surface may fall to the other one, and a pixel's colour move by a level or two. So: no
+pixel may differ by more than MAX_LEVELS in any channel (a dropped or moved triangle uncovers another
+surface: tens of levels), and at most MAX_SHARE of a frame's pixels may differ at all. Measured: one
+pixel by one level in the 36 frames. The instrument is checked too: the old avatar with one skin
+triangle of the nose dropped differs from the old avatar in the face close-up by far more.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+
+import numpy as np
+import pytest
+from test_web_support import CANVAS_PIXELS_JS, example, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+
+from converter.avatar import avatar_path
+from converter.avatar.web import web_avatar_glb
+from converter.gltf import detach, glb, read_glb
+from converter.gltf.passes import meshopt_compress, quantise_meshes
+
+pytestmark = pytest.mark.e2e
+
+SIZE = 360  # px, square
+FACE_SPAN = 0.24  # metres the face close-up shows across
+# example -> times (s): letters and numbers, the face's expressions (morph targets), two hands
+POSES = {
+    "FingerAlphabet.mms.csv": [5.6, 18.2, 34.4],
+    "emotions.mms.csv": [1.2, 2.2, 3.2],
+    "HandsRelocAndScaled-NICHT-X3.mms.csv": [0.77, 3.64],
+}
+VIEWS = ("front", "three-quarter", "hands", "face")
+MAX_LEVELS = 2  # of 255, per channel
+MAX_SHARE = 0.0005  # of a frame's pixels that may differ by 1..MAX_LEVELS
+
+PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>draw</title></head>
+<body style="margin:0"><mms-player id="w" nocaption style="width:{size}px;height:{size}px">
+</mms-player><script type="module">
+  import '{server}/mms-player.js';
+  window.events = [];
+  const el = document.getElementById('w');
+  for (const type of ['ready', 'error']) el.addEventListener(type, (e) => window.events.push({{type}}));
+  el.setAttribute('mms', {mms});
+</script></body></html>"""
+
+# The frame at t from a camera preset, or from the front preset's position narrowed onto the head
+# ("face"), read back in the same task; every pose's face weights and the count of non-zero ones.
+FRAME_JS = """({t, view, span}) => {
+  /* canvasPixels */
+  const p = document.getElementById('w')._player;
+  p.pause();
+  p.setCamera(view === 'face' ? 'front' : view);
+  p.seek(t);
+  const cam = p.camera, fov = cam.fov;
+  if (view === 'face') {
+    const [x, y, z] = p.jointWorldPosition('head');
+    const at = {x, y: y + 0.05, z: z + 0.03};
+    cam.fov = 2 * Math.atan(span / 2 / cam.position.distanceTo(at)) * 180 / Math.PI;
+    cam.updateProjectionMatrix();
+    cam.lookAt(at.x, at.y, at.z);
+  }
+  p.render();
+  const pixels = canvasPixels(p.canvas);
+  let morphs = 0;
+  p.avatar.traverse((o) => {
+    if (o.morphTargetInfluences) morphs += o.morphTargetInfluences.filter((w) => w > 0.05).length;
+  });
+  cam.fov = fov; cam.updateProjectionMatrix();
+  return {...pixels, morphs};
+}""".replace("/* canvasPixels */", CANVAS_PIXELS_JS)
+
+
+def _old_avatar() -> bytes:
+    return web_avatar_glb(avatar_path().read_bytes(), draw_passes=False)
+
+
+def _old_avatar_without_the_nose_tip() -> bytes:
+    """The old web avatar less one skin triangle: the one at the tip of the nose (frontmost)."""
+    doc = detach(read_glb(avatar_path().read_bytes()))
+    skin = doc.json["meshes"][0]["primitives"][0]
+    pos = skin["attributes"]["POSITION"].values()
+    tris = skin["indices"].stored.reshape(-1, 3)
+    head = pos[tris].mean(axis=1)
+    tip = int(np.argmax(np.where(head[:, 1] > 1.4, head[:, 2], -np.inf)))
+    skin["indices"].array = np.delete(tris, tip, axis=0).reshape(-1, 1)
+    quantise_meshes(doc)
+    meshopt_compress(doc)
+    return glb(doc)
+
+
+def _frame(page, t: float, view: str) -> tuple[np.ndarray, int]:
+    r = page.evaluate(FRAME_JS, {"t": t, "view": view, "span": FACE_SPAN})
+    rgba = np.frombuffer(base64.b64decode(r["b64"]), np.uint8).reshape(r["height"], r["width"], 4)
+    return rgba[..., :3].astype(int), r["morphs"]
+
+
+def _differing(a: np.ndarray, b: np.ndarray) -> tuple[int, int]:
+    """(pixels differing at all, pixels differing by more than MAX_LEVELS in a channel)."""
+    levels = np.abs(a - b).max(axis=2)
+    return int((levels > 0).sum()), int((levels > MAX_LEVELS).sum())
+
+
+@pytest.fixture(scope="module")
+def avatars():
+    return {"old": _old_avatar(), "dropped": _old_avatar_without_the_nose_tip()}
+
+
+@pytest.fixture(scope="module", params=list(POSES), ids=lambda name: name.split(".")[0])
+def pages(request, browser, live_server, other_origin, avatars):  # noqa: F811
+    """(page with the committed web avatar, page with the old one, page with the old one less a triangle)."""
+    base, folder = other_origin
+    name = f"draw-{request.param.split('.')[0]}.html"
+    html = PAGE.format(size=SIZE, server=live_server, mms=json.dumps(example(request.param)))
+    (folder / name).write_text(html, encoding="utf-8")
+    ready = "window.events.some((e) => e.type === 'ready' || e.type === 'error')"
+    opened = []
+    try:
+        for avatar in (None, avatars["old"], avatars["dropped"]):
+            cm = _Page(browser, f"{base}/{name}", ready, avatar)
+            opened.append((cm, cm.__enter__()))
+        for _, page in opened:
+            assert page.evaluate("window.events.map((e) => e.type)") == ["ready"]
+        yield [page for _, page in opened], POSES[request.param]
+    finally:
+        for cm, _ in reversed(opened):
+            cm.__exit__(None, None, None)
+
+
+class _Page:
+    """page_on with the avatar request answered by `avatar` (bytes), or by the server when None."""
+
+    def __init__(self, browser, url: str, ready: str, avatar: bytes | None) -> None:
+        self.browser, self.url, self.ready, self.avatar = browser, url, ready, avatar
+
+    def __enter__(self):
+        routed = _Routed(self.browser, self.avatar)
+        self.cm = page_on(routed, self.url, (SIZE, SIZE), self.ready, timeout=120_000)
+        return self.cm.__enter__()
+
+    def __exit__(self, *exc):
+        return self.cm.__exit__(*exc)
+
+
+class _Routed:
+    """A browser whose new pages get the avatar from `avatar` (bytes) when given."""
+
+    def __init__(self, browser, avatar: bytes | None) -> None:
+        self.browser, self.avatar = browser, avatar
+
+    def new_page(self, **kwargs):
+        page = self.browser.new_page(**kwargs)
+        if self.avatar is not None:
+            body = self.avatar
+            page.route("**/assets/avatar.glb",
+                       lambda route: route.fulfill(body=body, content_type="model/gltf-binary"))
+        return page
+
+
+def test_the_draw_passes_change_no_pixel(pages):
+    (new, old, _), times = pages
+    diffs, faces = {}, 0
+    for t in times:
+        for view in VIEWS:
+            a, morphs = _frame(new, t, view)
+            b, _ = _frame(old, t, view)
+            assert a.std() > 10, (t, view)  # a frame with something in it
+            diffs[(t, view)] = _differing(a, b)
+            faces += morphs
+    assert faces > 0  # some of the poses move the face
+    assert max(big for _, big in diffs.values()) == 0, diffs
+    assert max(n for n, _ in diffs.values()) <= MAX_SHARE * SIZE * SIZE, diffs
+
+
+def test_the_comparison_sees_one_dropped_triangle(pages):
+    (_, old, dropped), times = pages
+    a, _ = _frame(old, times[0], "face")
+    b, _ = _frame(dropped, times[0], "face")
+    assert _differing(a, b)[1] >= 10
