@@ -14,7 +14,7 @@ round a position 1 ulp differently, so a multisample lying exactly on an edge be
 of the same surface may fall to the other one, and a pixel's colour move by a level or two. So: no
 pixel may differ by more than MAX_LEVELS in any channel (a dropped or moved triangle uncovers another
 surface: tens of levels), and at most MAX_SHARE of a frame's pixels may differ at all. Measured: one
-pixel by one level in the 36 frames. The instrument is checked too: the old avatar with one skin
+pixel by one level in the 32 frames. The instrument is checked too: the old avatar with one skin
 triangle of the nose dropped differs from the old avatar in the face close-up by far more.
 """
 
