@@ -8,14 +8,16 @@ of fingerspelling, facial expressions and a two-handed sign, from the front, thr
 cameras and in a close-up of the face, the two frames are compared pixel by pixel.
 
 Tolerance. The passes draw the same triangles with the same vertex values, and a morph adds exactly
-zero to a vertex no target moves, so depth-tested opaque surfaces make the same pixels, but for
-rounding: the still part runs another shader program (no morph code), whose compiled arithmetic may
-round a position 1 ulp differently, so a multisample lying exactly on an edge between two triangles
-of the same surface may fall to the other one, and a pixel's colour move by a level or two. So: no
-pixel may differ by more than MAX_LEVELS in any channel (a dropped or moved triangle uncovers another
-surface: tens of levels), and at most MAX_SHARE of a frame's pixels may differ at all. Measured: one
-pixel by one level in the 32 frames. The instrument is checked too: the old avatar with one skin
-triangle of the nose dropped differs from the old avatar in the face close-up by far more.
+zero to a vertex no target moves, so depth-tested opaque surfaces make the same pixels but for two
+roundings: the still part runs another shader program (no morph code), whose arithmetic may round a
+vertex 1 ulp differently, and where two surfaces cross (a fold of the suit, a lip) their depths are
+equal in the depth buffer along the crossing, where the order of the triangles picks the one drawn.
+Either moves single multisamples: isolated pixels or one-pixel lines change. A dropped or moved
+triangle uncovers an area. So: no pixel that differs by more than MAX_LEVELS in a channel may have
+BLOB or more such neighbours (of its 8), at most MAX_SHARE of a frame's pixels may differ by more,
+and at most MAX_SHARE_ANY at all. Measured in the 32 frames: at most 5 isolated pixels (a 3-pixel
+line on the suit) differ, by 3-37 levels. The instrument is checked too: the old avatar less one
+skin triangle of the nose (12 pixels in the face close-up) fails the first rule.
 """
 
 from __future__ import annotations
@@ -44,7 +46,9 @@ POSES = {
 }
 VIEWS = ("front", "three-quarter", "hands", "face")
 MAX_LEVELS = 2  # of 255, per channel
-MAX_SHARE = 0.0005  # of a frame's pixels that may differ by 1..MAX_LEVELS
+BLOB = 3  # differing neighbours that make a differing pixel part of an area
+MAX_SHARE = 0.0001  # of a frame's pixels that may differ by more than MAX_LEVELS (13 of 360 x 360)
+MAX_SHARE_ANY = 0.0005  # ... that may differ at all
 
 PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>draw</title></head>
 <body style="margin:0"><mms-player id="w" nocaption style="width:{size}px;height:{size}px">
@@ -107,10 +111,16 @@ def _frame(page, t: float, view: str) -> tuple[np.ndarray, int]:
     return rgba[..., :3].astype(int), r["morphs"]
 
 
-def _differing(a: np.ndarray, b: np.ndarray) -> tuple[int, int]:
-    """(pixels differing at all, pixels differing by more than MAX_LEVELS in a channel)."""
+def _differing(a: np.ndarray, b: np.ndarray) -> tuple[int, int, int]:
+    """(pixels differing at all, by more than MAX_LEVELS in a channel, and of those the ones with at
+    least BLOB such neighbours)."""
     levels = np.abs(a - b).max(axis=2)
-    return int((levels > 0).sum()), int((levels > MAX_LEVELS).sum())
+    big = np.pad(levels > MAX_LEVELS, 1)
+    h, w = levels.shape
+    neighbours = sum(big[1 + dy:1 + dy + h, 1 + dx:1 + dx + w].astype(int)
+                     for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx)
+    area = big[1:-1, 1:-1] & (neighbours >= BLOB)
+    return int((levels > 0).sum()), int(big.sum()), int(area.sum())
 
 
 @pytest.fixture(scope="module")
@@ -180,12 +190,13 @@ def test_the_draw_passes_change_no_pixel(pages):
             diffs[(t, view)] = _differing(a, b)
             faces += morphs
     assert faces > 0  # some of the poses move the face
-    assert max(big for _, big in diffs.values()) == 0, diffs
-    assert max(n for n, _ in diffs.values()) <= MAX_SHARE * SIZE * SIZE, diffs
+    assert max(area for _, _, area in diffs.values()) == 0, diffs
+    assert max(big for _, big, _ in diffs.values()) <= MAX_SHARE * SIZE * SIZE, diffs
+    assert max(n for n, _, _ in diffs.values()) <= MAX_SHARE_ANY * SIZE * SIZE, diffs
 
 
 def test_the_comparison_sees_one_dropped_triangle(pages):
     (_, old, dropped), times = pages
     a, _ = _frame(old, times[0], "face")
     b, _ = _frame(dropped, times[0], "face")
-    assert _differing(a, b)[1] >= 10
+    assert _differing(a, b)[2] > 0

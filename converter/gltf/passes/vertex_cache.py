@@ -5,9 +5,10 @@ a small cache: each batch of `BATCH` triangles starts with it empty; it has `CAC
 `i` in entry `i % CACHE`; an index that misses runs the shader on it and on the next `SIMD - 1`
 entries of the index stream, `SIMD` lanes at once, hit or not (src/Pipeline/VertexRoutine.cpp). A
 skinned, morphed avatar's draw is mostly that shader. This pass orders each primitive's triangles
-greedily, batch by batch, with that cache simulated: next, a triangle whose corners are cached, else
-the one costing fewest runs and bringing the most new vertices into lanes a run computes anyway.
-The web avatar's body ran the shader 7,741 times in the OBJ's face order, 6,149 times in this one.
+greedily, batch by batch, with that cache simulated: next, the triangle costing fewest runs (none
+when its corners are cached) and bringing the most new vertices into lanes a run computes anyway.
+The web avatar's body ran the shader 7,741 times in the OBJ's face order, 4,990 times in this one
+(its suit 2,690 and 1,772 times).
 
 Only the order of the triangles changes: each keeps its corners in their order and the vertices keep
 their numbers and values (renumbering them by first use saves ~7% more runs, but costs the brotli'd
@@ -86,7 +87,7 @@ def cache_order(tris: np.ndarray, batch: int = BATCH, cache: int = CACHE, simd: 
             miss = ~covered & ~cached[:, k]
             runs += miss
             lanes = np.where(covered, lanes - 1, np.where(miss, simd - 1, 0))
-        score = runs * (2 * simd) - gained - cached.sum(axis=1)
+        score = runs * (2 * simd) - gained
         t = int(cand[int(np.argmin(score))])  # ties: the lowest triangle index (cand is sorted)
         done[t] = True
         order[step] = t
