@@ -163,17 +163,17 @@ export function avatarRig(gltf) {
   });
 }
 
-/** Height and centre of the avatar in its bind pose, for camera framing: the meshes' own bounds (the
- * GLB's accessors give them) placed in the world; no vertex is skinned on the CPU for it (that took
- * ~150 ms of the first frame in software WebGL). */
+/** Height and centre of the avatar in its bind pose, for camera framing: the bounds of its meshes'
+ * vertices placed in the world. Not skinned on the CPU (that took ~150 ms of the first frame in software
+ * WebGL), and not a geometry's boundingBox, which three.js widens by the morph targets' largest moves
+ * (so the height would depend on how the face's targets are split among meshes). */
 export function measureAvatar(root) {
   root.updateMatrixWorld(true);
   const box = new Box3();
   const part = new Box3();
   root.traverse((o) => {
-    if (!o.isMesh || !o.geometry?.attributes?.position) return;
-    if (!o.geometry.boundingBox) o.geometry.computeBoundingBox();
-    box.union(part.copy(o.geometry.boundingBox).applyMatrix4(o.matrixWorld));
+    const position = o.isMesh ? o.geometry?.attributes?.position : null;
+    if (position) box.union(part.setFromBufferAttribute(position).applyMatrix4(o.matrixWorld));
   });
   const size = box.isEmpty() ? new Vector3() : box.getSize(new Vector3());
   const centre = box.isEmpty() ? new Vector3() : box.getCenter(new Vector3());

@@ -1,22 +1,37 @@
 // Lights, background and floor: a soft, neutral studio look that keeps the hands readable.
 import {
-  CanvasTexture, CircleGeometry, Color, DirectionalLight, HemisphereLight, Mesh, MeshBasicMaterial,
-  NeutralToneMapping, SRGBColorSpace,
+  BufferAttribute, BufferGeometry, CanvasTexture, CircleGeometry, Color, DirectionalLight, HemisphereLight, Mesh,
+  GLSL3, MeshBasicMaterial, NeutralToneMapping, RawShaderMaterial, SRGBColorSpace,
 } from 'three';
 
-function gradientTexture(top, bottom) {
-  const c = document.createElement('canvas');
-  c.width = 2;
-  c.height = 256;
-  const g = c.getContext('2d');
-  const grad = g.createLinearGradient(0, 0, 0, 256);
-  grad.addColorStop(0, top);
-  grad.addColorStop(1, bottom);
-  g.fillStyle = grad;
-  g.fillRect(0, 0, 2, 256);
-  const tex = new CanvasTexture(c);
-  tex.colorSpace = SRGBColorSpace;
-  return tex;
+/**
+ * The backdrop: a vertical gradient between two sRGB colours, blended in sRGB as a 2D canvas gradient
+ * is, on one triangle that covers the view. Not `scene.background` with a gradient texture: in software
+ * WebGL its per-pixel sRGB decode and encode cost ~18 ms of every frame (the editor's view), this ~1 ms.
+ */
+function backdrop(top, bottom) {
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(new Float32Array([-1, -1, 0, 3, -1, 0, -1, 3, 0]), 3));
+  const [t, b] = [new Color(top), new Color(bottom)].map((c) => c.getRGB(new Color(), SRGBColorSpace).toArray());
+  const material = new RawShaderMaterial({
+    uniforms: { top: { value: t }, bottom: { value: b } },
+    vertexShader: `precision highp float;
+in vec3 position;
+out float vY;
+void main() { vY = position.y * 0.5 + 0.5; gl_Position = vec4(position.xy, 1.0, 1.0); }`,
+    fragmentShader: `precision mediump float;
+uniform vec3 top;
+uniform vec3 bottom;
+in float vY;
+out vec4 colour;
+void main() { colour = vec4(mix(bottom, top, clamp(vY, 0.0, 1.0)), 1.0); }`,
+    glslVersion: GLSL3, depthTest: false, depthWrite: false, toneMapped: false,
+  });
+  const mesh = new Mesh(geometry, material);
+  mesh.name = 'backdrop';
+  mesh.frustumCulled = false; // it ignores the camera: its corners are the view's
+  mesh.renderOrder = -1; // drawn first; everything else draws over it
+  return mesh;
 }
 
 function contactShadow() {
@@ -39,7 +54,7 @@ function contactShadow() {
 export function buildStage(scene, renderer) {
   renderer.toneMapping = NeutralToneMapping;
   renderer.toneMappingExposure = 1.0;
-  scene.background = gradientTexture('#f4f6f9', '#d9dee6');
+  scene.add(backdrop('#f4f6f9', '#d9dee6'));
   const hemi = new HemisphereLight(new Color('#ffffff'), new Color('#9aa3ad'), 1.6);
   scene.add(hemi);
   const key = new DirectionalLight('#fff5ea', 2.2);
