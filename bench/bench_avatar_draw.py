@@ -20,7 +20,6 @@ import os
 import platform
 import statistics
 import sys
-import threading
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bench.bench_edit import DRAW_JS, SETUP_JS  # noqa: E402
+from bench.serve import serve  # noqa: E402
 
 ROUNDS = 5
 
@@ -79,7 +79,6 @@ def main() -> None:
     from conftest import serve_folder
     from playwright.sync_api import sync_playwright
     from test_web_support import EXAMPLES, build_web
-    from werkzeug.serving import make_server
 
     from bench.bench_widget import PAGE, load_page
     from converter.avatar import avatar_path, web_avatar_path
@@ -91,9 +90,7 @@ def main() -> None:
                "after": web_avatar_path().read_bytes()}
     build_web()
     app = create_app({"web_dist": str(ROOT / "web" / "dist")})
-    httpd = make_server("127.0.0.1", 0, app, threaded=True)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_port}"
+    httpd, base = serve(app)
     mms = (EXAMPLES / "FingerAlphabet.mms.csv").read_text(encoding="utf-8")
     got: dict[str, list[dict]] = {k: [] for k in avatars}
     first: dict[str, list[dict]] = {k: [] for k in avatars}

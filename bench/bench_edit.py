@@ -17,7 +17,6 @@ import os
 import platform
 import statistics
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -26,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bench.docs_section import write_section  # noqa: E402
+from bench.serve import serve  # noqa: E402
 from bench.timings import summary  # noqa: E402
 
 SECTION = "## Edit to pixel (bench/bench_edit.py)"
@@ -193,16 +193,13 @@ def server_stages(mms: bytes, runs: int = 9) -> dict[str, float]:
 def main() -> None:
     from playwright.sync_api import sync_playwright
     from test_web_support import EXAMPLES, build_web
-    from werkzeug.serving import make_server
 
     from server import create_app
     from server.browser import launch_chromium
 
     build_web()
     app = create_app({"web_dist": str(ROOT / "web" / "dist")})
-    httpd = make_server("127.0.0.1", 0, app, threaded=True)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_port}"
+    httpd, base = serve(app)
     mms = (EXAMPLES / "FingerAlphabet.mms.csv").read_text(encoding="utf-8")
 
     with sync_playwright() as pw:

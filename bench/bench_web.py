@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import platform
 import sys
-import threading
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -21,6 +20,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bench.docs_section import write_section  # noqa: E402
+from bench.serve import serve  # noqa: E402
 from bench.timings import summary  # noqa: E402
 
 SECTION = "## Web player (bench/bench_web.py)"
@@ -78,16 +78,13 @@ def stats(xs: list[float]) -> str:
 def main() -> None:
     from playwright.sync_api import sync_playwright
     from test_web_support import build_web
-    from werkzeug.serving import make_server
 
     from server import create_app
     from server.browser import launch_chromium
 
     build_web()
     app = create_app()
-    httpd = make_server("127.0.0.1", 0, app, threaded=True)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_port}"
+    httpd, base = serve(app)
     client = app.test_client()
     listing = client.get("/api/dictionary").get_json()
     names = [g["gloss"] for g in listing["glosses"] if g.get("class", "signs") == "signs"]

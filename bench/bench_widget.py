@@ -20,7 +20,6 @@ import os
 import platform
 import statistics
 import sys
-import threading
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bench.docs_section import write_section  # noqa: E402
+from bench.serve import serve  # noqa: E402
 
 SECTION = "## Figures (bench/bench_widget.py)"
 MMS = (ROOT / "web" / "public" / "examples" / "role-shift.mms.csv").read_text(encoding="utf-8")
@@ -82,14 +82,6 @@ REALTIME_JS = """async (seconds) => {
 }"""
 
 
-def serve(app):
-    from werkzeug.serving import make_server
-
-    httpd = make_server("127.0.0.1", 0, app, threaded=True)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    return httpd
-
-
 def load_page(browser, url: str, *, mbit: float | None, compressed: bool = True) -> dict:
     """Loads the page in a fresh context (no HTTP cache): bytes per response and ms to `ready`."""
     context = browser.new_context(viewport={"width": 1280, "height": 800},
@@ -138,8 +130,7 @@ def main() -> None:
 
     build_web()
     app = create_app({"web_dist": str(ROOT / "web" / "dist")})
-    httpd = serve(app)
-    server = f"http://127.0.0.1:{httpd.server_port}"
+    httpd, server = serve(app)
     import tempfile
 
     with tempfile.TemporaryDirectory() as folder, serve_folder(folder) as other:

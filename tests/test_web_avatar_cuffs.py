@@ -11,11 +11,18 @@ the fix (converter/avatar/cuffs.py) these poses showed 40-650 such pixels at the
 from __future__ import annotations
 
 import base64
-import json
 
 import numpy as np
 import pytest
-from test_web_support import CANVAS_PIXELS_JS, example, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+from test_web_support import (  # noqa: F401  (fixtures)
+    CANVAS_PIXELS_JS,
+    example,
+    live_server,
+    one_widget_page,
+    other_origin,
+    page_on,
+    web_build,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -30,16 +37,6 @@ POSES = {
     "Numbers-20-99.mms.csv": [2.1, 13.53, 28.75, 40.18],
     "HandsRelocAndScaled-NICHT-X3.mms.csv": [0.77, 3.64, 3.93],
 }
-
-PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>cuffs</title></head>
-<body style="margin:0"><mms-player id="w" camera="hands" nocaption style="width:{size}px;height:{size}px">
-</mms-player><script type="module">
-  import '{server}/mms-player.js';
-  window.events = [];
-  const el = document.getElementById('w');
-  for (const type of ['ready', 'error']) el.addEventListener(type, (e) => window.events.push({{type}}));
-  el.setAttribute('mms', {mms});
-</script></body></html>"""
 
 # Flat colours per material (emissive only: no lighting changes them) and a depth push on the skin
 # (vertex shader: the depth of the point `depthPush` farther along the view ray; x, y unchanged).
@@ -120,7 +117,7 @@ def _poke(page, t: float, joint: str, push: float = PUSH) -> tuple[int, int, int
 @pytest.fixture(scope="module", params=list(POSES), ids=lambda name: name.split(".")[0])
 def signing(request, browser, live_server, other_origin):  # noqa: F811
     base, folder = other_origin
-    html = PAGE.format(size=SIZE, server=live_server, mms=json.dumps(example(request.param)))
+    html = one_widget_page(live_server, example(request.param), SIZE, camera="hands")
     (folder / "cuffs.html").write_text(html, encoding="utf-8")
     ready = "window.events.some((e) => e.type === 'ready' || e.type === 'error')"
     with page_on(browser, f"{base}/cuffs.html", (SIZE, SIZE), ready, timeout=120_000) as page:

@@ -23,11 +23,18 @@ skin triangle of the nose (12 pixels in the face close-up) fails the first rule.
 from __future__ import annotations
 
 import base64
-import json
 
 import numpy as np
 import pytest
-from test_web_support import CANVAS_PIXELS_JS, example, live_server, other_origin, page_on, web_build  # noqa: F401  (fixtures)
+from test_web_support import (  # noqa: F401  (fixtures)
+    CANVAS_PIXELS_JS,
+    example,
+    live_server,
+    one_widget_page,
+    other_origin,
+    page_on,
+    web_build,
+)
 
 from converter.avatar import avatar_path
 from converter.avatar.web import web_avatar_glb
@@ -49,16 +56,6 @@ MAX_LEVELS = 2  # of 255, per channel
 BLOB = 3  # differing neighbours that make a differing pixel part of an area
 MAX_SHARE = 0.0001  # of a frame's pixels that may differ by more than MAX_LEVELS (13 of 360 x 360)
 MAX_SHARE_ANY = 0.0005  # ... that may differ at all
-
-PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>draw</title></head>
-<body style="margin:0"><mms-player id="w" nocaption style="width:{size}px;height:{size}px">
-</mms-player><script type="module">
-  import '{server}/mms-player.js';
-  window.events = [];
-  const el = document.getElementById('w');
-  for (const type of ['ready', 'error']) el.addEventListener(type, (e) => window.events.push({{type}}));
-  el.setAttribute('mms', {mms});
-</script></body></html>"""
 
 # The frame at t from a camera preset, or from the front preset's position narrowed onto the head
 # ("face"), read back in the same task; every pose's face weights and the count of non-zero ones.
@@ -133,7 +130,7 @@ def pages(request, browser, live_server, other_origin, avatars):  # noqa: F811
     """(page with the committed web avatar, page with the old one, page with the old one less a triangle)."""
     base, folder = other_origin
     name = f"draw-{request.param.split('.')[0]}.html"
-    html = PAGE.format(size=SIZE, server=live_server, mms=json.dumps(example(request.param)))
+    html = one_widget_page(live_server, example(request.param), SIZE)
     (folder / name).write_text(html, encoding="utf-8")
     ready = "window.events.some((e) => e.type === 'ready' || e.type === 'error')"
     opened = []

@@ -115,6 +115,23 @@ def grab(page, t: float, expr: str = "window.mmsEditor.player") -> np.ndarray:
     return rgba[:, :, :3].copy()
 
 
+def one_widget_page(server: str, mms: str, size: int, camera: str | None = None) -> str:
+    """A page holding one square captionless <mms-player> of `size` px playing `mms`, recording its
+    ready and error events in window.events."""
+    import json
+
+    cam = f' camera="{camera}"' if camera else ""
+    return f"""<!doctype html><html><head><meta charset="utf-8"><title>one widget</title></head>
+<body style="margin:0"><mms-player id="w"{cam} nocaption style="width:{size}px;height:{size}px">
+</mms-player><script type="module">
+  import '{server}/mms-player.js';
+  window.events = [];
+  const el = document.getElementById('w');
+  for (const type of ['ready', 'error']) el.addEventListener(type, (e) => window.events.push({{type}}));
+  el.setAttribute('mms', {json.dumps(mms)});
+</script></body></html>"""
+
+
 # Both widgets of a test page are ready.
 TWO_READY = "window.events && window.events.filter((e) => e.type === 'ready').length === 2"
 
