@@ -15,6 +15,7 @@ from converter.pipeline import PlanOptions, RealizeOptions
 from . import tasks
 from .answers import kept
 from .avatar_rig import AvatarRig, avatar_of
+from .compression import interactive
 from .engine import FORMATS, MIME
 from .inputs import Options, check_row_limit, mms_bytes, options_of
 from .state import state
@@ -86,7 +87,7 @@ def edit():
     data = read_mms()
     avatar = avatar_of(request)
     body, warnings = state().compute.run(tasks.edit, data, psettings, rsettings, with_paths, avatar)
-    return _with_avatar(_attachment(body, "glb", "animation", warnings), avatar)
+    return interactive(_with_avatar(_attachment(body, "glb", "animation", warnings), avatar))
 
 
 def _with_avatar(resp: Response, avatar: AvatarRig | None) -> Response:

@@ -22,12 +22,21 @@ COMPRESSIBLE = frozenset({
 MIN_SIZE = 1024  # below this, the coding costs more than it saves
 FILE_LEVELS = {"br": 9, "gzip": 9}  # once per file version
 LIVE_LEVELS = {"br": 4, "gzip": 6}  # per answer
+# Answers someone waits on with a hand on a slider (the editor's /api/edit): brotli 2 codes the
+# 900 kB animation of a 42-row MMS in ~6 ms instead of ~13 ms, for 1.5 % more bytes.
+INTERACTIVE_LEVELS = {"br": 2, "gzip": 1}
 CACHE_FILES = 64
 
 
 def from_file(response: Response, path: Path | str) -> Response:
     """Mark a send_file answer as the file at `path` (its compressed form is then cached)."""
     response.compress_source = Path(path)  # type: ignore[attr-defined]
+    return response
+
+
+def interactive(response: Response) -> Response:
+    """Mark an answer as waited on interactively: coded at the faster levels (INTERACTIVE_LEVELS)."""
+    response.compress_levels = INTERACTIVE_LEVELS  # type: ignore[attr-defined]
     return response
 
 
@@ -99,7 +108,7 @@ class Compression:
             raw = response.get_data()
             if len(raw) < MIN_SIZE:
                 return response
-            data = encode(raw, coding, LIVE_LEVELS[coding])
+            data = encode(raw, coding, getattr(response, "compress_levels", LIVE_LEVELS)[coding])
         if source is not None and hasattr(response.response, "close"):
             response.response.close()  # the open file send_file would have streamed
         response.direct_passthrough = False

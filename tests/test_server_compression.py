@@ -10,7 +10,7 @@ import pytest
 
 from converter.avatar import web_avatar_path
 from server import close_app, create_app
-from server.compression import choose
+from server.compression import INTERACTIVE_LEVELS, LIVE_LEVELS, choose
 
 
 @pytest.fixture(scope="module")
@@ -76,3 +76,18 @@ def test_choose_follows_q_values():
     assert choose("br;q=0") is None
     assert choose("deflate") is None
     assert choose("*") is None
+
+
+def test_the_editors_answers_are_coded_fast(client):
+    # /api/edit is waited on with a hand on a slider: coded at the interactive level (brotli 2), other
+    # live answers at the usual one (brotli 4).
+    mms = "maingloss,duration\nINDEX,0.5\nNICHT,0.5\n"
+    headers = {"Content-Type": "text/csv", "Accept-Encoding": "br"}
+    edit = client.post("/api/edit", data=mms, headers=headers)
+    assert edit.status_code == 200 and edit.headers["Content-Encoding"] == "br"
+    raw = brotli.decompress(edit.data)
+    assert raw[:4] == b"glTF" and edit.data == brotli.compress(raw, quality=INTERACTIVE_LEVELS["br"])
+    glb = client.post("/api/realize?format=glb", data=mms, headers=headers)
+    raw = brotli.decompress(glb.data)
+    usual, fast = (brotli.compress(raw, quality=q) for q in (LIVE_LEVELS["br"], INTERACTIVE_LEVELS["br"]))
+    assert glb.data == usual != fast

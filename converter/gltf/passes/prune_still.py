@@ -34,7 +34,13 @@ def _keys(ch: Channel) -> np.ndarray:
 
 def _still(ch: Channel, tol: float) -> bool:
     k = _keys(ch)
-    return bool(np.abs(k - k[:1]).max() <= tol) if len(k) else True
+    if not len(k):
+        return True
+    # Most channels move: a few keys spread over the channel usually show it at a fraction of the cost
+    # (a sample's largest offset is at most the whole's, so the answer is the same).
+    if len(k) > 64 and np.abs(k[:: len(k) // 16] - k[:1]).max() > tol:
+        return False
+    return bool(np.abs(k - k[:1]).max() <= tol)
 
 
 def _at_rest(doc: Document, ch: Channel, tol: float) -> bool:
