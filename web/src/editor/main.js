@@ -86,6 +86,8 @@ function setStale(stale) {
 
 const plural = (n, word) => `${n} ${word}${n === 1 ? '' : 's'}`;
 
+const BUSY_AFTER_MS = 300;
+
 async function runEdit({ keepTime }) {
   const seq = ++state.seq;
   const mms = doc.text;
@@ -94,7 +96,10 @@ async function runEdit({ keepTime }) {
     setStatus('idle', 'Type or paste an MMS, or open an example.');
     return;
   }
-  if (!state.preview) setStatus('busy', 'Updating…');
+  // Most answers come within a few frames: "Updating…" shows only for a slow one. Set at once, the
+  // status changed twice per slider step, and each change repainted the page (in software rendering,
+  // CPU taken from the server computing the answer) to tell nothing.
+  const busy = state.preview ? null : setTimeout(() => setStatus('busy', 'Updating…'), BUSY_AFTER_MS);
   let result;
   try {
     state.requests++;
@@ -102,6 +107,8 @@ async function runEdit({ keepTime }) {
   } catch (err) {
     if (seq === state.seq) setStatus('error', err.message);
     return;
+  } finally {
+    clearTimeout(busy);
   }
   if (seq !== state.seq) return;
   state.checks++;
