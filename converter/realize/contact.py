@@ -142,24 +142,22 @@ def _candidates(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
 
 def _near_kept(rot: np.ndarray, root: np.ndarray, rig: Rig, frames: np.ndarray,
                pieces: PieceCache) -> np.ndarray:
+    if not len(frames):  # no run to look up (a run's key reads its first and last frame)
+        return np.zeros((0, 3), bool)
     cut = np.flatnonzero(np.diff(frames) != 1) + 1
     bounds = np.concatenate([[0], cut, [len(frames)]])
-    keys, found, todo = [], [], []
-    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-        run = slice(frames[a], frames[b - 1] + 1)
-        keys.append(("near", digest(rot[run], root[run])))
-        found.append(pieces.get(keys[-1]))
-        if found[-1] is None:
-            todo.append(np.arange(a, b))
+    runs = list(zip(bounds[:-1], bounds[1:], strict=True))
+    keys = [("near", digest(rot[frames[a] : frames[b - 1] + 1], root[frames[a] : frames[b - 1] + 1]))
+            for a, b in runs]
+
+    def compute(todo: list[int]) -> list[tuple[np.ndarray]]:
+        at = [np.arange(*runs[r]) for r in todo]
+        near = _near(rot, root, rig, frames[np.concatenate(at)])
+        return [(part.copy(),) for part in np.split(near, np.cumsum([len(a) for a in at])[:-1])]
+
     near = np.zeros((len(frames), 3), bool)
-    if todo:
-        todo_at = np.concatenate(todo)
-        near[todo_at] = _near(rot, root, rig, frames[todo_at])
-    for k, (a, b) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
-        if found[k] is None:
-            pieces.put(keys[k], (near[a:b].copy(),))
-        else:
-            near[a:b] = found[k][0]
+    for (a, b), (value,) in zip(runs, pieces.get_many(keys, compute), strict=True):
+        near[a:b] = value
     return near
 
 
@@ -236,16 +234,14 @@ class _Allowance:
         if self.pieces is None:
             return _depths(Pose(self.rig.skeleton, rot, root, copy=False), self.rig)
         keys = [("depth", digest(rot[k], root[k])) for k in range(len(rot))]
-        found = [self.pieces.get(key) for key in keys]
+
+        def compute(todo: list[int]) -> list[tuple[np.ndarray]]:
+            depths = _depths(Pose(self.rig.skeleton, rot[todo], root[todo], copy=False), self.rig)
+            return [(d.copy(),) for d in depths]
+
         out = np.empty((len(rot), 3))
-        todo = np.array([f is None for f in found], bool)
-        if todo.any():
-            out[todo] = _depths(Pose(self.rig.skeleton, rot[todo], root[todo], copy=False), self.rig)
-        for k, key in enumerate(keys):
-            if found[k] is None:
-                self.pieces.put(key, (out[k].copy(),))
-            else:
-                out[k] = found[k][0]
+        for k, (value,) in enumerate(self.pieces.get_many(keys, compute)):
+            out[k] = value
         return out
 
 

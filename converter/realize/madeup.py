@@ -59,17 +59,18 @@ def guard_made_up(rot: np.ndarray, root: np.ndarray, rig: Rig, made: np.ndarray,
         """Each run's value under (name, its digest, fps, extra(run)); the runs not found computed
         by compute(their frames) -> arrays with a row per run; with `writes`, the value starts with
         the run's rotations after compute, written back for the runs found."""
-        found = [pieces.get((name, k, float(fps), extra(r))) for r, k in enumerate(keys)]
-        todo = [r for r, f in enumerate(found) if f is None]
-        if todo:
+        computed: set[int] = set()
+
+        def runs(todo: list[int]) -> list[tuple]:
+            computed.update(todo)
             info = compute(np.concatenate([np.arange(spans[r].start, spans[r].stop) for r in todo]))
-            for i, r in enumerate(todo):
-                kept = (rot[spans[r]].copy(),) if writes else ()
-                found[r] = kept + tuple(v[i : i + 1].copy() for v in info)
-                pieces.put((name, keys[r], float(fps), extra(r)), found[r])
+            return [((rot[spans[r]].copy(),) if writes else ()) + tuple(v[i : i + 1].copy() for v in info)
+                    for i, r in enumerate(todo)]
+
+        found = pieces.get_many([(name, k, float(fps), extra(r)) for r, k in enumerate(keys)], runs)
         if writes:
             for r, f in enumerate(found):
-                if r not in todo:
+                if r not in computed:
                     rot[spans[r]] = f[0]
         return found
 
@@ -101,9 +102,8 @@ def _arm_world(rot: np.ndarray, root: np.ndarray, rig: Rig, spans: list[slice], 
     """`elbow_changes`' `world` for the runs `spans` (their frames, then the kept frame before each
     run, then the one after), each run's part looked up in `pieces` under its digest `keys`."""
     sides = [s for s in SIDES if rig.arm_ready(s)]
-    found = [pieces.get(("arms", k)) for k in keys]
-    todo = [r for r, f in enumerate(found) if f is None]
-    if todo:
+
+    def compute(todo: list[int]) -> list[tuple]:
         sk = rig.skeleton
         frames = np.concatenate([np.arange(spans[r].start, spans[r].stop) for r in todo])
         ends = np.array([spans[r].start - 1 for r in todo] + [spans[r].stop for r in todo])
@@ -112,13 +112,16 @@ def _arm_world(rot: np.ndarray, root: np.ndarray, rig: Rig, spans: list[slice], 
         inner = {s: arm_world(pose, rig, s) for s in sides}
         outer = {s: arm_world(kept, rig, s) for s in sides}
         at = np.concatenate([[0], np.cumsum([spans[r].stop - spans[r].start for r in todo])])
-        for i, r in enumerate(todo):
+        parts = []
+        for i in range(len(todo)):
             part = []
             for s in sides:  # per side: the run's four arrays, then the two kept frames' four
                 part += [a[at[i] : at[i + 1]].copy() for a in inner[s]]
                 part += [a[[i, len(todo) + i]].copy() for a in outer[s]]
-            found[r] = tuple(part)
-            pieces.put(("arms", keys[r]), found[r])
+            parts.append(tuple(part))
+        return parts
+
+    found = pieces.get_many([("arms", k) for k in keys], compute)
     world = {}
     for k, s in enumerate(sides):
         inner = [np.concatenate([f[8 * k + m] for f in found]) for m in range(4)]

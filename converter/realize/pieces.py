@@ -18,6 +18,7 @@ built from the rest pose, a few milliseconds per realisation otherwise).
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Callable, Hashable, Iterable
 
 import numpy as np
 
@@ -49,6 +50,18 @@ class PieceCache(RowCache):
         if dictionary is not self._dictionary:
             self._rig = None
         super().bind(dictionary)
+
+    def get_many(self, keys: list[Hashable], compute: Callable[[list[int]], Iterable[tuple[np.ndarray, ...]]]
+                 ) -> list[tuple[np.ndarray, ...]]:
+        """The values kept under `keys`, in order; those not kept are computed together, by
+        compute(the indices of their keys) -> their values in that order, and kept."""
+        found = [self.get(k) for k in keys]
+        todo = [i for i, v in enumerate(found) if v is None]
+        if todo:
+            for i, value in zip(todo, compute(todo), strict=True):
+                self.put(keys[i], value)
+                found[i] = value
+        return found  # type: ignore[return-value]  (none is None now)
 
     def rig(self, dictionary: Dictionary) -> Rig:
         """The Rig of `dictionary`'s skeleton, built once (binds the cache to the dictionary)."""
