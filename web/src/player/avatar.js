@@ -175,7 +175,7 @@ export function measureAvatar(root) {
     const position = o.isMesh ? o.geometry?.attributes?.position : null;
     if (position) box.union(part.setFromBufferAttribute(position).applyMatrix4(o.matrixWorld));
   });
-  const size = box.isEmpty() ? new Vector3() : box.getSize(new Vector3());
-  const centre = box.isEmpty() ? new Vector3() : box.getCenter(new Vector3());
+  const size = box.getSize(new Vector3()); // (0, 0, 0) for no mesh: the height then defaults
+  const centre = box.getCenter(new Vector3());
   return { box, size, centre, height: size.y || 1.7 };
 }

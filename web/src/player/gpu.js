@@ -5,13 +5,10 @@ const SOFTWARE = /swiftshader|llvmpipe|softpipe|software|basic render driver/i;
 let software; // per page, once the first player's context has told
 
 /** The renderer's name as a WebGL context reports it. */
-export function rendererName(gl) {
+function rendererName(gl) {
   const info = gl.getExtension('WEBGL_debug_renderer_info');
   return String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER) || '');
 }
-
-/** Whether the CPU draws WebGL on this page; undefined until a player has made its context. */
-export function softwareRendered() { return software; }
 
 /**
  * A canvas for a WebGLRenderer and whether it multisamples. `attributes`: the context attributes the

@@ -63,7 +63,6 @@ export class MmsPlayer extends EventTarget {
     const attributes = { alpha: true, depth: true, stencil: false, premultipliedAlpha: true,
       failIfMajorPerformanceCaveat: false, ...context };
     const { canvas, antialias } = rendererCanvas(attributes, this.options.antialias);
-    this.antialias = antialias;
     this.renderer = new WebGLRenderer({ ...context, canvas, antialias });
     this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
     this.canvas = this.renderer.domElement;
