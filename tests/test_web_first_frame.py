@@ -1,7 +1,9 @@
 """The widget's first frame (issue 15) in real Chromium: the avatar's programs are all made by the
 shader warm-up (web/src/player/warmup.js) before its mesh data is in, so the first frame links none;
-avatar parts drawn alike share programs (web/src/player/programs.js) without changing a pixel; and it
-skins no vertex in script and makes one WebGL context."""
+avatar parts drawn alike share programs (web/src/player/programs.js) without changing a pixel; it
+skins no vertex in script and makes one WebGL context; and the page draws two WebGL frames until the
+user does something: the warm-up's and the first frame (software WebGL spends ~60-250 ms on each,
+and one frame of the empty stage made its programs at once, holding the page's script)."""
 
 from __future__ import annotations
 
@@ -15,10 +17,16 @@ PAGE = """<!doctype html><html><head><meta charset="utf-8"></head><body>
 <mms-player id="w" mms="{mms}" style="width:360px;height:480px"></mms-player>
 <script>
   window.links = [];
+  window.frames = []; // three.js clears once per frame drawn
   const link = WebGL2RenderingContext.prototype.linkProgram;
   WebGL2RenderingContext.prototype.linkProgram = function (p) {{
     window.links.push(performance.now());
     return link.call(this, p);
+  }};
+  const clear = WebGL2RenderingContext.prototype.clear;
+  WebGL2RenderingContext.prototype.clear = function (bits) {{
+    window.frames.push(performance.now());
+    return clear.call(this, bits);
   }};
 </script>
 <script type="module">
@@ -28,7 +36,8 @@ PAGE = """<!doctype html><html><head><meta charset="utf-8"></head><body>
     const px = new Uint8Array(4);
     const [x, y] = [gl.drawingBufferWidth >> 1, gl.drawingBufferHeight >> 1];
     gl.readPixels(x, y, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
-    window.first = {{ centre: [...px], programs: w._player.renderer.info.programs.length }};
+    window.first = {{ centre: [...px], programs: w._player.renderer.info.programs.length,
+      frames: window.frames.length }};
   }});
   import('{server}/mms-player.js');
 </script></body></html>"""
@@ -52,6 +61,8 @@ def test_the_first_frame_links_no_program_the_warm_up_did_not(browser, live_serv
         page.wait_for_function("window.first !== undefined", timeout=60_000)
         first, links, marks = page.evaluate("""() => [window.first, window.links,
             Object.fromEntries(performance.getEntriesByType('mark').map((m) => [m.name, m.startTime]))]""")
+        page.wait_for_timeout(600)  # a paused player draws nothing more
+        frames = page.evaluate("window.frames")
     finally:
         page.close()
     assert not errors, errors
@@ -59,6 +70,10 @@ def test_the_first_frame_links_no_program_the_warm_up_did_not(browser, live_serv
     drawn = marks["mms-player:warm-up-drawn"]  # (before or after the mesh data is parsed: CPU load decides)
     assert links and max(links) < drawn, "the avatar's first frame linked a program the warm-up did not make"
     assert first["programs"] == len(links)
+    # the warm-up's frame (once the avatar's JSON chunk is in), then the avatar's first frame on `ready`
+    assert first["frames"] == 2, f"{first['frames']} frames drawn until ready"
+    assert frames[0] >= marks["mms-player:avatar-document"], "a frame of the empty stage before the warm-up"
+    assert len(frames) == 2, f"{len(frames) - 2} more frames drawn by the paused player"
 
 
 @pytest.mark.parametrize(("morphs", "eye"), [

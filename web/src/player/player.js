@@ -11,7 +11,7 @@ import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
 import { rendererCanvas } from './gpu.js';
 import { installStyles } from './styles.js';
-import { buildStage } from './stage.js';
+import { backdropCss, buildStage } from './stage.js';
 import { warmUp } from './warmup.js';
 import { crossings, rowsAt } from './rows.js';
 
@@ -47,6 +47,10 @@ export class MmsPlayer extends EventTarget {
     this._disposed = false;
     this.suspended = false; // true: pose and events go on, drawing waits (e.g. scrolled out of view)
     this._dirty = true;
+    // No frame before the stage's programs are made with the avatar's (the warm-up's frame is the first):
+    // a frame of the empty stage alone made them at once, holding the page's script while the avatar's
+    // first bytes waited (software WebGL); the canvas shows the backdrop in CSS until then.
+    this._drawable = false;
     this._lastTick = null;
     this._seekedSinceTick = true;
     this.lastFrame = { updateMs: 0, renderMs: 0, totalMs: 0 };
@@ -67,6 +71,7 @@ export class MmsPlayer extends EventTarget {
     this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
     this.canvas = this.renderer.domElement;
     this.canvas.classList.add('mmsp-canvas');
+    this.canvas.style.background = backdropCss();
     container.appendChild(this.canvas);
     // Browsers cap live WebGL contexts per page and drop the oldest; three.js restores the context
     // when the browser gives it back, and the next frame is drawn again.
@@ -98,6 +103,10 @@ export class MmsPlayer extends EventTarget {
     // Its programs and pipelines are made from the GLB's first chunk while the rest downloads (warmup.js).
     const warm = avatarDocument(avatarUrl)
       .then((json) => (json && !this._disposed ? warmUp(this.renderer, this.scene, this.camera, json) : null))
+      .then((free) => {
+        if (free) { this._drawable = true; this._dirty = false; } // its frame drew the stage as it is now
+        return free;
+      })
       .catch(() => null); // only time is lost: the avatar's first draw makes them
     let avatar;
     try {
@@ -130,6 +139,7 @@ export class MmsPlayer extends EventTarget {
     this.skeletonHelper.setColors(new Color('#ff2d75'), new Color('#ffb000'));
     this.scene.add(this.skeletonHelper);
     this.setCamera(this.cameraName);
+    this._drawable = true;
     this._invalidate();
     this.dispatchEvent(new CustomEvent('ready'));
     return this;
@@ -165,7 +175,9 @@ export class MmsPlayer extends EventTarget {
     return this.setAnimation(animation, { keepTime, avatarWarnings });
   }
 
-  setAnimation(animation, { keepTime = false, avatarWarnings = [] } = {}) {
+  /** Binds an animation to the avatar and draws it once, at `time` (clamped) if given, else at the
+   * current time with keepTime (play state kept), else at 0 (paused). */
+  setAnimation(animation, { keepTime = false, time = null, avatarWarnings = [] } = {}) {
     if (this._disposed) return { duration: 0, rows: [] };
     const { clip, missing, faceChannel, faceTargets } = bindAnimation(animation, this.avatar);
     const warnings = [...avatarWarnings];
@@ -194,9 +206,8 @@ export class MmsPlayer extends EventTarget {
     this.duration = animation.duration;
     this.rows = animation.rows;
     this.fps = animation.fps;
-    const t = keepTime ? Math.min(this._time, this.duration) : 0;
     if (!keepTime) this.pause();
-    this.seek(t);
+    this.seek(time ?? (keepTime ? this._time : 0));
     const info = { duration: this.duration, rows: this.rows, nonmanuals: animation.nonmanuals || [] };
     this.dispatchEvent(new CustomEvent('load', { detail: info }));
     return info;
@@ -317,7 +328,7 @@ export class MmsPlayer extends EventTarget {
 
   _render() {
     if (this._disposed) return;
-    if (this.suspended) { this._dirty = true; this._pose(); return; }
+    if (this.suspended || !this._drawable) { this._dirty = true; this._pose(); return; }
     const t0 = performance.now();
     this._pose();
     if (this.caption || this.handPaths.visible) { // the rows at t, found once per frame and only when shown

@@ -51,10 +51,16 @@ function contactShadow() {
   return disc;
 }
 
+/** The backdrop's colours (sRGB), top and bottom of the view. */
+export const BACKDROP = { top: '#f4f6f9', bottom: '#d9dee6' };
+
+/** The backdrop as CSS (the same sRGB blend): what the canvas shows through before its first frame. */
+export const backdropCss = () => `linear-gradient(${BACKDROP.top}, ${BACKDROP.bottom})`;
+
 export function buildStage(scene, renderer) {
   renderer.toneMapping = NeutralToneMapping;
   renderer.toneMappingExposure = 1.0;
-  scene.add(backdrop('#f4f6f9', '#d9dee6'));
+  scene.add(backdrop(BACKDROP.top, BACKDROP.bottom));
   const hemi = new HemisphereLight(new Color('#ffffff'), new Color('#9aa3ad'), 1.6);
   scene.add(hemi);
   const key = new DirectionalLight('#fff5ea', 2.2);

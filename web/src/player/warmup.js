@@ -118,7 +118,7 @@ export async function warmUp(renderer, scene, camera, json) {
   const root = prepareInstance(gltf.scene);
   scene.add(root);
   try {
-    renderer.compile(root, camera, scene);
+    renderer.compile(scene, camera); // the stage's programs too: nothing was drawn before
     await gpuDone(renderer.getContext()); // the links, without blocking this thread meanwhile
     for (const program of renderer.info.programs) program.getUniforms();
     renderer.render(scene, camera);

@@ -236,8 +236,8 @@ export class MmsPlayerElement extends HTMLElement {
     const p = this._player;
     await p.ready;
     if (p !== this._player || animation !== this._animation) return;
-    p.setAnimation(animation, { avatarWarnings: this._avatarWarnings || [] });
-    this._time = p.seek(this._time);
+    p.setAnimation(animation, { avatarWarnings: this._avatarWarnings || [], time: this._time }); // one frame
+    this._time = p.currentTime;
     this._timeSet = false;
     this._bound = true;
     this._syncTime();

@@ -23,7 +23,7 @@ input[type="range"] { flex: 1; min-width: 40px; accent-color: #91a7ff; }
   justify-content: center; gap: 10px; color: #3b4656; background: rgba(233, 237, 242, 0.85); pointer-events: none; }
 .loading[hidden] { display: none; }
 .spinner { width: 34px; height: 34px; border-radius: 50%; border: 4px solid rgba(59, 70, 86, 0.2);
-  border-top-color: #3b5bdb; animation: mmsp-spin 0.9s steps(8) infinite; }
+  border-top-color: #3b5bdb; animation: mmsp-spin 2.4s steps(8) infinite; }
 @keyframes mmsp-spin { to { transform: rotate(360deg); } }
-@media (prefers-reduced-motion: reduce) { .spinner { animation-duration: 2.5s; } }
+@media (prefers-reduced-motion: reduce) { .spinner { animation-duration: 6s; } }
 `;
