@@ -1,9 +1,12 @@
-"""Compressed responses: brotli or gzip as the client accepts (Content-Encoding, Vary: Accept-Encoding).
+"""Compressed responses: brotli, zstd or gzip as the client accepts (Content-Encoding, Vary:
+Accept-Encoding).
 
 Files (the web build, the avatar; marked with `from_file`) are compressed once per version of the
 file (path, size, mtime) and kept in memory; other answers (the API's GLB and JSON) are compressed as
-they go, faster. Partial content (206), streams (server-sent events), media (MP4, PNG) and small
-answers go as they are. A compressed answer's ETag becomes weak (the same content, another coding).
+they go, faster; answers waited on with a hand on a slider (`interactive`) in zstd where the client
+takes it (as small as brotli 2 here, coded ~2.5x and decoded ~3x faster). Partial content (206),
+streams (server-sent events), media (MP4, PNG) and small answers go as they are. A compressed
+answer's ETag becomes weak (the same content, another coding).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import threading
 from pathlib import Path
 
 import brotli
+import zstandard
 from flask import Flask, Response, request
 
 COMPRESSIBLE = frozenset({
@@ -22,9 +26,10 @@ COMPRESSIBLE = frozenset({
 MIN_SIZE = 1024  # below this, the coding costs more than it saves
 FILE_LEVELS = {"br": 9, "gzip": 9}  # once per file version
 LIVE_LEVELS = {"br": 4, "gzip": 6}  # per answer
-# Answers someone waits on with a hand on a slider (the editor's /api/edit): brotli 2 codes the
-# 900 kB animation of a 42-row MMS in ~6 ms instead of ~13 ms, for 1.5 % more bytes.
-INTERACTIVE_LEVELS = {"br": 2, "gzip": 1}
+# Answers someone waits on with a hand on a slider (the editor's /api/edit), the 843 kB animation of
+# a 42-row MMS: zstd 1 codes it in ~2 ms (462 kB), brotli 2 in ~5 ms (460 kB), brotli 4 in ~11 ms.
+INTERACTIVE_LEVELS = {"zstd": 1, "br": 2, "gzip": 1}
+PREFERRED = ("zstd", "br", "gzip")  # on a tie of q-values, the first the answer has levels for
 CACHE_FILES = 64
 
 
@@ -40,8 +45,10 @@ def interactive(response: Response) -> Response:
     return response
 
 
-def choose(accept_encoding: str) -> str | None:
-    """'br' or 'gzip', the one the client prefers (q-values; brotli on a tie), or None."""
+def choose(accept_encoding: str, levels: dict[str, int] = LIVE_LEVELS) -> str | None:
+    """The coding the client prefers (q-values) among those `levels` has codings for, on a tie the
+    first in PREFERRED (zstd only where an answer has a level for it), or None: as it is."""
+    order = [c for c in PREFERRED if c in levels]
     best, best_q = None, 0.0
     for part in accept_encoding.split(","):
         name, _, params = part.strip().partition(";")
@@ -53,7 +60,9 @@ def choose(accept_encoding: str) -> str | None:
             except ValueError:
                 q = 0.0
         name = name.strip().lower()
-        if name in ("br", "gzip") and q > 0 and (q > best_q or (q == best_q and name == "br")):
+        if name not in order or q <= 0:
+            continue
+        if q > best_q or (q == best_q and order.index(name) < order.index(best)):
             best, best_q = name, q
     return best
 
@@ -61,6 +70,8 @@ def choose(accept_encoding: str) -> str | None:
 def encode(data: bytes, coding: str, level: int) -> bytes:
     if coding == "br":
         return brotli.compress(data, quality=level)
+    if coding == "zstd":
+        return zstandard.ZstdCompressor(level=level).compress(data)
     return gzip.compress(data, compresslevel=level, mtime=0)
 
 
@@ -91,11 +102,12 @@ class Compression:
         if response.mimetype not in COMPRESSIBLE:
             return response
         response.vary.add("Accept-Encoding")
-        coding = choose(request.headers.get("Accept-Encoding", ""))
+        source = getattr(response, "compress_source", None)
+        levels = FILE_LEVELS if source is not None else getattr(response, "compress_levels", LIVE_LEVELS)
+        coding = choose(request.headers.get("Accept-Encoding", ""), levels)
         if (coding is None or response.status_code != 200 or "Content-Encoding" in response.headers
                 or request.method == "HEAD"):
             return response
-        source = getattr(response, "compress_source", None)
         if source is not None:
             if (response.content_length or 0) < MIN_SIZE:
                 return response
@@ -108,7 +120,7 @@ class Compression:
             raw = response.get_data()
             if len(raw) < MIN_SIZE:
                 return response
-            data = encode(raw, coding, getattr(response, "compress_levels", LIVE_LEVELS)[coding])
+            data = encode(raw, coding, levels[coding])
         if source is not None and hasattr(response.response, "close"):
             response.response.close()  # the open file send_file would have streamed
         response.direct_passthrough = False

@@ -7,6 +7,7 @@ import gzip
 
 import brotli
 import pytest
+import zstandard
 
 from converter.avatar import web_avatar_path
 from server import close_app, create_app
@@ -30,7 +31,8 @@ def client(app):
 
 def decode(resp) -> bytes:
     coding = resp.headers.get("Content-Encoding")
-    return {"br": brotli.decompress, "gzip": gzip.decompress, None: lambda b: b}[coding](resp.data)
+    return {"br": brotli.decompress, "gzip": gzip.decompress, "zstd": zstandard.decompress,
+            None: lambda b: b}[coding](resp.data)
 
 
 @pytest.mark.parametrize("accept, coding", [("gzip, deflate, br, zstd", "br"), ("gzip", "gzip"),
@@ -76,6 +78,10 @@ def test_choose_follows_q_values():
     assert choose("br;q=0") is None
     assert choose("deflate") is None
     assert choose("*") is None
+    assert choose("zstd") is None  # files and live answers: brotli or gzip only
+    assert choose("gzip, deflate, br, zstd") == "br"
+    assert choose("gzip, deflate, br, zstd", INTERACTIVE_LEVELS) == "zstd"  # on a tie
+    assert choose("zstd;q=0.5, br", INTERACTIVE_LEVELS) == "br"
 
 
 def test_the_editors_answers_are_coded_fast(client):
@@ -91,3 +97,21 @@ def test_the_editors_answers_are_coded_fast(client):
     raw = brotli.decompress(glb.data)
     usual, fast = (brotli.compress(raw, quality=q) for q in (LIVE_LEVELS["br"], INTERACTIVE_LEVELS["br"]))
     assert glb.data == usual != fast
+
+
+def test_the_editors_answers_go_in_zstd_where_taken(client):
+    # what Chromium asks (it decodes zstd): the interactive answer in zstd, the same GLB once decoded;
+    # the avatar file in brotli all the same
+    mms = "maingloss,duration\nINDEX,0.5\nNICHT,0.5\n"
+    accept = "gzip, deflate, br, zstd"
+
+    def post(coding):
+        headers = {"Content-Type": "text/csv", "Accept-Encoding": coding}
+        return client.post("/api/edit", data=mms, headers=headers)
+
+    edit, plain = post(accept), post("identity")
+    assert edit.status_code == 200 and edit.headers["Content-Encoding"] == "zstd"
+    assert decode(edit) == plain.data and plain.data[:4] == b"glTF"
+    assert len(edit.data) < 0.8 * len(plain.data)
+    avatar = client.get("/assets/avatar.glb", headers={"Accept-Encoding": accept})
+    assert avatar.headers["Content-Encoding"] == "br"
