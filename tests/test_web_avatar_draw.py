@@ -5,7 +5,9 @@ web avatar (assets/avatar/avatar.web.glb: the still part of the body split off, 
 and once with the web avatar as it was before those passes (`web_avatar_glb(avatar.glb,
 draw_passes=False)`, served in its place by routing the page's `/assets/avatar.glb` request). At poses
 of fingerspelling, facial expressions and a two-handed sign, from the front, three-quarter and hands
-cameras and in a close-up of the face, the two frames are compared pixel by pixel.
+cameras, in a close-up of the face, and looking into the right sleeve's cuff and down into the collar
+(where the suit's inside shows: a pass that culls it would be seen here), the two frames are compared
+pixel by pixel.
 
 Tolerance. The passes draw the same triangles with the same vertex values, and a morph adds exactly
 zero to a vertex no target moves, so depth-tested opaque surfaces make the same pixels but for two
@@ -15,9 +17,11 @@ equal in the depth buffer along the crossing, where the order of the triangles p
 Either moves single multisamples: isolated pixels or one-pixel lines change. A dropped or moved
 triangle uncovers an area. So: no pixel that differs by more than MAX_LEVELS in a channel may have
 BLOB or more such neighbours (of its 8), at most MAX_SHARE of a frame's pixels may differ by more,
-and at most MAX_SHARE_ANY at all. Measured in the 32 frames: at most 5 isolated pixels (a 3-pixel
-line on the suit) differ, by 3-37 levels. The instrument is checked too: the old avatar less one
-skin triangle of the nose (12 pixels in the face close-up) fails the first rule.
+and at most MAX_SHARE_ANY at all. Measured in the 32 frames of the first four views: at most 5
+isolated pixels (a 3-pixel line on the suit) differ, by 3-37 levels; in all 48 on another machine, at
+most 1 pixel a frame. The instrument is checked too: the old avatar less one skin triangle of the
+nose (12 pixels in the face close-up) fails the first rule, and a suit culled but within 8 cm of its
+openings (its inside copied there only) left areas of 9-302 pixels in the cuff views.
 """
 
 from __future__ import annotations
@@ -51,27 +55,42 @@ POSES = {
     "emotions.mms.csv": [1.2, 2.2, 3.2],
     "HandsRelocAndScaled-NICHT-X3.mms.csv": [0.77, 3.64],
 }
-VIEWS = ("front", "three-quarter", "hands", "face")
+VIEWS = ("front", "three-quarter", "hands", "face", "cuff", "collar")
 MAX_LEVELS = 2  # of 255, per channel
 BLOB = 3  # differing neighbours that make a differing pixel part of an area
 MAX_SHARE = 0.0001  # of a frame's pixels that may differ by more than MAX_LEVELS (13 of 360 x 360)
 MAX_SHARE_ANY = 0.0005  # ... that may differ at all
 
 # The frame at t from a camera preset, or from the front preset's position narrowed onto the head
-# ("face"), read back in the same task; every pose's face weights and the count of non-zero ones.
+# ("face"), or from beside the right hand into the sleeve's opening ("cuff"), or from above the chest
+# down into the collar ("collar"), read back in the same task; the count of non-zero face weights.
 FRAME_JS = """({t, view, span}) => {
   /* canvasPixels */
   const p = document.getElementById('w')._player;
   p.pause();
-  p.setCamera(view === 'face' ? 'front' : view);
+  p.setCamera(['face', 'cuff', 'collar'].includes(view) ? 'front' : view);
   p.seek(t);
   const cam = p.camera, fov = cam.fov;
-  if (view === 'face') {
-    const [x, y, z] = p.jointWorldPosition('head');
-    const at = {x, y: y + 0.05, z: z + 0.03};
-    cam.fov = 2 * Math.atan(span / 2 / cam.position.distanceTo(at)) * 180 / Math.PI;
+  const joint = (name) => { const [x, y, z] = p.jointWorldPosition(name); return {x, y, z}; };
+  const aim = (at, width) => {
+    cam.fov = 2 * Math.atan(width / 2 / cam.position.distanceTo(at)) * 180 / Math.PI;
     cam.updateProjectionMatrix();
     cam.lookAt(at.x, at.y, at.z);
+  };
+  if (view === 'face') {
+    const h = joint('head');
+    aim({x: h.x, y: h.y + 0.05, z: h.z + 0.03}, span);
+  } else if (view === 'cuff') { // past the hand, off the forearm's axis, back at the wrist
+    const w = joint('hand_r'), e = joint('lowerarm_r');
+    const d = [w.x - e.x, w.y - e.y, w.z - e.z];
+    const n = Math.hypot(...d);
+    const [dx, dy, dz] = d.map((v) => v / n);
+    cam.position.set(w.x + 0.22 * dx, w.y + 0.22 * dy + 0.06, w.z + 0.22 * dz + 0.12);
+    aim(w, 0.2);
+  } else if (view === 'collar') {
+    const c = joint('neck_01');
+    cam.position.set(c.x, c.y + 0.45, c.z + 0.3);
+    aim(c, 0.3);
   }
   p.render();
   const pixels = canvasPixels(p.canvas);
