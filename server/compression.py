@@ -4,7 +4,7 @@ Accept-Encoding).
 Files (the web build, the avatar; marked with `from_file`) are compressed once per version of the
 file (path, size, mtime) and kept in memory; other answers (the API's GLB and JSON) are compressed as
 they go, faster; answers waited on with a hand on a slider (`interactive`) in zstd where the client
-takes it (as small as brotli 2 here, coded ~2.5x and decoded ~3x faster). Partial content (206),
+takes it (as small as brotli 2 here, coded ~2.5x faster and decoded faster). Partial content (206),
 streams (server-sent events), media (MP4, PNG) and small answers go as they are. A compressed
 answer's ETag becomes weak (the same content, another coding).
 """

@@ -11,7 +11,7 @@ import { Caption } from './caption.js';
 import { HandPaths } from './handpaths.js';
 import { rendererCanvas } from './gpu.js';
 import { installStyles } from './styles.js';
-import { backdropCss, buildStage } from './stage.js';
+import { BACKDROP_CSS, buildStage } from './stage.js';
 import { warmUp } from './warmup.js';
 import { crossings, rowsAt } from './rows.js';
 
@@ -30,8 +30,8 @@ export class MmsPlayer extends EventTarget {
     super();
     this.options = { avatarUrl: '/assets/avatar.glb', customAvatar: false, orbit: true, caption: true,
       pixelRatio: null, preserveDrawingBuffer: false, camera: 'front', fov: 30, antialias: 'auto', ...options };
-    // The avatar's download starts before the WebGL context exists (creating it and drawing the empty
-    // stage take a while in software WebGL); errors are reported by _loadAvatar.
+    // The avatar's download starts before the WebGL context exists (creating it takes a while in
+    // software WebGL); errors are reported by _loadAvatar.
     loadAvatarGltf(this.options.avatarUrl).catch(() => {});
     this.avatarRig = null; // the custom avatar's node tree for the server (avatar.js avatarRig)
     this.warnings = [];
@@ -71,7 +71,7 @@ export class MmsPlayer extends EventTarget {
     this.renderer.setPixelRatio(this.options.pixelRatio || Math.min(window.devicePixelRatio || 1, 2));
     this.canvas = this.renderer.domElement;
     this.canvas.classList.add('mmsp-canvas');
-    this.canvas.style.background = backdropCss();
+    this.canvas.style.background = BACKDROP_CSS;
     container.appendChild(this.canvas);
     // Browsers cap live WebGL contexts per page and drop the oldest; three.js restores the context
     // when the browser gives it back, and the next frame is drawn again.

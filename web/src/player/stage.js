@@ -55,7 +55,7 @@ function contactShadow() {
 export const BACKDROP = { top: '#f4f6f9', bottom: '#d9dee6' };
 
 /** The backdrop as CSS (the same sRGB blend): what the canvas shows through before its first frame. */
-export const backdropCss = () => `linear-gradient(${BACKDROP.top}, ${BACKDROP.bottom})`;
+export const BACKDROP_CSS = `linear-gradient(${BACKDROP.top}, ${BACKDROP.bottom})`;
 
 export function buildStage(scene, renderer) {
   renderer.toneMapping = NeutralToneMapping;

@@ -1,4 +1,5 @@
-// Styles of <mms-player>, inside its shadow root.
+// Styles of <mms-player>, inside its shadow root. The spinner steps every 0.3 s: where software draws
+// the page, each step is a compositor frame that holds the GPU process ~70-95 ms (docs/web.md).
 export const WIDGET_CSS = `
 :host { display: inline-block; position: relative; width: 360px; height: 480px; border-radius: 10px; overflow: hidden;
   background: #e9edf2; font: 13px/1.3 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; contain: content; }
